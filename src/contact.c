@@ -310,12 +310,15 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
   r->out[FE_W_NZONE] = np;
 }
 
-/* cone on a string: radius r0 + gamma y on each wheel, linear vertical spring, a flange spring
-   beyond the free play; the ellipse scales from the reference one as N^(1/3) */
+/* cone on a string: linear vertical spring, a flange spring beyond the free play; the ellipse
+   scales from the reference one as N^(1/3). The wheel point over the string is found to first order:
+   a point r0 below the axle moves laterally by y + r0 phi when the wheelset shifts by y and rolls by
+   phi, so the rolling radius there is r0 + gamma (y + r0 phi) on the left, r0 - gamma (y + r0 phi) on
+   the right, and the wheel surface stands gamma (y + r0 phi) lower or higher over the string */
 static void cone_wheel(const feContact *c, int w, int side, const feWheelsetKin *k,
                        feWheelResult *r, Stiffness *st) {
   const feCone *cn = &c->cone[w];
-  double sg = side ? -1 : 1, y = k->q[1] - k->rail[side][0];
+  double sg = side ? -1 : 1, y = k->q[1] - k->rail[side][0] + k->r0 * k->q[3];
   double pen = sg * cn->conicity * y - (k->q[2] - k->rail[side][1] + sg * cn->b0 * k->q[3]);
   if (pen > 0) {
     Patch p = { .N = cn->k_vertical * pen, .delta = cn->delta, .sd = cn->sd, .cd = cn->cd, .yc = sg * cn->b0,

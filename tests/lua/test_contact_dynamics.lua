@@ -29,42 +29,46 @@ local function creep_coefficients(load)
   return { f11 = G * c ^ 2 * C11, f22 = G * c ^ 2 * C22, f23 = G * c ^ 3 * C23, f33 = G * c ^ 4 * C33 }
 end
 
+-- a lone wheelset, held longitudinally at its axle by a soft spring to the ground (the creep work
+-- of the oscillation would otherwise slow it down against the moving frame)
 local function lone_wheelset(gamma)
   local v = ferro.vehicle { name = "wheelset" }
-  v:wheelset { mass = 1500, inertia = { 800, 100, 800 }, r0 = R0 }
+  local ws = v:wheelset { mass = 1500, inertia = { 800, 100, 800 }, r0 = R0 }
+  v:connect(v.track, ws, ferro.spring { at = { 0, 0, R0 }, k = { 1e5, 0, 0 } })
   v:equilibrate { contact = "cone", contact_options = { conicity = gamma } }
   return v
 end
 
--- Klingel: the wavelength of the kinematic oscillation of a coned wheelset, 2 pi sqrt(r0 b / gamma),
--- neglects the lateral slip that the wheelset's roll rate adds at the contact (the roll follows
--- phi = gamma y / b, and the contact point r0 below the axle moves by r0 phi'): with it the
--- wavelength is 2 pi sqrt(r0 b (1 + gamma r0 / b) / gamma) (Antali, Stepan & Hogan, "Kinematic
--- oscillations of railway wheelsets", Multibody System Dynamics 2016, show that the classical formula
--- misses such terms). ferro keeps the full kinematics; both figures are checked here.
+-- the roll of a coned wheelset shifted by y with both wheels on their strings: phi = gamma (y + r0
+-- phi) / b, so phi = gamma y / (b - gamma r0)
+local function cone_roll(gamma, y) return gamma * y / (B0 - gamma * R0) end
+
+-- Klingel: the kinematic oscillation of a coned wheelset has the wavelength 2 pi sqrt(r0 b / gamma).
+-- With the first-order kinematics of the cone on a string (the wheel point over the string moves by
+-- y + r0 phi, which sets both the rolling radii and, through the roll rate, the lateral slip) the
+-- creep-free motion is y_c' = V psi, psi' = -V gamma y_c / (b r0) in y_c = y + r0 phi: Klingel's
+-- formula exactly, for any conicity.
 function T.klingel_wavelength_of_a_coned_wheelset(t)
-  for _, gamma in ipairs { 0.05, 0.2 } do
+  for _, gamma in ipairs { 0.02, 0.05, 0.1, 0.2, 0.4 } do
     local v = lone_wheelset(gamma)
     local sim = ferro.simulation { vehicle = v, speed = 5, contact = "cone", creep = "linear",
                                    contact_options = { conicity = gamma } }
-    sim:set { ["0.0.1.y"] = 0.002, ["0.0.1.phi"] = gamma * 0.002 / B0 }
+    sim:set { ["0.0.1.y"] = 0.002, ["0.0.1.phi"] = cone_roll(gamma, 0.002) }
     local file = string.format("%s/klingel_%g.csv", t.tmpdir, gamma)
     sim:record { file = file, every = 0.005, channels = { "0.0.1.y" } }
     sim:run { distance = 120 }
     sim:close()
     local L, n = wavelength(file)
-    local kappa = gamma * R0 / B0
     local klingel = 2 * math.pi * math.sqrt(R0 * B0 / gamma)
-    t.check(n >= 5, string.format("gamma %g: %d periods", gamma, n))
-    t.near_rel(L, klingel * math.sqrt(1 + kappa), 0.01,
-      string.format("gamma %g: wavelength %.3f m = Klingel %.3f m x sqrt(1 + gamma r0/b) within 1 %%", gamma, L, klingel))
-    t.near_rel(L / math.sqrt(1 + kappa), klingel, 0.01, string.format("gamma %g: Klingel's formula once the roll slip is taken out", gamma))
+    t.check(n >= 4, string.format("gamma %g: %d periods", gamma, n))
+    t.near_rel(L, klingel, 0.01, string.format("gamma %g: wavelength %.4f m, Klingel %.4f m, within 1 %%", gamma, L, klingel))
   end
 end
 
--- rigid bogie (wheelsets at +-a held rigidly in lateral and yaw): quasi-static creep balance gives
--- lambda = 2 pi sqrt(r0 b (1+k) (1 + (f22/f11)(1+k) a^2/b^2) / gamma), k = gamma r0 / b; Klingel's
--- rigid-bogie formula is its k = 0, f22 = f11 form
+-- rigid bogie (wheelsets at +-a held rigidly in lateral and yaw): the quasi-static creep balance with
+-- the same kinematics gives lambda = 2 pi sqrt(r0 b (1 + (f22/f11) q a^2/b^2) / gamma), q = 1 / (1 - k),
+-- k = gamma r0 / b (the lateral slip of the roll rate); Klingel's rigid-bogie formula is its k = 0,
+-- f22 = f11 form
 function T.klingel_wavelength_of_a_rigid_bogie(t)
   local gamma, a = 0.1, 1.25
   local v = ferro.vehicle { name = "rigid bogie" }
@@ -76,7 +80,7 @@ function T.klingel_wavelength_of_a_rigid_bogie(t)
   local sim = ferro.simulation { vehicle = v, speed = 3, contact = "cone", creep = "linear",
                                  contact_options = { conicity = gamma } }
   sim:set { ["1.y"] = 0.002, ["1.0.1.y"] = 0.002, ["1.0.2.y"] = 0.002,
-            ["1.0.1.phi"] = gamma * 0.002 / B0, ["1.0.2.phi"] = gamma * 0.002 / B0 }
+            ["1.0.1.phi"] = cone_roll(gamma, 0.002), ["1.0.2.phi"] = cone_roll(gamma, 0.002) }
   local file = t.tmpdir .. "/rigid_bogie.csv"
   sim:record { file = file, every = 0.005, channels = { "1.y" } }
   sim:run { distance = 150 }
@@ -84,8 +88,8 @@ function T.klingel_wavelength_of_a_rigid_bogie(t)
   local L, n = wavelength(file)
   local load = (2000 + 2 * 1500) * 9.81 / 4
   local f = creep_coefficients(load)
-  local k = gamma * R0 / B0
-  local expect = 2 * math.pi * math.sqrt(R0 * B0 * (1 + k) * (1 + f.f22 / f.f11 * (1 + k) * a ^ 2 / B0 ^ 2) / gamma)
+  local q = 1 / (1 - gamma * R0 / B0)
+  local expect = 2 * math.pi * math.sqrt(R0 * B0 * (1 + f.f22 / f.f11 * q * a ^ 2 / B0 ^ 2) / gamma)
   local klingel = 2 * math.pi * math.sqrt(R0 * B0 * (1 + a ^ 2 / B0 ^ 2) / gamma)
   t.check(n >= 3, n .. " periods")
   t.near_rel(L, expect, 0.02, string.format("wavelength %.3f m vs %.3f m (Klingel's rigid-bogie formula %.3f m)", L, expect, klingel))
@@ -96,14 +100,15 @@ end
 local function linear_critical_speed(p)
   local f = p.f
   local function coefficients(V)
-    local k = p.gamma * R0 / B0
+    -- the roll follows phi = q gamma y / b and the wheel over the string moves by q y, q = 1 / (1 - k)
+    local q = 1 / (1 - p.gamma * R0 / B0)
     local m, I = p.m, p.I
-    local cyy, cyp = 2 * f.f22 * (1 + k) / V, 2 * f.f23 / V
-    local kyy, kyp = p.ky + 2 * f.f23 * p.gamma / (R0 * B0), -2 * f.f22
+    local cyy, cyp = 2 * f.f22 * q / V, 2 * f.f23 / V
+    local kyy, kyp = p.ky + 2 * f.f23 * q * p.gamma / (R0 * B0), -2 * f.f22
     local cpp = 2 * f.f11 * B0 ^ 2 / V + 2 * f.f33 / V
-    local cpy = -2 * f.f23 * (1 + k) / V + p.Iy * (V / R0) * p.gamma / B0
+    local cpy = -2 * f.f23 * q / V + p.Iy * (V / R0) * q * p.gamma / B0
     local kpp = p.kpsi + 2 * f.f23
-    local kpy = 2 * f.f11 * B0 * p.gamma / R0 + 2 * f.f33 * p.gamma / (R0 * B0)
+    local kpy = 2 * f.f11 * B0 * q * p.gamma / R0 + 2 * f.f33 * q * p.gamma / (R0 * B0)
     -- det [[m s2 + cyy s + kyy, cyp s + kyp], [cpy s + kpy, I s2 + cpp s + kpp]]
     local a4 = m * I
     local a3 = m * cpp + cyy * I
@@ -137,7 +142,7 @@ function T.critical_speed_of_a_wheelset_on_springs(t)
   local function growth(V)
     local sim = ferro.simulation { vehicle = v, speed = V, contact = "cone", creep = "linear", dt = 1e-4,
                                    contact_options = { conicity = p.gamma } }
-    sim:set { ["0.0.1.y"] = 1e-4, ["0.0.1.phi"] = p.gamma * 1e-4 / B0 }
+    sim:set { ["0.0.1.y"] = 1e-4, ["0.0.1.phi"] = cone_roll(p.gamma, 1e-4) }
     local peaks, T_end = {}, 6
     for i = 1, 300 do
       sim:run { time = T_end / 300, progress = false }
