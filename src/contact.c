@@ -169,8 +169,10 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   double wn = spin * (-sg * sd + q[3] * cd) + yaw_rate * cd;
   // normal damping on the rate of approach (the rail's own shape passing under the wheel included)
   const double *rr = k->rail_rate[side];
-  double N = p->N - c->c_normal * ((sy - rr[0]) * n[1] + (sz - rr[1]) * n[2]);
-  if (N < 0) N = 0;                              // unilateral
+  // never more than the elastic force either way: the zone never pulls, and a zone born (or dying)
+  // at zero elastic force carries no damping force, so the total stays continuous
+  double damping = c->c_normal * ((sy - rr[0]) * n[1] + (sz - rr[1]) * n[2]);
+  double N = p->N - fmax(-p->N, fmin(p->N, damping));
   feCreepInput in = { .a = p->a, .b = p->b, .N = N, .mu = c->mu, .G = c->G, .nu = c->nu,
                       .flex = c->fastsim_flex, .nx = c->grid.nx, .ny = c->grid.ny, .grid = &c->grid };
   feKalkerCoef kc;
@@ -213,7 +215,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
     }
   }
   st->kn_side[side] += p->kn;
-  if (r->npatch < FE_MAXZONE)
+  if (r->npatch < FE_MAXCONTACT)
     r->patch[r->npatch++] = (fePatch){ N, p->a, p->b, p->p0, p->delta, p->u_rail, p->s_wheel,
                                        p->r, in.xi, in.eta, in.phi, cr.Fx, cr.Fy, cr.Mz };
   double *o = r->out;
@@ -240,35 +242,10 @@ static void finish_outputs(int side, feWheelResult *r) {
   r->out[FE_W_YQ] = r->force[2] > 0 ? r->out[FE_W_Y] / r->force[2] : 0;
 }
 
-/* zones a (weight 1 - t) and b (weight t), indentations 1 m too deep, to the zones in contact */
-static int blend_zones(const feZone *a, int na, const feZone *b, int nb, double t, feZone *zone) {
-  const double match = 0.008;              // zones of one wheel on the two rails closer than 8 mm
-  int used = 0, n = 0;
-  feZone all[2 * FE_MAXZONE];
-  for (int i = 0; i < na; i++) {
-    int best = -1;
-    for (int j = 0; j < nb; j++)
-      if (!(used >> j & 1) && fabs(a[i].u_rail - b[j].u_rail) < match &&
-          (best < 0 || fabs(a[i].u_rail - b[j].u_rail) < fabs(a[i].u_rail - b[best].u_rail))) best = j;
-    feZone z = best >= 0 ? fe_zone_lerp(&a[i], &b[best], t) : a[i];
-    z.pen -= 1;
-    if (best >= 0) used |= 1 << best;
-    else z.pen *= 1 - t;                  // only on the profile that is going
-    all[n++] = z;
-  }
-  for (int j = 0; j < nb; j++) {
-    if (used >> j & 1) continue;
-    feZone z = b[j];
-    z.pen = (z.pen - 1) * t;              // only on the profile that is coming
-    all[n++] = z;
-  }
-  int kept = 0;
-  for (int k = 0; k < n && kept < FE_MAXZONE; k++) if (all[k].pen > 0) zone[kept++] = all[k];
-  return kept;
-}
-
 /* the zones of wheel `side` of wheelset w at abscissa s: from the geometry of the rail profile in
-   place there, or blended between the two profiles of a rail change */
+   place there, or blended between the two profiles of a rail change (the tables' own rule: zones
+   paired by their position on the rail and interpolated, a zone of one profile only faded with that
+   profile's weight, so forces change gradually) */
 static int wheel_zones(const feContact *c, int w, int side, double s, double dy, double dphi, double dz,
                        feZone *zone) {
   const feWheelRail *g = c->geo[w];
@@ -276,23 +253,21 @@ static int wheel_zones(const feContact *c, int w, int side, double s, double dy,
     const feWheelRail *next = c->change_geo[i * c->nwheelset + w];
     if (s >= c->change_s1[i]) { g = next; continue; }
     if (s <= c->change_s0[i]) break;
-    // in a change: every zone of both profiles (the wheel lowered by 1 m so none is filtered),
-    // paired by their position on the rail and interpolated; a zone found on one profile only has
-    // its indentation faded with that profile's weight, so forces change gradually
-    feZone a[FE_MAXZONE], b[FE_MAXZONE];
-    int na = fe_wheelrail_zones(g, side, dy, dphi, dz - 1, a, FE_MAXZONE);
-    int nb = fe_wheelrail_zones(next, side, dy, dphi, dz - 1, b, FE_MAXZONE);
-    return blend_zones(a, na, b, nb, (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]), zone);
+    feZone a[FE_MAXBLEND], b[FE_MAXBLEND], all[FE_MAXBLEND];
+    int na = fe_wheelrail_zones_all(g, side, dy, dphi, a);
+    int nb = fe_wheelrail_zones_all(next, side, dy, dphi, b);
+    int n = fe_wheelrail_blend(a, na, b, nb, (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]), all);
+    return fe_wheelrail_in_contact(all, n, dz, zone, FE_MAXCONTACT);
   }
-  return fe_wheelrail_zones(g, side, dy, dphi, dz, zone, FE_MAXZONE);
+  return fe_wheelrail_zones(g, side, dy, dphi, dz, zone, FE_MAXCONTACT);
 }
 
 static void multihertz_wheel(const feContact *c, int w, int side, const feWheelsetKin *k,
                              feWheelResult *r, Stiffness *st) {
   const feWheelRail *g = c->geo[w];
   double sg = side ? -1 : 1, dy, dz, dphi;
-  feZone zone[FE_MAXZONE];
-  Patch patch[FE_MAXZONE];
+  feZone zone[FE_MAXCONTACT];
+  Patch patch[FE_MAXCONTACT];
   fe_wheelrail_pose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int nz = wheel_zones(c, w, side, k->s, dy, dphi, dz, zone), np = 0, main = -1;

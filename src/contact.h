@@ -121,7 +121,7 @@ typedef struct {
   double force[6];        // force and moment on the wheelset (about its CoG), track frame
   double out[FE_WOUT];
   int npatch;
-  fePatch patch[FE_MAXZONE];
+  fePatch patch[FE_MAXCONTACT];
 } feWheelResult;
 
 void fe_contactDefaults(feContact *c);

@@ -11,7 +11,10 @@
 #include "error.h"
 
 #define WHEEL_STEP 1e-4     /* wheel sampling step of the gap scan [m] */
-#define MATCH_DU 2e-3       /* zones of neighbouring nodes closer than this on the rail are the same [m] */
+#define MATCH_DU 2e-3       /* zones of table nodes next in y closer than this on the rail are the
+                               same [m] */
+#define MATCH_DU_ROLL 5e-3  /* the same for nodes next in roll, where the contact moves faster [m] */
+#define MATCH_DU_RAIL 8e-3  /* the same for two rail profiles (a change of inclination moves it more) [m] */
 #define GAUGE_DEPTH 0.014   /* gauge measured this far below the top of rail [m] */
 #define BAND_SUB 20         /* sub-steps of a wheel sampling step in the band mean of the rolling radius */
 
@@ -144,8 +147,14 @@ static feZone zone_at(const feWheelRail *g, int side, const pose *p, double s, d
   z.r = g->r0[side] - zw;
   z.k_wheel = curvature(zw1, zw2);
   z.k_rail = -curvature(zr1, zr2);
+  z.depth = z.depth2 = 0;
+  z.share = z.share2 = 1;
+  z.weight = 1;
   return z;
 }
+
+/* share of an indentation that two zones of depths own and other below their saddle split */
+static double share(double own, double other) { return own + other > 0 ? own / (own + other) : 0; }
 
 /* insert z into the list sorted by gap, at most max entries */
 static void insert_zone(feZone *list, int *n, int max, feZone z) {
@@ -160,6 +169,33 @@ static void insert_zone(feZone *list, int *n, int max, feZone z) {
   list[i] = z;
 }
 
+/* one side of a candidate minimum: the highest gap towards its neighbour on that side (the saddle),
+   and that neighbour: another candidate, or the edge of the scan where the gap comes down again */
+typedef struct {
+  double top;     /* gap at the saddle (inf: none, the gap rises to the edge) */
+  double nbgap;   /* gap of the neighbour beyond it */
+} Saddle;
+
+static const Saddle no_saddle = { INFINITY, 0 };
+
+/* the saddle towards an edge of the scan where the gap ends at `edge` after rising to `top` */
+static Saddle edge_saddle(double top, double edge) {
+  return top > edge ? (Saddle){ top, edge } : no_saddle;
+}
+
+/* depths and shares of a candidate from its two saddles (contact_geometry.h, feZone) */
+static void set_depths(feZone *z, Saddle a, Saddle b) {
+  if (b.top < a.top) { Saddle t = a; a = b; b = t; }
+  if (!isfinite(a.top)) return;
+  double d1 = fmax(a.top - z->gap, 0), nb1 = fmax(a.top - a.nbgap, 0);
+  z->depth = z->depth2 = d1;
+  z->share = share(d1, nb1);
+  if (!isfinite(b.top)) return;
+  double d2 = fmax(b.top - z->gap, d1), nb2 = fmax(b.top - b.nbgap, 0);
+  z->depth2 = d2;
+  z->share2 = share(fmax(d2, d2 - d1 + nb1), nb2);   /* the merged region's depth below saddle 2 */
+}
+
 int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, double dz, double tol,
                       feZone *zone, int maxzone) {
   pose p = local_pose(g, side, dy, dphi);
@@ -167,20 +203,48 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
   const feProfile *rail = g->spec.rail[side];
   double ulo = fe_profile_ymin(rail), uhi = fe_profile_ymax(rail);
   double gm2 = INFINITY, gm1 = INFINITY, lowest = INFINITY;
+  double top = -INFINITY, first = NAN, last = NAN;   /* highest gap since the last candidate or the
+                                                        start of the run of samples on the rail; the
+                                                        run's first and latest gaps */
   feZone cand[16];
-  int nc = 0;
-  for (int i = 0; i < g->nw; i++) {
-    double u = p.ut + ws[i] * p.c - wz[i] * p.sn, gi = INFINITY;
-    if (u > ulo && u < uhi) gi = ws[i] * p.sn + wz[i] * p.c - fe_profile_eval(rail, u, NULL, NULL);
+  Saddle left[16], right[16];
+  int nc = 0, prev = -1;                             /* the run's latest candidate */
+  for (int i = 0; i <= g->nw; i++) {
+    double gi = INFINITY;
+    if (i < g->nw) {
+      double u = p.ut + ws[i] * p.c - wz[i] * p.sn;
+      if (u > ulo && u < uhi) gi = ws[i] * p.sn + wz[i] * p.c - fe_profile_eval(rail, u, NULL, NULL);
+    }
+    if (!isfinite(gi)) {                             /* the run ends: the edge beyond its last zone */
+      if (prev >= 0) right[prev] = edge_saddle(top, last);
+      prev = -1;
+      top = -INFINITY;
+      first = NAN;
+    } else if (isnan(first)) {
+      first = gi;
+    }
     if (i >= 2 && gm1 < gm2 && gm1 <= gi && isfinite(gm2) && isfinite(gi) && nc < 16) {
       double s = refine_min(g, side, &p, ws[i - 1], ws[i - 2], ws[i]);
       cand[nc] = zone_at(g, side, &p, s, dz);
       if (cand[nc].gap < lowest) lowest = cand[nc].gap;
-      nc++;
+      right[nc] = no_saddle;
+      if (prev >= 0) {
+        left[nc] = right[prev] = (Saddle){ top, 0 };
+        left[nc].nbgap = cand[prev].gap;
+        right[prev].nbgap = cand[nc].gap;
+      } else {
+        left[nc] = edge_saddle(top, first);
+      }
+      prev = nc++;
+      top = gi;
+    } else if (isfinite(gi)) {
+      top = fmax(top, gi);
+      last = gi;
     }
     gm2 = gm1;
     gm1 = gi;
   }
+  for (int k = 0; k < nc; k++) set_depths(&cand[k], left[k], right[k]);
   int n = 0;
   for (int k = 0; k < nc; k++)
     if (cand[k].gap <= lowest + tol) insert_zone(zone, &n, maxzone, cand[k]);
@@ -343,40 +407,145 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
   return 0;
 }
 
+/* the zone fields that are interpolated (every one but pen and weight) */
+#define ZONE_FIELDS(X) X(gap) X(u_rail) X(s_wheel) X(delta) X(r) X(k_wheel) X(k_rail) \
+  X(depth) X(share) X(depth2) X(share2)
+
 feZone fe_zone_lerp(const feZone *a, const feZone *b, double t) {
   feZone z;
-  z.pen = a->pen + t * (b->pen - a->pen);
-  z.gap = a->gap + t * (b->gap - a->gap);
-  z.u_rail = a->u_rail + t * (b->u_rail - a->u_rail);
-  z.s_wheel = a->s_wheel + t * (b->s_wheel - a->s_wheel);
-  z.delta = a->delta + t * (b->delta - a->delta);
-  z.r = a->r + t * (b->r - a->r);
-  z.k_wheel = a->k_wheel + t * (b->k_wheel - a->k_wheel);
-  z.k_rail = a->k_rail + t * (b->k_rail - a->k_rail);
+#define LERP(f) z.f = a->f + t * (b->f - a->f);
+  ZONE_FIELDS(LERP) LERP(pen) LERP(weight)
+#undef LERP
   return z;
 }
 
-/* blend two zone lists with weight t on b: zones matched by rail position are interpolated,
-   unmatched ones are kept from the nearer node */
-static int blend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out) {
-  int used = 0, n = 0;
-  for (int i = 0; i < na; i++) {
-    int best = -1;
-    double bd = MATCH_DU;
-    for (int j = 0; j < nb; j++) {
-      double d = fabs(a[i].u_rail - b[j].u_rail);
-      if (!(used >> j & 1) && d < bd) { bd = d; best = j; }
-    }
-    if (best >= 0) { used |= 1 << best; out[n++] = fe_zone_lerp(&a[i], &b[best], t); }
-    else if (t < 0.5) out[n++] = a[i];
+/* the shares split the load measure of an interpenetration region, p^1.5 (Hertz: N ~ p^1.5), so
+   two zones that split one region carry together about what one zone would */
+static double load_measure(double p) { return p * sqrt(p); }
+
+double fe_zone_indentation(const feZone *z) {
+  double d1 = z->depth, d2 = fmax(z->depth2, d1), pen = z->pen;
+  if (!(pen > d1)) return z->weight * pen;
+  double x1 = load_measure(d1), x2 = load_measure(fmin(pen, d2));
+  double x = x1 + z->share * (x2 - x1 + z->share2 * (load_measure(fmax(pen, d2)) - load_measure(d2)));
+  double c = cbrt(x);
+  return z->weight * c * c;
+}
+
+/* A group of zones taken for one zone of the blend: its member in each of up to four lists (table
+   corners, or rail profiles), and a key to pair it by (the members' mean rail position). */
+typedef struct {
+  unsigned char z[4];   /* index + 1 of the member in each list (0: none) */
+  double key;
+  int n;
+} Group;
+
+static int groups_of(const feZone *list, int count, int slot, Group *g) {
+  for (int i = 0; i < count; i++) {
+    memset(&g[i], 0, sizeof(Group));
+    g[i].z[slot] = (unsigned char)(i + 1);
+    g[i].key = list[i].u_rail;
+    g[i].n = 1;
   }
-  for (int j = 0; j < nb && n < FE_MAXZONE; j++)
-    if (!(used >> j & 1) && t >= 0.5) out[n++] = b[j];
+  return count;
+}
+
+/* pairs groups of a and b, closest pairs first (within tol); the pairing depends on the zone lists
+   only, never on the blend weights, so the blend is continuous in them */
+static int pair_groups(const Group *a, int na, const Group *b, int nb, double tol, Group *out) {
+  int match[FE_MAXBLEND];
+  unsigned used = 0;
+  for (int i = 0; i < na; i++) match[i] = -1;
+  for (;;) {
+    int bi = -1, bj = -1;
+    double bd = tol;
+    for (int i = 0; i < na; i++) {
+      if (match[i] >= 0) continue;
+      for (int j = 0; j < nb; j++) {
+        double d = fabs(a[i].key - b[j].key);
+        if (!(used >> j & 1u) && d < bd) { bd = d; bi = i; bj = j; }
+      }
+    }
+    if (bi < 0) break;
+    match[bi] = bj;
+    used |= 1u << bj;
+  }
+  int n = 0;
+  for (int i = 0; i < na && n < FE_MAXBLEND; i++) {
+    out[n] = a[i];
+    const Group *m = match[i] >= 0 ? &b[match[i]] : NULL;
+    if (m) {
+      for (int k = 0; k < 4; k++) if (m->z[k]) out[n].z[k] = m->z[k];
+      out[n].key = (a[i].key * a[i].n + m->key * m->n) / (a[i].n + m->n);
+      out[n].n = a[i].n + m->n;
+    }
+    n++;
+  }
+  for (int j = 0; j < nb && n < FE_MAXBLEND; j++)
+    if (!(used >> j & 1u)) out[n++] = b[j];
   return n;
 }
 
+/* the groups of cell (i, j): zones paired along y within each roll row, then the rows across */
+static int corner_groups(const feWheelRail *g, int side, int i, int j, Group *all) {
+  size_t n0 = (size_t)j * (size_t)g->ndy + (size_t)i, n1 = n0 + (size_t)g->ndy;
+  const size_t node[4] = { n0, n0 + 1, n1, n1 + 1 };
+  Group c[4][FE_MAXZONE], row[2][2 * FE_MAXZONE];
+  int nc[4], nr[2];
+  for (int k = 0; k < 4; k++)
+    nc[k] = groups_of(g->tab[side] + node[k] * FE_MAXZONE, g->tabn[side][node[k]], k, c[k]);
+  for (int r = 0; r < 2; r++)
+    nr[r] = pair_groups(c[2 * r], nc[2 * r], c[2 * r + 1], nc[2 * r + 1], MATCH_DU, row[r]);
+  return pair_groups(row[0], nr[0], row[1], nr[1], MATCH_DU_ROLL, all);
+}
+
+/* the zone fields that are blended (every one but pen and weight) */
+#define ZONE_FIELDS(X) X(gap) X(u_rail) X(s_wheel) X(delta) X(r) X(k_wheel) X(k_rail) \
+  X(depth) X(share) X(depth2) X(share2)
+
+/* one zone per group: the fields are the weighted means over the members (member k + 1 of list l
+   in zmap[4 q + l], 0: none; list weights w times the members' own), its weight their sum: a zone
+   missing from some lists fades out towards them */
+static int mix(const unsigned char *zmap, int ng, const feZone *const list[4], const double w[4],
+               feZone *out) {
+  int m = 0;
+  for (int q = 0; q < ng; q++) {
+    feZone *z = &out[m];
+    double sum = 0;
+    for (int l = 0; l < 4; l++) {
+      int k = zmap[4 * q + l];
+      if (!k || !(w[l] > 0)) continue;
+      const feZone *a = &list[l][k - 1];
+      double wz = w[l] * a->weight;
+#define FIRST(f) z->f = wz * a->f;
+#define ACCUMULATE(f) z->f += wz * a->f;
+      if (sum == 0) { ZONE_FIELDS(FIRST) } else { ZONE_FIELDS(ACCUMULATE) }
+#undef FIRST
+#undef ACCUMULATE
+      sum += wz;
+    }
+    if (!(sum > 0)) continue;
+    double inv = 1 / sum;
+#define NORMALISE(f) z->f *= inv;
+    ZONE_FIELDS(NORMALISE)
+#undef NORMALISE
+    z->weight = sum;
+    z->pen = 0;
+    m++;
+  }
+  return m;
+}
+
 int fe_wheelrail_blend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out) {
-  return blend(a, na, b, nb, t, out);
+  Group ga[FE_MAXBLEND], gb[FE_MAXBLEND], g[FE_MAXBLEND];
+  unsigned char zmap[4 * FE_MAXBLEND];
+  const feZone *list[4] = { a, b, NULL, NULL };
+  const double w[4] = { 1 - t, t, 0, 0 };
+  na = groups_of(a, na < FE_MAXBLEND ? na : FE_MAXBLEND, 0, ga);
+  nb = groups_of(b, nb < FE_MAXBLEND ? nb : FE_MAXBLEND, 1, gb);
+  int n = pair_groups(ga, na, gb, nb, MATCH_DU_RAIL, g);
+  for (int q = 0; q < n; q++) memcpy(zmap + 4 * q, g[q].z, 4);
+  return mix(zmap, n, list, w, out);
 }
 
 static double cell(double x, double lo, double h, int n, int *i) {
@@ -388,23 +557,60 @@ static double cell(double x, double lo, double h, int n, int *i) {
   return f - *i;
 }
 
-int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
-                       feZone *zone, int maxzone) {
+int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dphi, feZone *zone) {
   double dyl = side ? -dy : dy, thl = side ? -dphi : dphi;
   int i, j;
   double a = cell(dyl, g->dy_lo, g->ddy, g->ndy, &i), b = cell(thl, g->phi_lo, g->dphi, g->nphi, &j);
-  size_t n0 = (size_t)j * (size_t)g->ndy + (size_t)i, n1 = n0 + (size_t)g->ndy;
+  size_t c = (size_t)j * (size_t)g->ndy + (size_t)i, up = c + (size_t)g->ndy;
   const feZone *t = g->tab[side];
-  const unsigned char *tn = g->tabn[side];
-  feZone r0[FE_MAXZONE], r1[FE_MAXZONE], all[FE_MAXZONE];
-  int m0 = blend(t + n0 * FE_MAXZONE, tn[n0], t + (n0 + 1) * FE_MAXZONE, tn[n0 + 1], a, r0);
-  int m1 = blend(t + n1 * FE_MAXZONE, tn[n1], t + (n1 + 1) * FE_MAXZONE, tn[n1 + 1], a, r1);
-  int m = blend(r0, m0, r1, m1, b, all), n = 0;
-  for (int k = 0; k < m && n < maxzone; k++) {
-    all[k].pen = -(all[k].gap + dz);
-    if (all[k].pen > 0) zone[n++] = all[k];
+  const feZone *list[4] = { t + c * FE_MAXZONE, t + (c + 1) * FE_MAXZONE, t + up * FE_MAXZONE,
+                            t + (up + 1) * FE_MAXZONE };
+  const double w[4] = { (1 - a) * (1 - b), a * (1 - b), (1 - a) * b, a * b };
+  return mix(g->cellz[side] + c * FE_MAXBLEND * 4, g->celln[side][c], list, w, zone);
+}
+
+int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone) {
+  int m = 0;
+  for (int k = 0; k < n; k++) {
+    feZone z = all[k];
+    z.pen = -(z.gap + dz);
+    z.pen = fe_zone_indentation(&z);
+    if (!(z.pen > 0)) continue;
+    int i;                                        /* keep the deepest, sorted */
+    if (m < maxzone) i = m++;
+    else if (zone[maxzone - 1].pen >= z.pen) continue;
+    else i = maxzone - 1;
+    while (i > 0 && zone[i - 1].pen < z.pen) { zone[i] = zone[i - 1]; i--; }
+    zone[i] = z;
   }
-  return n;
+  return m;
+}
+
+int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
+                       feZone *zone, int maxzone) {
+  feZone all[FE_MAXBLEND];
+  int n = fe_wheelrail_zones_all(g, side, dy, dphi, all);
+  return fe_wheelrail_in_contact(all, n, dz, zone, maxzone);
+}
+
+/* the pairing of the zones at the corners of every cell, once (it depends on the tables only) */
+static int build_cells(feWheelRail *g, char *err, size_t errlen) {
+  size_t cells = (size_t)g->ndy * (size_t)g->nphi;
+  for (int k = 0; k < 2; k++) {
+    g->cellz[k] = calloc(cells * FE_MAXBLEND * 4, 1);
+    g->celln[k] = calloc(cells, 1);
+    if (!g->cellz[k] || !g->celln[k]) return fail(err, errlen, "wheelrail: out of memory");
+    for (int j = 0; j + 1 < g->nphi; j++)
+      for (int i = 0; i + 1 < g->ndy; i++) {
+        size_t c = (size_t)j * (size_t)g->ndy + (size_t)i;
+        Group all[FE_MAXBLEND];
+        int n = corner_groups(g, k, i, j, all);
+        g->celln[k][c] = (unsigned char)n;
+        for (int q = 0; q < n; q++)
+          for (int l = 0; l < 4; l++) g->cellz[k][(c * FE_MAXBLEND + (size_t)q) * 4 + (size_t)l] = all[q].z[l];
+      }
+  }
+  return 0;
 }
 
 /* ---------------------------------------------------------------- build */
@@ -446,6 +652,7 @@ int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, s
   if (!rc) rc = sample_wheels(g, err, errlen);
   if (!rc) rc = build_rigid(g, err, errlen);
   if (!rc && !s->rigid_only) rc = build_tables(g, err, errlen);
+  if (!rc && !s->rigid_only) rc = build_cells(g, err, errlen);
   if (rc) fe_wheelrail_free(g);
   return rc;
 }
@@ -453,6 +660,6 @@ int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, s
 void fe_wheelrail_free(feWheelRail *g) {
   free(g->ws);
   free(g->rig);
-  for (int k = 0; k < 2; k++) { free(g->tab[k]); free(g->tabn[k]); }
+  for (int k = 0; k < 2; k++) { free(g->tab[k]); free(g->tabn[k]); free(g->cellz[k]); free(g->celln[k]); }
   memset(g, 0, sizeof *g);
 }

@@ -8,7 +8,10 @@
 
 #include "profile.h"
 
-#define FE_MAXZONE 4   /* contact zones kept per wheel */
+#define FE_MAXZONE 4    /* contact zones kept per wheel and table node */
+#define FE_MAXCONTACT 8 /* zones in contact per wheel (the deepest) */
+#define FE_MAXBLEND 16  /* zones of a blended lookup (zones of neighbouring nodes that do not match are
+                           both kept, each faded by its weight) */
 
 enum { FE_LEFT = 0, FE_RIGHT = 1 };
 
@@ -24,7 +27,24 @@ typedef struct {
   double r;        /* rolling radius, r0 - z_wheel(s_wheel) [m] */
   double k_wheel;  /* transverse curvature of the wheel profile at the contact, + convex [1/m] */
   double k_rail;   /* transverse curvature of the rail profile at the contact, + convex [1/m] */
+  double depth;    /* depth of the minimum below the lower of its two neighbouring maxima of the gap,
+                      the saddle through which it merges with a neighbouring zone [m] (0: none) */
+  double share;    /* its share of an indentation beyond that saddle, depth / (depth + the
+                      neighbour's depth below the same saddle) [-] (1: no neighbour) */
+  double depth2;   /* depth below the higher saddle, on the other side [m] (depth: none) */
+  double share2;   /* the share of the merged region (this zone and its first neighbour) beyond
+                      the higher saddle, against the zone on the other side [-] (1: none) */
+  double weight;   /* share of the zone in a blend of table nodes or rail profiles [-]: 1 for a zone
+                      found on all of them, fading to 0 towards those it is missing from */
 } feZone;
+
+/* The indentation that loads a zone, continuous through every birth, death, split and merge of
+   zones: the geometric indentation pen while it stays below the lower saddle (pen <= depth); above
+   it the zone and its neighbour form one interpenetration region and the zone takes its share of
+   the excess; above the higher saddle that region shares again with the zone beyond. A zone born at
+   a saddle (depth 0, share 0) starts from zero load, and a neighbour dying into it (share -> 1) hands
+   its part back gradually. Times the zone's weight in a blend. */
+double fe_zone_indentation(const feZone *z);
 
 /* What a wheelset on its track is made of. Zeros mean the defaults given. */
 typedef struct {
@@ -75,6 +95,10 @@ typedef struct {
   double dy_lo, ddy, phi_lo, dphi;
   feZone *tab[2];             /* zone tables (nphi x ndy x FE_MAXZONE), per side, local axes */
   unsigned char *tabn[2];     /* zones per node (nphi x ndy) */
+  unsigned char *cellz[2];    /* per table cell (nphi x ndy, the lower corner's index), the zones
+                                 blended as one: for each of FE_MAXBLEND groups the zone + 1 (0: none)
+                                 at its four corners (i, j), (i+1, j), (i, j+1), (i+1, j+1) */
+  unsigned char *celln[2];    /* groups per cell */
   feRigid *rig;               /* rigid solution at y = dy_lo + i ddy (ndy) */
 } feWheelRail;
 
@@ -90,18 +114,27 @@ void fe_wheelrail_pose(const feWheelRail *g, int side, double y, double z, doubl
 
 /* Contact zones of wheel `side` displaced by (dy, dz) and rolled by dphi about its tape point, all
    in TRACK axes (dy + left, dz + up, dphi + raises the left side), as fe_wheelrail_pose gives them.
-   Interpolated from the tables; writes the zones with pen = -(gap + dz) > 0 (at most maxzone) and
-   returns their number. No allocation. */
+   Interpolated from the tables; writes the zones with an indentation pen = fe_zone_indentation > 0
+   (at most maxzone) and returns their number. No allocation. */
 int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        feZone *zone, int maxzone);
 
 /* A zone interpolated between a (t = 0) and b (t = 1), every field. */
 feZone fe_zone_lerp(const feZone *a, const feZone *b, double t);
 
-/* Blends two zone lists (of the same wheel, e.g. on two rail profiles): zones matched by their rail
-   position are interpolated with weight t of b; unmatched ones kept from the nearer list. Returns
-   the number written to out (at most FE_MAXZONE). */
+/* Blends two zone lists of the same wheel on two rail profiles (a rail change): zones matched by
+   their rail position (the nearest within 8 mm; the tables pair their nodes the same way, within
+   2 mm in y and 5 mm in roll) are interpolated with weight t of b; a
+   zone of one list only is kept with its weight scaled by that list's, so its load fades to zero
+   where the list ends. Returns the number written to out (at most FE_MAXBLEND). */
 int fe_wheelrail_blend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out);
+
+/* Every zone of the tables at the pose (no indentation filter, pen unset); at most FE_MAXBLEND. */
+int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dphi, feZone *zone);
+
+/* The zones of a list that are in contact with the wheel at dz: pen = fe_zone_indentation > 0, the
+   deepest first when more than maxzone are. Returns their number. */
+int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone);
 
 /* Same zones computed directly from the profiles (slow; used to build the tables): every local minimum
    with gap <= lowest + tol, sorted by gap, pen = -(gap + dz). Returns their number. */

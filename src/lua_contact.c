@@ -273,7 +273,7 @@ static int geo_table(lua_State *L) {
     lua_createtable(L, h->g.ndy, 0);
     for (int i = 0; i < h->g.ndy; i++) {
       const feRigid *r = fe_wheelrail_rigid_node(&h->g, i);
-      static const feZone none = { NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN };
+      static const feZone none = { NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN };
       const feZone *zl = r->nzone[0] ? &r->zone[0][0] : &none, *zr = r->nzone[1] ? &r->zone[1][0] : &none;
       double v[] = { r->y, r->z, r->phi, r->dr, r->ddelta, zl->r, zr->r, zl->delta, zr->delta,
                      zl->u_rail, zr->u_rail, zl->s_wheel, zr->s_wheel, r->nzone[0], r->nzone[1] };

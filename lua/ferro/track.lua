@@ -190,7 +190,8 @@ local PSD_FIELDS = util.set { "spectrum", "seed", "band", "length", "step", "sca
 
 -- ferro.irregularities.psd{ spectrum = "ERRI-B176-low"|"ERRI-B176-high"|"FRA1".."FRA6", seed = 1,
 --   band = { 3, 150 } (wavelengths, m), length (default: the track's), step (sampling, m),
---   scale (number or per channel), fade (smoothstep fade-in and -out, m), cubic, s0 }
+--   scale (number or per channel), fade (smoothstep fade-in and -out, m), cubic (default true: the
+--   band-limited realisation interpolated C1, without the kinks of straight lines between samples), s0 }
 function irregularities.psd(t)
   local where = "ferro.irregularities.psd"
   util.check_fields(t, PSD_FIELDS, where)
@@ -210,7 +211,7 @@ function irregularities.psd(t)
   return setmetatable({ kind = "psd", spectrum = spectrum, seed = math.tointeger(seed), band = band,
     length = t.length ~= nil and util.number(t, "length", where, { positive = true }) or nil,
     s0 = t.s0 ~= nil and util.number(t, "s0", where) or nil, step = step, scale = check_scale(t, where),
-    fade = util.number(t, "fade", where, { default = 0, nonneg = true }), cubic = t.cubic or false,
+    fade = util.number(t, "fade", where, { default = 0, nonneg = true }), cubic = t.cubic ~= false,
     where = origin() }, Irr)
 end
 

@@ -254,7 +254,8 @@ function T.export_and_read_back(t)
   for _, case in ipairs { { "combined", "m" }, { "rails", "mm" } } do
     local path = string.format("%s/irr_%s_%s.txt", t.tmpdir, case[1], case[2])
     tr:export_irregularities(path, { columns = case[1], unit = case[2] })
-    local back = ferro.track { ferro.straight { length = 300 }, irregularities = ferro.irregularities.file { path } }
+    -- read back with the same interpolation as the realisation (cubic by default)
+    local back = ferro.track { ferro.straight { length = 300 }, irregularities = ferro.irregularities.file { path, cubic = true } }
     local worst = 0
     for s = 0, 300, 0.37 do
       local p, q = tr:irregularity(s), back:irregularity(s)

@@ -98,12 +98,16 @@ function T.a_constant_heading_changes_nothing(t)
 end
 
 -- through the joints of clothoid transitions (curvature and cant ramps with kinks) displacements
--- and loads stay continuous: no step between consecutive 1 cm samples beyond the typical one
+-- stay continuous (no step between consecutive 1 cm samples beyond the typical one), and the wheel
+-- load away from the joints changes smoothly (1 cm steps below 2 % of the static load). At a joint
+-- the cant rate jumps: each rail's vertical speed changes by dv = (h / 2) V / L, and the wheel on
+-- its contact stiffness k answers as an unsprung mass m hit at dv: no step of Q beyond dv sqrt(k m)
 function T.transients_are_smooth_through_the_joints(t)
-  local R, h = 400, 0.08
+  local R, h, L, V = 400, 0.08, 60, 15
   local track = ferro.track { gauge = 1.435, rail = rail(), ferro.straight { length = 50 },
-    ferro.transition { length = 60, radius = R, cant = h, shape = "clothoid" }, ferro.curve { length = 200, radius = R, cant = h } }
-  local sim = ferro.simulation { vehicle = vehicle(), track = track, speed = 15, contact = "multi-hertz" }
+    ferro.transition { length = L, radius = R, cant = h, shape = "clothoid" }, ferro.curve { length = 200, radius = R, cant = h } }
+  local sim = ferro.simulation { vehicle = vehicle(), track = track, speed = V, contact = "multi-hertz" }
+  local Q0 = sim:get("1.1.1.R.Q")
   local file = t.tmpdir .. "/joints.csv"
   sim:record { file = file, every = 0.01, channels = { "1.1.1.y", "1.1.1.R.Q" } }
   sim:run { distance = 140 }
@@ -116,18 +120,28 @@ function T.transients_are_smooth_through_the_joints(t)
   -- the leading wheelset (x = +10.78 m) crosses the joints at s = 50 - 10.78 and 110 - 10.78
   local joints = { 50 - 10.78, 110 - 10.78 }
   local function step(i, k) return math.abs(rows[i + 1][k] - rows[i][k]) end
-  for k, what in ipairs { "y", "Q" } do
-    local typical = 0
+  local function near_joint(i)
+    for _, s in ipairs(joints) do if math.abs(rows[i][1] - s) < 0.5 then return true end end
+    return false
+  end
+  local typical = { 0, 0 }
+  for i = 1, #rows - 1 do
+    if not near_joint(i) and rows[i][1] > 20 then
+      for k = 1, 2 do typical[k] = math.max(typical[k], step(i, k + 1)) end
+    end
+  end
+  -- the unsprung mass on the contact: the wheelset's share under one wheel, k from Hertz in series
+  -- with the serial stiffness at the static load (about 5e8 N/m on S1002 / 60E1)
+  local dv, m, k = 0.5 * h * V / L, 1813 / 2, 5e8
+  local impact = dv * math.sqrt(k * m)
+  t.check(typical[2] < 0.02 * Q0, string.format("Q away from the joints: largest 1 cm step %.3g N (static load %.4g N)", typical[2], Q0))
+  for _, s in ipairs(joints) do
+    local worst = { 0, 0 }
     for i = 1, #rows - 1 do
-      local near = false
-      for _, s in ipairs(joints) do if math.abs(rows[i][1] - s) < 0.5 then near = true end end
-      if not near and rows[i][1] > 20 then typical = math.max(typical, step(i, k + 1)) end
+      if math.abs(rows[i][1] - s) < 0.5 then for k = 1, 2 do worst[k] = math.max(worst[k], step(i, k + 1)) end end
     end
-    for _, s in ipairs(joints) do
-      local worst = 0
-      for i = 1, #rows - 1 do if math.abs(rows[i][1] - s) < 0.5 then worst = math.max(worst, step(i, k + 1)) end end
-      t.check(worst <= 1.5 * typical, string.format("%s at the joint s = %.2f m: largest 1 cm step %.3g, elsewhere %.3g", what, s, worst, typical))
-    end
+    t.check(worst[1] <= 1.5 * typical[1], string.format("y at the joint s = %.2f m: largest 1 cm step %.3g, elsewhere %.3g", s, worst[1], typical[1]))
+    t.check(worst[2] <= impact, string.format("Q at the joint s = %.2f m: largest 1 cm step %.3g N, within the impact of the cant rate's step %.3g N", s, worst[2], impact))
   end
 end
 

@@ -1,0 +1,234 @@
+/* Tests of contact.c: the multi-Hertzian wheel loads are continuous functions of the wheelset's
+   pose through every birth, death, split and merge of contact zones (a quasi-static sweep under
+   load of S1002 wheels on 60E1 1:40 rails), and the normal damping never makes a zone pull or
+   carry a force its elastic indentation does not. */
+#include <string.h>
+
+#include "contact.h"
+#include "t.h"
+
+static char err[256];
+static const double Q0 = 54.6e3;      /* static wheel load of the Manchester vehicle 1 [N] */
+
+typedef struct {
+  feProfile wheel, rail;
+  feWheelRail geo;
+  const feWheelRail *geop;
+  feContact c;
+} Pair;
+
+static int pair_build(Pair *p) {
+  memset(p, 0, sizeof(*p));
+  if (fe_profile_s1002(&p->wheel, err, sizeof err) || fe_profile_uic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
+  feWheelRailSpec s = { .wheel = { &p->wheel, &p->wheel }, .rail = { &p->rail, &p->rail }, .dy_max = 0.020 };
+  if (fe_wheelrail_build(&p->geo, &s, err, sizeof err)) return -1;
+  p->geop = &p->geo;
+  fe_contactDefaults(&p->c);
+  p->c.nwheelset = 1;
+  p->c.geo = &p->geop;
+  fe_contactPrepare(&p->c);
+  return 0;
+}
+
+static void pair_free(Pair *p) {
+  fe_wheelrail_free(&p->geo);
+  fe_profile_free(&p->wheel);
+  fe_profile_free(&p->rail);
+}
+
+static void wheels(const Pair *p, const double q[6], feWheelResult r[2]) {
+  static const double v[6] = { 0 };
+  feWheelsetKin k = { .q = q, .v = v, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
+  fe_contactWheel(&p->c, 0, FE_LEFT, &k, &r[0]);
+  fe_contactWheel(&p->c, 0, FE_RIGHT, &k, &r[1]);
+}
+
+static double residual(const feWheelResult r[2]) {
+  return fmax(fabs(r[0].out[FE_W_Q] - Q0), fabs(r[1].out[FE_W_Q] - Q0));
+}
+
+/* both wheel loads Q0 at lateral position q[1] and yaw q[5]: Newton on (z, phi) from the previous
+   pose, with a finite-difference Jacobian, bounded steps and step halving where the residual grows
+   (the Jacobian has kinks where zones come and go) */
+static int balance(const Pair *p, double q[6], feWheelResult r[2]) {
+  wheels(p, q, r);
+  for (int it = 0; it < 60; it++) {
+    double f0 = r[0].out[FE_W_Q] - Q0, f1 = r[1].out[FE_W_Q] - Q0;
+    if (fabs(f0) < 1e-5 * Q0 && fabs(f1) < 1e-5 * Q0) return it;   /* 0.5 N */
+    if (r[0].out[FE_W_Q] <= 0 || r[1].out[FE_W_Q] <= 0) {     /* a wheel in the air: come down */
+      q[2] -= 1e-5;
+      q[3] += (r[0].out[FE_W_Q] <= 0 ? 1 : -1) * 1e-5;
+      wheels(p, q, r);
+      continue;
+    }
+    double h = 1e-8, J[2][2];
+    feWheelResult d[2];
+    q[2] += h; wheels(p, q, d); q[2] -= h;
+    J[0][0] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][0] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    q[3] += h; wheels(p, q, d); q[3] -= h;
+    J[0][1] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][1] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(fabs(det) > 0)) return -1;
+    double dz = -(J[1][1] * f0 - J[0][1] * f1) / det, dp = -(-J[1][0] * f0 + J[0][0] * f1) / det;
+    double scale = fmax(1, fmax(fabs(dz), fabs(dp)) / 2e-5), res = residual(r);
+    for (int half = 0; half < 12; half++, scale *= 2) {
+      double z = q[2], ph = q[3];
+      q[2] += dz / scale;
+      q[3] += dp / scale;
+      wheels(p, q, d);
+      if (residual(d) < res || half == 11) break;
+      q[2] = z;
+      q[3] = ph;
+    }
+    memcpy(r, d, 2 * sizeof(feWheelResult));
+  }
+  return -1;
+}
+
+/* the largest change of one zone's normal force between two neighbouring poses: zones paired by
+   their rail position (nearest within 1 mm), a zone without a partner counted with all its force */
+static double zone_jump(const feWheelResult *a, const feWheelResult *b) {
+  double worst = 0;
+  for (int pass = 0; pass < 2; pass++) {
+    const feWheelResult *x = pass ? b : a, *y = pass ? a : b;
+    for (int i = 0; i < x->npatch; i++) {
+      int best = -1;
+      for (int j = 0; j < y->npatch; j++)
+        if (fabs(x->patch[i].u_rail - y->patch[j].u_rail) < 1e-3 &&
+            (best < 0 || fabs(x->patch[i].u_rail - y->patch[j].u_rail) < fabs(x->patch[i].u_rail - y->patch[best].u_rail)))
+          best = j;
+      double d = best < 0 ? x->patch[i].N : fabs(x->patch[i].N - y->patch[best].N);
+      if (d > worst) worst = d;
+    }
+  }
+  return worst;
+}
+
+/* the larger change between r and prev, of a wheel's total N or of one zone's */
+static double step_change(const feWheelResult r[2], const feWheelResult prev[2]) {
+  double worst = 0;
+  for (int side = 0; side < 2; side++) {
+    worst = fmax(worst, fabs(r[side].out[FE_W_N] - prev[side].out[FE_W_N]));
+    worst = fmax(worst, zone_jump(&r[side], &prev[side]));
+  }
+  return worst;
+}
+
+/* the largest jump of the forces on the straight path from pose qa (forces ra) to pose qb (rb): the
+   path is halved wherever a force changes by more than tol, down to 2^-depth of it; a continuous
+   force function shrinks with the path (0 returned), a jump stays whole (its size returned) */
+static double path_jump(const Pair *p, const double qa[6], const feWheelResult ra[2], const double qb[6],
+                        const feWheelResult rb[2], double tol, int depth) {
+  double d = step_change(ra, rb);
+  if (d <= tol) return 0;
+  if (depth == 0) return d;
+  double qm[6];
+  feWheelResult rm[2];
+  for (int j = 0; j < 6; j++) qm[j] = 0.5 * (qa[j] + qb[j]);
+  wheels(p, qm, rm);
+  return fmax(path_jump(p, qa, ra, qm, rm, tol, depth - 1), path_jump(p, qm, rm, qb, rb, tol, depth - 1));
+}
+
+/* y = -10..10 mm in 1 um steps at yaw 0 and 5 mrad, the wheelset held at each y with both wheels at
+   Q0: the poses a vehicle goes through. Where a zone comes into or leaves the contact the load moves
+   between zones at several hundred newtons per micrometre (a flange zone gains load tan(delta)
+   times faster than the wheel moves), and the balanced pose can move fast; so between neighbouring
+   poses the forces are followed along the straight path, halved where they change by more than
+   0.5 % of the static load: no force may jump by more than that */
+static void sweep_under_load_is_continuous(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  const double tol = 0.005 * Q0;
+  for (int k = 0; k < 2; k++) {
+    double yaw = k ? 5e-3 : 0, worst = 0, worst_jump = 0, at = 0, at_jump = 0;
+    double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
+    feRigid rg;
+    fe_wheelrail_rigid_solve(&p.geo, q[1], &rg);
+    q[2] = rg.z - 1e-4;
+    q[3] = rg.phi;
+    feWheelResult prev[2], r[2];
+    int unbalanced = 0, maxzones = 0, followed = 0;
+    for (int i = 0; i <= 20000; i++) {
+      q[1] = -0.010 + 1e-6 * i;
+      if (balance(&p, q, r) < 0) unbalanced++;
+      for (int side = 0; side < 2; side++) if (r[side].npatch > maxzones) maxzones = r[side].npatch;
+      double d = i > 0 ? step_change(r, prev) : 0;
+      if (d > worst) { worst = d; at = q[1]; }
+      if (d > tol) {
+        followed++;
+        double jump = path_jump(&p, qp, prev, q, r, tol, 24);
+        if (jump > worst_jump) { worst_jump = jump; at_jump = q[1]; }
+      }
+      memcpy(prev, r, sizeof(r));
+      memcpy(qp, q, sizeof(qp));
+    }
+    printf("# yaw %g mrad: largest change of a wheel's or a zone's N between poses 1 um apart %.1f N at "
+           "y = %.4f mm; %d such changes beyond %.0f N (0.5 %% of the static load) followed along the "
+           "path: largest jump %.1f N (y = %.4f mm); up to %d zones; %d poses balanced to 0.5 N only "
+           "approximately\n", 1e3 * yaw, worst, 1e3 * at, followed, tol, worst_jump, 1e3 * at_jump,
+           maxzones, unbalanced);
+    CHECK(unbalanced < 10);
+    CHECK(maxzones >= 2);
+    CHECK(worst_jump <= tol);
+  }
+  pair_free(&p);
+}
+
+/* a zone at a small indentation approached fast carries at most twice its elastic force; pulled
+   away fast it carries nothing, never a pull */
+static void normal_damping_is_bounded_by_the_elastic_force(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  feRigid rg;
+  fe_wheelrail_rigid_solve(&p.geo, 0, &rg);
+  double q[6] = { 0, 0, rg.z - 2e-6, rg.phi, 0, 0 };
+  static const double still[6] = { 0 };
+  feWheelsetKin k = { .q = q, .v = still, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
+  feWheelResult rest, down, up;
+  fe_contactWheel(&p.c, 0, FE_LEFT, &k, &rest);
+  double v_down[6] = { 0, 0, -1, 0, 0, 0 }, v_up[6] = { 0, 0, 1, 0, 0, 0 };
+  k.v = v_down;
+  fe_contactWheel(&p.c, 0, FE_LEFT, &k, &down);
+  k.v = v_up;
+  fe_contactWheel(&p.c, 0, FE_LEFT, &k, &up);
+  printf("# 2 um indentation: N %.1f N at rest, %.1f N approaching at 1 m/s, %.1f N leaving\n",
+         rest.out[FE_W_N], down.out[FE_W_N], up.out[FE_W_N]);
+  CHECK(rest.out[FE_W_N] > 0);
+  CHECK(down.out[FE_W_N] <= 2 * rest.out[FE_W_N] * (1 + 1e-12));
+  CHECK(down.out[FE_W_N] > rest.out[FE_W_N]);
+  CHECK(up.out[FE_W_N] == 0);
+  pair_free(&p);
+}
+
+/* a zone of the tables born at a saddle starts from zero load; a neighbour dying into a zone hands
+   its share back: the indentation rule at its limits */
+static void zone_indentation_limits(void) {
+  feZone z;
+  memset(&z, 0, sizeof z);
+  z.weight = 1;
+  z.pen = 5e-5;
+  z.depth = z.depth2 = 0;
+  z.share = z.share2 = 1;
+  NEAR(fe_zone_indentation(&z), 5e-5, 1e-18);          /* alone: the geometric indentation */
+  z.share = 0;
+  NEAR(fe_zone_indentation(&z), 0, 1e-18);             /* born at its saddle */
+  z.depth = z.depth2 = 2e-5;
+  z.share = 1;
+  NEAR(fe_zone_indentation(&z), 5e-5, 1e-18);          /* its neighbour gone */
+  z.share = 0.5;
+  double half = fe_zone_indentation(&z);
+  CHECK(half > 2e-5 && half < 5e-5);
+  z.pen = 1.5e-5;
+  NEAR(fe_zone_indentation(&z), 1.5e-5, 1e-18);        /* below the saddle: its own */
+  z.weight = 0.25;
+  NEAR(fe_zone_indentation(&z), 0.25 * 1.5e-5, 1e-18); /* faded in a blend */
+}
+
+int main(void) {
+  T_RUN(zone_indentation_limits);
+  T_RUN(normal_damping_is_bounded_by_the_elastic_force);
+  T_RUN(sweep_under_load_is_continuous);
+  return t_done();
+}
