@@ -1,12 +1,27 @@
 -- Manchester contact benchmark case A-2.2 (S1002 on UIC60 1:40, 10 kN per wheel, mu = 0.3,
 -- y = 0..10 mm with 2.4 mrad of yaw per mm): ferro's multi-Hertzian contact with FASTSIM against
--- CONTACT's exact solution for the left wheel (shared/data/contact_benchmark/A22_CONTACT_left.txt).
--- Run as a script it prints the comparison as a Markdown table (doc/validation.md); required, it
--- returns { rows = function() ... } for the test suite.
+-- CONTACT's exact solution for the left wheel (reference data file contact_benchmark/A22_CONTACT_left.txt
+-- in the folder FERRO_DATA names). Run as a script it prints the comparison as a Markdown table
+-- (doc/validation.md); required, it returns { rows = function() ... } for the test suite.
 local M = {}
 
-local shared = os.getenv("FERRO_SHARED") or "../shared"
-M.reference = shared .. "/data/contact_benchmark/A22_CONTACT_left.txt"
+-- the reference data folder: FERRO_DATA, else FERRO_SHARED/data (the older variable), else
+-- ../shared/data beside the checkout this script is in
+local function data_root()
+  local d, s = os.getenv("FERRO_DATA"), os.getenv("FERRO_SHARED")
+  if d and d ~= "" then return d end
+  if s and s ~= "" then return s .. "/data" end
+  local dir = debug.getinfo(1, "S").source:match("^@(.*)[/\\]") or "."
+  return dir .. "/../../shared/data"
+end
+M.file = "contact_benchmark/A22_CONTACT_left.txt"
+M.reference = data_root() .. "/" .. M.file
+
+-- the message when the reference file cannot be read
+function M.missing()
+  return string.format("validate_a22: the A-2.2 reference (CONTACT's solution, %s) is not at %s: set FERRO_DATA "
+                       .. "to the folder holding ferro's reference data", M.file, M.reference)
+end
 
 -- CONTACT columns after the side: case y z roll yaw vpitch FX_tr FY_tr FZ_tr patch xcp ycp zcp
 -- deltcp ycp_r zcp_r xcp_w ycp_w zcp_w cksi ceta cphi FN FX FS MN pmax approach ncon nadh nslip area
@@ -14,6 +29,9 @@ local COL = { y = 2, roll = 4, yaw = 5, vpitch = 6, delta = 14, ycp_r = 15, cksi
               FN = 23, FX = 24, FS = 25, pmax = 27, area = 32 }
 
 function M.read()
+  local f = io.open(M.reference, "r")
+  if not f then error(M.missing(), 0) end
+  f:close()
   local rows = {}
   for line in io.lines(M.reference) do
     if line:match("^left ") then
@@ -58,5 +76,9 @@ function M.markdown(rows)
   return table.concat(t, "\n")
 end
 
-if arg and arg[0] and arg[0]:find("validate_a22") then print(M.markdown(M.rows())) end
+if arg and arg[0] and arg[0]:find("validate_a22") then
+  local ok, rows = pcall(M.rows)
+  if not ok then io.stderr:write(tostring(rows), "\n"); os.exit(1) end
+  print(M.markdown(rows))
+end
 return M

@@ -1,19 +1,22 @@
 #!/bin/sh
 # Runs the whole test suite: the C tests (build/tests/test_*), the Lua tests inside the ferro binary,
-# the stock-Lua module check and the prompt-through-a-pty test. Ends with "N passed, N failed".
-# Environment: FERRO (binary), MODULE (ferro.so), BUILD (object folder).
+# the stock-Lua module check and the prompt-through-a-pty test. Ends with "N passed, N failed, N skipped"
+# (TAP "ok N - ... # SKIP reason" lines are the skipped ones: tests whose reference data are absent).
+# Environment: FERRO (binary), MODULE (ferro.so), BUILD (object folder), FERRO_DATA (reference data
+# folder, default ../shared/data beside the checkout).
 FERRO=${FERRO:-./ferro}
 BUILD=${BUILD:-build}
 out=${BUILD}/test-output
 mkdir -p "$out"
 export FERRO_TMP="$out"   # where the Lua tests write their files
-pass=0; fail=0; broken=""
+export FERRO BUILD        # test_standalone.lua runs the other tests again without the data
+pass=0; fail=0; skip=0; broken=""
 
 count() {  # count() name logfile status
-  p=$(grep -c '^ok ' "$2"); f=$(grep -c '^not ok ' "$2")
+  s=$(grep -c '^ok .*# SKIP' "$2"); p=$(($(grep -c '^ok ' "$2") - s)); f=$(grep -c '^not ok ' "$2")
   if [ "$3" != 0 ] && [ "$f" = 0 ]; then f=1; broken="$broken $1"; fi
-  pass=$((pass + p)); fail=$((fail + f))
-  printf '%-34s %4d passed, %d failed\n' "$1" "$p" "$f"
+  pass=$((pass + p)); fail=$((fail + f)); skip=$((skip + s))
+  printf '%-34s %4d passed, %d failed, %d skipped\n' "$1" "$p" "$f" "$s"
   if [ "$f" != 0 ]; then grep -A3 '^not ok ' "$2" | sed 's/^/    /' | head -40; fi
 }
 
@@ -39,5 +42,9 @@ if [ -n "$MODULE" ] && [ -z "${FERRO_SKIP_STOCK_LUA:-}" ] && command -v lua5.4 >
 fi
 
 [ -n "$broken" ] && echo "crashed or exited non-zero:$broken"
-echo "$pass passed, $fail failed"
+if [ "$skip" != 0 ]; then
+  data=${FERRO_DATA:-${FERRO_SHARED:-../shared}/data}
+  echo "skipped: checks whose reference data are not in $data (set FERRO_DATA to the reference data folder)"
+fi
+echo "$pass passed, $fail failed, $skip skipped"
 [ "$fail" = 0 ]

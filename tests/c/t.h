@@ -1,5 +1,6 @@
-/* Tiny test harness for the C tests: TAP lines, check / near helpers, and a closing
-   "N passed, N failed" line. One test file per engine file; each calls T_RUN for its cases. */
+/* Tiny test harness for the C tests: TAP lines, check / near helpers, skips for absent reference data,
+   and a closing "N passed, N failed, N skipped" line. One test file per engine file; each calls T_RUN
+   for its cases. */
 #ifndef FERRO_TEST_H
 #define FERRO_TEST_H
 
@@ -7,7 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static int t_pass, t_fail, t_num;
+static int t_pass, t_fail, t_skip_n, t_num;
 static const char *t_case = "";
 
 /* record one check; prints a TAP line */
@@ -39,20 +40,51 @@ static int t_report(int ok, const char *file, int line, const char *what) {
       printf("#   got %.10g, expected %.10g, relative tolerance %.3g\n", t_a_, t_b_, t_r_); \
   } while (0)
 
-/* path of a reference data file: $FERRO_SHARED/data/rel, else ../shared/data/rel (CI lays shared/
-   beside the clone) */
-static inline const char *data_path(const char *rel) {
+/* the reference data folder: $FERRO_DATA, else $FERRO_SHARED/data (the older variable), else
+   ../shared/data (beside the checkout: the tests run from the checkout's root) */
+static inline const char *data_root(void) {
   static char buf[1024];
-  const char *root = getenv("FERRO_SHARED");
-  snprintf(buf, sizeof buf, "%s/data/%s", root && *root ? root : "../shared", rel);
+  const char *d = getenv("FERRO_DATA"), *s = getenv("FERRO_SHARED");
+  if (d && *d) return d;
+  if (snprintf(buf, sizeof buf, "%s/data", s && *s ? s : "../shared") >= (int)sizeof buf)
+    printf("# FERRO_SHARED cut to %d characters\n", (int)sizeof buf - 1);
   return buf;
 }
+
+/* path of a reference data file: data_root()/rel (one static buffer: copy it to keep two) */
+static inline const char *data_path(const char *rel) {
+  static char buf[2048];
+  if (snprintf(buf, sizeof buf, "%s/%s", data_root(), rel) >= (int)sizeof buf)
+    printf("# reference data path cut to %d characters: %s\n", (int)sizeof buf - 1, buf);
+  return buf;
+}
+
+/* records a skipped check: TAP "ok N - case # SKIP reason" */
+static inline void t_skip(const char *reason) {
+  t_num++;
+  t_skip_n++;
+  printf("ok %d - %s # SKIP %s\n", t_num, t_case, reason);
+}
+
+/* 1 when the reference data file rel can be read; else records a skip naming it and FERRO_DATA */
+static inline int t_have_data(const char *rel) {
+  FILE *f = fopen(data_path(rel), "r");
+  if (f) { fclose(f); return 1; }
+  char why[2200];
+  snprintf(why, sizeof why, "reference data %s not found (set FERRO_DATA to the reference data folder)",
+           data_path(rel));
+  t_skip(why);
+  return 0;
+}
+
+/* returns from the test case, as a skip, when the reference data file rel is absent */
+#define NEED_DATA(rel) do { if (!t_have_data(rel)) return; } while (0)
 
 #define T_RUN(fn) do { t_case = #fn; fn(); } while (0)
 
 static int t_done(void) {
   printf("1..%d\n", t_num);
-  printf("%d passed, %d failed\n", t_pass, t_fail);
+  printf("%d passed, %d failed, %d skipped\n", t_pass, t_fail, t_skip_n);
   return t_fail ? 1 : 0;
 }
 

@@ -1,6 +1,7 @@
 /* Tests of conicity.c: the EN 15302 Annex B integration on analytic Δr functions, on the standard's
    reference Δr tables, and the acceptance cases E1-E4 (R-UIC519 A, B, H, I on S-UIC519-A) computed
-   from the profiles through contact_geometry.c, against shared/data/en15302. */
+   from the profiles through contact_geometry.c, against the EN 15302 reference data (FERRO_DATA,
+   en15302/; skipped when absent). */
 #include "t.h"
 #include "conicity.h"
 
@@ -58,6 +59,7 @@ static void reference_delta_r_gives_reference_conicity(void) {
     char f1[64], f2[64];
     snprintf(f1, sizeof f1, "en15302/E%d_delta_r.txt", e);
     snprintf(f2, sizeof f2, "en15302/E%d_reference_conicity.txt", e);
+    if (!t_have_data(f1) || !t_have_data(f2)) continue;
     int n = read_columns(f1, c), na = read_columns(f2, r);
     if (!CHECK(n > 100 && na > 60)) return;
     for (int i = 0; i < n; i++) { c[0][i] *= 1e-3; c[1][i] *= 1e-3; }
@@ -153,10 +155,13 @@ static void en15302_cases_from_profiles(void) {
   for (int e = 1; e <= 4; e++) {
     feProfile w, rail;
     feWheelRail g;
-    if (!CHECK(build_case(e, &w, &rail, &g) == 0)) { printf("# %s\n", err); continue; }
-    char f1[64], f2[64];
+    char f0[64], f1[64], f2[64];
+    snprintf(f0, sizeof f0, "en15302/profile_RUIC519%c.txt", "ABHI"[e - 1]);
     snprintf(f1, sizeof f1, "en15302/E%d_delta_r.txt", e);
     snprintf(f2, sizeof f2, "en15302/E%d_reference_conicity.txt", e);
+    if (!t_have_data(f0) || !t_have_data("en15302/profile_SUIC519A.txt") || !t_have_data(f1) || !t_have_data(f2))
+      continue;
+    if (!CHECK(build_case(e, &w, &rail, &g) == 0)) { printf("# %s\n", err); continue; }
     int n = read_columns(f1, c), na = read_columns(f2, r);
     CHECK(n > 100 && na > 60);
     check_delta_r(e, &g, c, n);

@@ -1,5 +1,5 @@
-/* Tests of contact_geometry.c: Manchester benchmark A-2.2 (left wheel, CONTACT reference in
-   shared/data/contact_benchmark), cone analytics, symmetry, the zone-table lookup against the direct
+/* Tests of contact_geometry.c: Manchester benchmark A-2.2 (left wheel, CONTACT reference from the
+   reference data, FERRO_DATA contact_benchmark/; skipped when absent), cone analytics, symmetry, the zone-table lookup against the direct
    scan, its cost, and the strip gaps. */
 #include "t.h"
 #include "contact_geometry.h"
@@ -33,6 +33,7 @@ static int read_a22(double *y, double *ycp, double *delta, double *approach) {
 
 static void a22_case(const feProfile *w, const feProfile *r, const char *label) {
   double y[32], ycp[32], dl[32], ap[32];
+  NEED_DATA("contact_benchmark/A22_CONTACT_left.txt");
   int n = read_a22(y, ycp, dl, ap);
   if (!CHECK(n == 21)) return;
   feWheelRailSpec s = { .wheel = { w, w }, .rail = { r, r }, .gauge = 1.435, .flange_back = 1.360,
@@ -86,6 +87,9 @@ static void manchester_a22_builtin_profiles(void) {
 
 static void manchester_a22_benchmark_point_lists(void) {
   feProfile w, r;
+  NEED_DATA("profiles/MBench_S1002_v3_wheel.txt");
+  NEED_DATA("profiles/MBench_UIC60_v3_rail_canted1in40.txt");
+  NEED_DATA("contact_benchmark/A22_CONTACT_left.txt");
   int rc = fe_profile_load(&w, data_path("profiles/MBench_S1002_v3_wheel.txt"), &(feProfileOpts){ .kind = FE_WHEEL },
                            err, sizeof err);
   rc |= fe_profile_load(&r, data_path("profiles/MBench_UIC60_v3_rail_canted1in40.txt"),

@@ -1,5 +1,5 @@
 /* Tests of profile.c: the spline, the S1002 and 60E1 builders against the Manchester benchmark point
-   lists (shared/data/profiles), the cone, and the point-file reader's error messages. */
+   lists (reference data, FERRO_DATA profiles/; skipped when absent), the cone, and the point-file reader's error messages. */
 #include "t.h"
 #include "profile.h"
 
@@ -8,7 +8,6 @@
 
 static char err[256];
 
-/* path of a reference data file: $FERRO_SHARED or ../shared, then data/<rel> */
 /* largest normal distance [m] from the points of q (optionally shifted) to the curve p,
    over the points of q with y in [ylo, yhi] and z >= zlo */
 static double max_normal_distance(const feProfile *p, const feProfile *q, double dy, double dz,
@@ -54,6 +53,7 @@ static void s1002_analytic_spot_values(void) {
 
 static void s1002_matches_manchester_point_list(void) {
   feProfile s, mb;
+  NEED_DATA("profiles/MBench_S1002_v3_wheel.txt");
   CHECK(fe_profile_s1002(&s, err, sizeof err) == 0);
   int rc = fe_profile_load(&mb, data_path("profiles/MBench_S1002_v3_wheel.txt"),
                            &(feProfileOpts){ .kind = FE_WHEEL }, err, sizeof err);
@@ -92,6 +92,7 @@ static void uic60_canted_matches_manchester_point_list(void) {
   double s;
   fe_profile_eval(&r, 0, &s, NULL);
   NEAR(s, 0, 1e-4);
+  if (!t_have_data("profiles/MBench_UIC60_v3_rail_canted1in40.txt")) { fe_profile_free(&r); return; }
   int rc = fe_profile_load(&mb, data_path("profiles/MBench_UIC60_v3_rail_canted1in40.txt"),
                            &(feProfileOpts){ .kind = FE_RAIL }, err, sizeof err);
   if (!CHECK(rc == 0)) { printf("# %s\n", err); return; }
@@ -139,6 +140,7 @@ static void en15302_profiles_load(void) {
   const char *f[] = { "en15302/profile_RUIC519A.txt", "en15302/profile_RUIC519I.txt", "en15302/profile_SUIC519A.txt" };
   for (int i = 0; i < 3; i++) {
     feProfile p;
+    if (!t_have_data(f[i])) continue;
     int rc = fe_profile_load(&p, data_path(f[i]), &(feProfileOpts){ .kind = i < 2, .unit_mm = 1 }, err, sizeof err);
     if (!CHECK(rc == 0)) { printf("# %s\n", err); continue; }
     CHECK(p.n > 990);

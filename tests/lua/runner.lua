@@ -1,6 +1,7 @@
 -- Runs one Lua test file inside the ferro binary: the file returns a table of named test
--- functions; each gets a fresh `t` with near/check/check_error helpers. Prints TAP lines and a
--- closing "N passed, N failed" line.
+-- functions; each gets a fresh `t` with near/check/check_error helpers, t.data (a reference data file,
+-- or a skip when it is absent) and t.skip. Prints TAP lines and a closing "N passed, N failed,
+-- N skipped" line.
 local path = arg[1]
 local chunk = assert(loadfile(path))
 local tests = chunk()
@@ -8,7 +9,7 @@ local names = {}
 for name in pairs(tests) do names[#names + 1] = name end
 table.sort(names)
 
-local pass, fail, n = 0, 0, 0
+local pass, fail, skipped, n = 0, 0, 0, 0
 local current
 
 local function report(ok, what, detail)
@@ -50,13 +51,39 @@ function t.equal(a, b, what)
 end
 t.tmpdir = os.getenv("FERRO_TMP") or "build/test-output"
 
+-- t.skip(reason) ends the test function here, reported as TAP "ok N - name # SKIP reason" (checks already
+-- made keep their results)
+local skip_mt = { __tostring = function(s) return "skip: " .. s.reason end }
+function t.skip(reason) error(setmetatable({ reason = tostring(reason) }, skip_mt), 0) end
+local function is_skip(e) return getmetatable(e) == skip_mt end
+
+-- the reference data folder: $FERRO_DATA, else $FERRO_SHARED/data (the older variable), else
+-- ../shared/data (beside the checkout: the tests run from the checkout's root)
+local function data_root()
+  local d, s = os.getenv("FERRO_DATA"), os.getenv("FERRO_SHARED")
+  if d and d ~= "" then return d end
+  return (s and s ~= "" and s or "../shared") .. "/data"
+end
+t.data_root = data_root()
+-- t.data(rel): the path of reference data file rel; skips the test when it cannot be read
+function t.data(rel)
+  local path = t.data_root .. "/" .. rel
+  local f = io.open(path, "r")
+  if not f then t.skip("reference data " .. path .. " not found (set FERRO_DATA to the reference data folder)") end
+  f:close()
+  return path
+end
+
 for _, name in ipairs(names) do
   current = name
   local before = n
-  local ok, err = xpcall(tests[name], debug.traceback, t)
-  if not ok then report(false, "raised an error", tostring(err))
+  local ok, err = xpcall(tests[name], function(e) return is_skip(e) and e or debug.traceback(e) end, t)
+  if not ok and is_skip(err) then
+    n = n + 1; skipped = skipped + 1
+    print(string.format("ok %d - %s # SKIP %s", n, current, (err.reason:gsub("\n", " "))))
+  elseif not ok then report(false, "raised an error", tostring(err))
   elseif n == before then report(true, "ran without error") end
 end
 print("1.." .. n)
-print(string.format("%d passed, %d failed", pass, fail))
+print(string.format("%d passed, %d failed, %d skipped", pass, fail, skipped))
 os.exit(fail == 0 and 0 or 1)

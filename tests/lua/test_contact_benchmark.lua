@@ -5,6 +5,7 @@ local T = {}
 
 function T.a22_left_wheel(t)
   local a22 = dofile("scripts/validate_a22.lua")
+  a22.reference = t.data(a22.file)   -- skips when the reference data are absent
   local rows = a22.rows()
   t.equal(#rows, 21, "21 positions y = 0 .. 10 mm")
   for _, r in ipairs(rows) do
