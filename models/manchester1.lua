@@ -1,7 +1,6 @@
 -- Manchester benchmark vehicle 1 (passenger coach): one carbody, two bogies, four wheelsets.
 -- Data: Iwnicki (ed.), The Manchester Benchmarks for Rail Vehicle Simulation, VSD 30(3-4) 1998 and
--- VSD Suppl. 31 (1999), as transcribed in shared/data/manchester_vehicle1.md. Values marked
--- "unsure" there are provisional here too: primary damping x / y, the secondary yaw term, the
+-- VSD Suppl. 31 (1999). Values the sources leave unsure are provisional here: primary damping x / y, the secondary yaw term, the
 -- anti-roll bar units.
 --
 -- Suspension (full): per axlebox a primary spring with its viscous damping (x / y unsure, z 4 kN s/m);
@@ -14,7 +13,7 @@
 -- contact linearised at 54.5 kN, ~1.2e9 N/m, and lateral and longitudinal springs and dampers
 -- standing in for the gravitational stiffness and creep damping); "multi-hertz" or "cone" puts S1002
 -- wheels on 60E1 rails inclined 1:40, gauge 1435 mm, back-to-back 1360 mm (the benchmark's P8 wheel
--- and BS113A rail at 1:20 are not public: shared/data/manchester_vehicle1.md), and the model is
+-- and BS113A rail at 1:20 are not public), and the model is
 -- equilibrated on that contact (opts.creep, opts.mu as for ferro.simulation).
 return function(opts)
   opts = opts or {}

@@ -1,4 +1,4 @@
--- Four-axle freight wagon on two Y25 bogies (a Sgns-like container flat wagon), the seed paper's
+-- Four-axle freight wagon on two Y25 bogies (a Sgns-like container flat wagon), the VOCO paper's
 -- case for regulated dry friction: a Lenoir friction damper on every axlebox, side bearers with
 -- free play, centre bowl friction.
 --
@@ -67,7 +67,7 @@ return function(opts)
   -- side bearers at +-0.85 m (~): vertical clearance 10 mm (~), then an elastic pad 5e6 N/m (~)
   -- pushing only (compression: carbody down on bogie); the longitudinal friction of the pad,
   -- loaded by that contact force (mu 0.3 ~, gain -1: the pad pushes the bogie down) with 1 mm
-  -- free play in series (seed figure 2)
+  -- free play in series (VOCO paper, figure 2)
   local bearer = v:connect(car, bog, ferro.bumpstop { name = "side_bearer", at = { 7.1, 0.85, zbowl },
     dir = { 0, 0, 1 }, gap = 0.010, k = 5e6, sides = "negative" }, { mirror = "y" })
   v:connect(car, bog, ferro.friction { name = "side_bearer_friction", at = { 7.1, 0.85, zbowl }, dir = { 1, 0, 0 },

@@ -1,4 +1,4 @@
--- make bench: the reference runs of design.md §10 that exist so far. Prints steps per second,
+-- make bench: the reference runs (doc/benchmarks.md). Prints steps per second,
 -- the cost of a step and the real-time ratio (simulated time / wall time) of each run.
 -- Rows "conn<N>-<type>": one body on a base spring plus N connections of one type (cost per
 -- connection and step = (us/step of the row - us/step of conn0-base) / N).
@@ -22,7 +22,7 @@ local m1 = ferro.model("manchester1")
 bench("manchester1-springs", m1, { speed = 30, dt = 2.5e-4, rate = 50, time = 40,
                                    init = { ["1.1.1.y"] = 0.002 } })
 
--- the same vehicle on its S1002 wheels, 60E1 rails at 1:40 (issue 4): contact models and creep laws
+-- the same vehicle on its S1002 wheels, 60E1 rails at 1:40: contact models and creep laws
 local track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } }
 local contact_runs = {}
 for _, c in ipairs { { "multi-hertz", "polach" }, { "multi-hertz", "she" }, { "multi-hertz", "fastsim" },
@@ -36,7 +36,7 @@ end
 local springs_run = runs[1]
 
 -- the same run (multi-Hertzian, Polach) through a curve with transitions and over irregularities
--- (issue 5): the cost of the track frame terms, the geometric terms and the rail irregularities
+-- the cost of the track frame terms, the geometric terms and the rail irregularities
 do
   local V, R = 30, 1200
   local h = 1.5 * math.sin(math.atan(V * V / (9.81 * R)))
@@ -48,7 +48,7 @@ do
   bench("manchester1-mhz-polach-curve", mc, { speed = V, dt = 2.5e-4, rate = 50, time = 40, track = curved,
                                               contact = "multi-hertz", creep = "polach", init = {} })
   curve_run = runs[#runs]
-  -- and with co-running rail masses under every wheel ("rail roll", seed Table 1)
+  -- and with co-running rail masses under every wheel ("rail roll", VOCO paper Table 1)
   local roll = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 },
                              ferro.straight { length = 1300 }, rail_support = true }
   local mr = ferro.model("manchester1", { contact = "multi-hertz", equilibrate = false })

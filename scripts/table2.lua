@@ -1,8 +1,8 @@
--- The seed's Table 2 runs (VOCO paper, section 6): Manchester benchmark vehicle 1 (models/
+-- The runs of Table 2 of the VOCO paper (Chollet, Ayasse et al., "The VOCO multibody software in the context of real time simulation", section 6): Manchester benchmark vehicle 1 (models/
 -- manchester1.lua, S1002 wheels on 60E1 rails at 1:40) through a small-radius curve with transitions
 -- and track irregularities at 0.044, 0.44, 4.4 and 11 m/s, output every 22 mm along the track (and
--- at 50 Hz in the fifth run), with the seed's nominal time steps and the contact sub-steps. Prints the
--- table in the seed's format, then probes which larger step diverges.
+-- at 50 Hz in the fifth run), with the paper's nominal time steps and the contact sub-steps. Prints the
+-- table in the paper's format, then probes which larger step diverges.
 --   ./ferro scripts/table2.lua [model]      model: multi-hertz (default) or cone
 local model = arg and arg[1] or "multi-hertz"
 local out = "build/table2"

@@ -42,9 +42,9 @@ enum {
 };
 
 // parameter layout of FE_CONN_FRICTION (translational) and FE_CONN_FRICTION_ROT (rotational).
-// Seed section 2, figure 1: serial stiffness ks between A and the intermediate point I, Coulomb
+// VOCO paper §2, figure 1: serial stiffness ks between A and the intermediate point I, Coulomb
 // contact between I and B. Stick while |ks dz(e - p)| < limit, else slip with |force| = limit;
-// dz is the free play dead zone (seed figure 2). limit = mu N (translational, [N]) or
+// dz is the free play dead zone (VOCO paper, figure 2). limit = mu N (translational, [N]) or
 // mu N radius (rotational, [N m]). States: slip p [m or rad], last slip sign, chatter count.
 enum {
   FE_FRIC_DIR = 0,        // unit direction (translational) or axis (rotational) (3)

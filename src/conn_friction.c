@@ -1,4 +1,4 @@
-/* Regulated dry friction (seed section 2, figures 1 and 2): a serial stiffness between the body
+/* Regulated dry friction (VOCO paper §2, figures 1 and 2): a serial stiffness between the body
    point A and an intermediate point I, Coulomb contact between I and B, optional free play in
    series. One DOF along a line, one DOF about an axis (centre bowl), and a plane (Lenoir link). */
 #include <math.h>

@@ -110,7 +110,7 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* Vertical gap [m] (+ open) between wheel and rail at the rail-profile lateral coordinates
    u0 + k du, k < n, for the same pose as fe_wheelrail_zones; strips outside the profiles get 1 m.
-   For the semi-Hertzian (STRIPES) model. No allocation. */
+   For a semi-Hertzian model (STRIPES: Ayasse and Chollet, VSD 43, 2005; not in ferro yet). No allocation. */
 void fe_wheelrail_gaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        double u0, double du, int n, double *gap);
 

@@ -1,4 +1,4 @@
-/* Static equilibrium (seed 4.2, design.md §7): the full non-linear model runs while gravity rises
+/* Static equilibrium (VOCO paper §4.2, doc/theory.md "Equilibration"): the full non-linear model runs while gravity rises
    from 0 to g with an exponential saturation; viscous dampers are replaced by critical damping;
    the run stops when the kinetic energy and the force residual show a static equilibrium. */
 #ifndef FERRO_EQUILIBRATE_H

@@ -1,5 +1,5 @@
 /* Irregularity spectra, band variances and random-phase synthesis (irregularity_psd.h): the FRA and
-   German formulas of standards.md §1.2-1.3, a splitmix64 generator, a radix-2 FFT to evaluate the
+   German formulas of doc/track.md §7, a splitmix64 generator, a radix-2 FFT to evaluate the
    harmonic sum on the sampling grid. */
 #include <math.h>
 #include <stdarg.h>

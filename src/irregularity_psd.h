@@ -1,6 +1,6 @@
 /* Track irregularity spectra (FRA classes 1-6, the German low/high disturbance spectra used as
    "ERRI B176"), their band variances, and the synthesis of a realisation by random-phase harmonics
-   (standards.md §1.1-1.5), deterministic for a seed (own splitmix64 generator).
+   (doc/track.md §7), deterministic for a seed (own splitmix64 generator).
 
    Units: every PSD here is one-sided in the angular wavenumber Omega [rad/m]:
    S(Omega) [m^2/(rad/m)], variance = int S dOmega. Cross level is the height difference

@@ -145,8 +145,8 @@ double fe_profile_eval(const feProfile *p, double t, double *dz, double *d2z) {
 
 /* ---------------------------------------------------------------- S1002 */
 
-/* S1002 sections, coefficients carried over from shared/data/profiles/S1002_analytic_coefficients.txt
-   (public DLR definition, H. Netter; EN 13715 / UIC 510-2). S [mm], F [mm] = radius increase. */
+/* S1002 sections, coefficients carried over from the
+   public DLR definition ( H. Netter; EN 13715 / UIC 510-2). S [mm], F [mm] = radius increase. */
 static const double AA = 1.364323640, BA = 0.066666667;
 static const double BB = 3.358537058e-02, CB = 1.565681624e-03, DB = 2.810427944e-05,
                     EB = 5.844240864e-08, FB = 1.562379023e-08, GB = 5.309217349e-15,
@@ -217,7 +217,7 @@ static void pts_arc(pts *q, double cy, double cz, double r, double a0, double a1
 }
 
 /* upright 60E1 head, gauge (y < 0) half from the crown top outward, mm
-   (shared/data/profiles/UIC60_60E1_head_arcs.txt, EN 13674-1 construction: R300, R80, R13, flank 1:20) */
+   (EN 13674-1 construction: R300, R80, R13, flank 1:20) */
 static void uic60_half(pts *q, double step) {
   const double c1y = 0, c1z = -300, c2y = -7.500533, c2z = -80.127896, c3y = -23.016030, c3z = -14.949147;
   const double e1y = -10.228, e1z = -0.174404, e2y = -26.0265, e2z = -2.302524, e3y = -35.999811,

@@ -1,6 +1,6 @@
 /* The design track along its curvilinear abscissa s: built from segments (straight, transitions,
    circular curves, vertical curves, gauge ramps) or from recorded tables; evaluated at s without
-   allocation; local geometric terms of the transformed space for connections (design.md §3).
+   allocation; local geometric terms of the transformed space for connections (doc/track.md §4).
 
    Conventions (doc/track.md): x forward along the track, y to the left, z up, SI units.
    - kappa > 0: the track curves to the left (heading psi = int kappa ds increases).

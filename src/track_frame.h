@@ -1,4 +1,4 @@
-/* The track frame in the time step (transformed space, design.md §3): each body's frame at its own
+/* The track frame in the time step (transformed space, doc/track.md §6): each body's frame at its own
    abscissa (curvature, cant, vertical curvature and their derivatives), the geometric terms of the
    connections from local integrals of curvature, the frame's inertial and gravity loads, and the
    rails' positions at each wheelset (design, gauge, irregularities). */

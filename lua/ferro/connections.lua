@@ -189,7 +189,7 @@ connections.rotational_spring = connections.define("rotational_spring", {
   describe = function(p) return "kr = " .. util.fmtvec(p.kr) .. " cr = " .. util.fmtvec(p.cr) end,
 })
 
----------------------------------------------------------------- friction (seed section 2)
+---------------------------------------------------------------- friction (VOCO paper §2)
 
 -- regulated 1-DOF dry friction along dir (FE_CONN_FRICTION): ks serial stiffness [N/m], mu,
 -- normal load F0 [N] and / or gain * load component of load_from, gap free play [m], cs [N s/m]

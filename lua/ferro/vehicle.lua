@@ -368,7 +368,7 @@ function Report:__tostring()
                        self.iterations, self.time, self.dt, self.residual, self.kinetic)
 end
 
--- static equilibrium (design.md §7); stored in the vehicle and saved with it
+-- static equilibrium (doc/theory.md, "Equilibration"); stored in the vehicle and saved with it
 -- with contact = "multi-hertz" | "cone" the wheelsets stand on their rails (track = ferro.track{},
 -- creep, mu, contact_options as for ferro.simulation) instead of only on their connections
 function Vehicle:equilibrate(opts)
