@@ -1,11 +1,13 @@
 /* Tests of the step pipeline and the integrator against analytic results: a mass on a spring
-   (period, energy without drift, logarithmic decrement), and the static loads of a symmetric
-   two-bogie vehicle on track springs after equilibration. */
+   (period, energy without drift, logarithmic decrement), the static loads of a symmetric
+   two-bogie vehicle on track springs after equilibration, and a forward stage that only observes
+   (connection states and the contact's jerk rule advance in the step alone). */
 #include <math.h>
 #include <string.h>
 
 #include "compile.h"
 #include "conn.h"
+#include "contact.h"
 #include "equilibrate.h"
 #include "step.h"
 #include "t.h"
@@ -171,6 +173,141 @@ static void test_divergence(void) {
   fe_freeData(&d); fe_freeModel(&m);
 }
 
+
+/* one stateful connection of type `type` from the track to body 1 (conn 0 is the base spring) */
+static int stateful_conn(int type, feConnSpec *s) {
+  *s = (feConnSpec){ .name = fe_conn_types[type].name, .type = type, .a = 0, .b = 1, .load = -1,
+                     .at = { 0.3, -0.2, 0.1 } };
+  double *p = s->par;
+  switch (type) {
+  case FE_CONN_FRICTION:        // along x, slipping under the initial velocity, with free play
+    p[FE_FRIC_DIR] = 1; p[FE_FRIC_KS] = 5e7; p[FE_FRIC_MU] = 0.3; p[FE_FRIC_F0] = 1000;
+    p[FE_FRIC_GAP] = 1e-3; p[FE_FRIC_RADIUS] = 1; p[FE_FRIC_CS] = 1e3;
+    return 1;
+  case FE_CONN_FRICTION_ROT:    // about z (a centre bowl)
+    p[FE_FRIC_DIR + 2] = 1; p[FE_FRIC_KS] = 5e6; p[FE_FRIC_MU] = 0.3; p[FE_FRIC_F0] = 2000;
+    p[FE_FRIC_RADIUS] = 0.1;
+    return 1;
+  case FE_CONN_FRICTION_PLANE:  // the horizontal plane, loaded by the base spring's force
+    p[FE_FPL_N + 2] = 1; p[FE_FPL_T1] = 1; p[FE_FPL_T2 + 1] = 1; p[FE_FPL_KS] = 5e7;
+    p[FE_FPL_MU] = 0.3; p[FE_FPL_F0] = 500; p[FE_FPL_GAIN] = 1e-2; p[FE_FPL_LOADC] = 6;
+    s->load = 0;
+    return 1;
+  case FE_CONN_DAMPER:          // Maxwell element with blow-off
+    p[FE_DAMP_DIR + 2] = 1; p[FE_DAMP_C] = 1e4; p[FE_DAMP_KS] = 1e6; p[FE_DAMP_FB] = 300;
+    p[FE_DAMP_C2] = 1e3;
+    return 1;
+  case FE_CONN_AIRSPRING:       // bellows and reservoir
+    p[FE_AIR_K1] = 1e5; p[FE_AIR_K2] = 2e5; p[FE_AIR_C] = 1e4; p[FE_AIR_KX] = 1e3;
+    p[FE_AIR_KY] = 1e3; p[FE_AIR_CY] = 1e2;
+    return 1;
+  default:
+    return 0;
+  }
+}
+
+/* a 1000 kg body on a base spring with every connection type that has internal states, moving
+   through their ranges (slip, blow-off, reservoir flow) */
+static int stateful_rig(feModel *m) {
+  feBodySpec b[2] = { track_spec(),
+    { .name = "1", .level = FE_CARBODY, .parent = -1, .ijk = { 1, 0, 0 }, .mass = 1000,
+      .inertia = { 500, 500, 500 }, .pos = { 0, 0, 1 } } };
+  feConnSpec c[FE_CONN_NTYPE + 1] = { { .name = "base", .type = FE_CONN_SPRING, .a = 0, .b = 1, .load = -1 } };
+  for (int j = 0; j < 3; j++) {
+    c[0].par[FE_SPRING_K + j] = 1e6;
+    c[0].par[FE_SPRING_KR + j] = 1e5;
+    c[0].par[FE_SPRING_C + j] = 2e3;
+  }
+  int n = 1;
+  for (int type = 0; type < FE_CONN_NTYPE; type++) {
+    if (fe_conn_types[type].nstate == 0) continue;
+    if (!CHECK(stateful_conn(type, &c[n]))) printf("# type %s has states but no rig\n", fe_conn_types[type].name);
+    else n++;
+  }
+  feOption o;
+  fe_defaultOption(&o);
+  o.dt = 2.5e-4;
+  o.gravity = 0;
+  return fe_compile(m, b, 2, c, n, &o, err, sizeof(err));
+}
+
+static void kick(feData *d) {
+  d->qvel[0] = 0.3; d->qvel[1] = -0.2; d->qvel[2] = 0.1; d->qvel[5] = 0.5;
+}
+
+/* runs n steps, with `looks` extra calls of the forward stage (an observer) before each */
+static void observed_run(const feModel *m, feData *d, int n, int looks) {
+  for (int i = 0; i < n; i++) {
+    for (int k = 0; k < looks; k++) fe_forward(m, d);
+    fe_step(m, d);
+  }
+}
+
+static int same(const double *a, const double *b, int n) {
+  return n == 0 || !memcmp(a, b, sizeof(double) * (size_t)n);
+}
+
+/* the forward stage derives forces from the state and changes no state: a run with observers
+   is bit-identical to one without, for every connection type that carries internal states */
+static void test_forward_observes_connections(void) {
+  feModel m; feData a, b;
+  CHECK(stateful_rig(&m) == FE_OK);
+  fe_makeData(&m, &a);
+  fe_makeData(&m, &b);
+  kick(&a);
+  kick(&b);
+  observed_run(&m, &a, 2000, 0);
+  observed_run(&m, &b, 2000, 3);
+  CHECK(same(a.qpos, b.qpos, m.ndof));
+  CHECK(same(a.qvel, b.qvel, m.ndof));
+  CHECK(same(a.conn_state, b.conn_state, m.nstate));
+  CHECK(same(a.conn_f, b.conn_f, 6 * m.nconn));
+  double moved = 0;                              // the states did move (slip, reservoir flow)
+  for (int i = 0; i < m.nstate; i++) moved = fmax(moved, fabs(a.conn_state[i]));
+  CHECK(moved > 1e-4);
+  fe_freeData(&a); fe_freeData(&b); fe_freeModel(&m);
+}
+
+/* a wheelset dropped onto its rails (cone contact, stiff vertical springs): the normal force
+   jumps by more than jerk_tol per step, so the contact sub-steps; observing between steps must
+   neither hide the jump from the jerk rule nor change the run */
+static void test_forward_observes_contact(void) {
+  feBodySpec b[2] = { track_spec(),
+    { .name = "1.0.1", .level = FE_WHEELSET, .parent = -1, .ijk = { 1, 0, 1 }, .mass = 1813,
+      .inertia = { 1120, 112, 1120 }, .pos = { 0, 0, 0.46 }, .r0 = 0.46 } };
+  feOption o;
+  fe_defaultOption(&o);
+  o.dt = 2.5e-4;
+  feModel m;
+  CHECK(fe_compile(&m, b, 2, NULL, 0, &o, err, sizeof(err)) == FE_OK);
+  static feContact c;
+  fe_contactDefaults(&c);
+  feCone cone = { .conicity = 0.05, .b0 = 0.75, .k_vertical = 1.2e9, .flange_gap = 0.008,
+                  .k_flange = 5e7, .a_ref = 6e-3, .b_ref = 4e-3, .N_ref = 50e3 };
+  c.kind = FE_CONTACT_CONE;
+  c.nwheelset = 1;
+  c.cone = &cone;
+  fe_contactPrepare(&c);
+  m.contact = &c;
+  feData d1, d2;
+  fe_makeData(&m, &d1);
+  fe_makeData(&m, &d2);
+  for (feData *d = &d1; d; d = d == &d1 ? &d2 : NULL) {
+    d->speed = 10;
+    d->qpos[2] = -8.9e-3 / 2 + 1e-4;             // just above its static sink (9 kN / 1.2 GN/m per wheel)
+    d->qvel[2] = -0.05;                          // approaching at 5 cm/s: 15 kN per step and wheel
+    d->qvel[1] = 0.02;
+  }
+  observed_run(&m, &d1, 400, 0);
+  observed_run(&m, &d2, 400, 2);
+  CHECK(d1.min_substep > 0 && d1.min_substep < o.dt);   // the jerk rule did sub-step
+  CHECK(d2.min_substep == d1.min_substep);
+  CHECK(same(d1.qpos, d2.qpos, m.ndof));
+  CHECK(same(d1.qvel, d2.qvel, m.ndof));
+  CHECK(same(d1.wheel_N, d2.wheel_N, m.nwheel));
+  fe_freeData(&d1); fe_freeData(&d2); fe_freeModel(&m);
+}
+
 int main(void) {
   T_RUN(test_period);
   T_RUN(test_energy);
@@ -178,5 +315,7 @@ int main(void) {
   T_RUN(test_static_loads);
   T_RUN(test_errors);
   T_RUN(test_divergence);
+  T_RUN(test_forward_observes_connections);
+  T_RUN(test_forward_observes_contact);
   return t_done();
 }

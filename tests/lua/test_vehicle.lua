@@ -196,6 +196,49 @@ function T.save_load_run_is_bit_identical(t)
   t.check(a == b, "save -> load -> run gives the same output file")
 end
 
+-- the equilibrium saved with a model is the whole of it: bodies, connection preloads and the
+-- co-running rail masses; a loaded model runs bit for bit as the one it was saved from, on track
+-- springs, on the cone and multi-Hertzian contacts, and on rail masses
+function T.save_load_keeps_the_whole_equilibrium(t)
+  local rail = ferro.profile.uic60 { incline = 1 / 40 }
+  local roll = ferro.track { gauge = 1.435, rail = rail, ferro.straight { length = 100 }, rail_support = true }
+  local plain = ferro.track { gauge = 1.435, rail = rail, ferro.straight { length = 100 } }
+  local weight = (32000 + 2 * 2615 + 4 * 1813) * 9.81
+  local function run(v, c, out)
+    local sim = ferro.simulation { vehicle = v, track = c.contact and c.track, speed = 30, dt = 2.5e-4, contact = c.contact }
+    local Q0 = c.contact and sim:get("1.1.1.L.Q")
+    sim:set { ["1.1.1.y"] = 0.002, ["1.dpsi"] = 0.01 }
+    sim:record { file = out, rate = 1000, contact = c.contact and { "1.1.1", "1.2.2" } or nil }
+    sim:run { time = 0.1, progress = false }
+    local values = {}
+    for i, ch in ipairs(sim.recording.channels) do values[i] = sim:get(ch) end
+    sim:close()
+    return values, Q0
+  end
+  for _, c in ipairs { { name = "track springs" }, { name = "cone", contact = "cone", track = plain },
+                       { name = "multi-Hertz", contact = "multi-hertz", track = plain },
+                       { name = "rail masses", contact = "multi-hertz", track = roll } } do
+    local v = ferro.model("manchester1", { contact = c.contact, equilibrate = false })
+    v:equilibrate { contact = c.contact, track = c.contact and c.track }
+    local file = t.tmpdir .. "/whole.model"
+    v:save(file)
+    local v2 = ferro.load(file)
+    local a, Qa = run(v, c, t.tmpdir .. "/whole_a.csv")
+    local b, Qb = run(v2, c, t.tmpdir .. "/whole_b.csv")
+    local same = #a == #b and #a > 0
+    for i = 1, #a do same = same and a[i] == b[i] end
+    t.check(same, c.name .. ": save -> load -> run gives every recorded value bit for bit (" .. #a .. " channels)")
+    t.check(read(t.tmpdir .. "/whole_a.csv") == read(t.tmpdir .. "/whole_b.csv"), c.name .. ": and the same output file")
+    if c.contact then
+      t.check(Qb == Qa, string.format("%s: the loaded model starts at the saved static wheel load (%.2f kN, "
+              .. "saved from %.2f kN)", c.name, Qb / 1e3, Qa / 1e3))
+    end
+    if c.contact == "multi-hertz" then
+      t.near_rel(Qb, weight / 8, 2e-3, c.name .. ": an eighth of the weight on each wheel")
+    end
+  end
+end
+
 function T.model_files_cannot_run_code(t)
   local file = t.tmpdir .. "/evil.model"
   local f = assert(io.open(file, "w"))
