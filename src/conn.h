@@ -30,8 +30,10 @@ typedef enum {
    Loads from another connection (load_from): L = component FE_*_LOADC of that connection's force
    on its body b (0..5: Fx Fy Fz Mx My Mz, 6: norm of the force, 7: norm of the moment), and the
    normal load is N = max(0, F0 + gain * L) [N]. Internal states are relative to the equilibrium
-   (0 at rest in the stored equilibrium) and are advanced by dt in each call of the force
-   function (once per step). */
+   (0 at rest in the stored equilibrium). A force function reads them (state) and writes all of
+   their values one step of dt later (next); it changes nothing else, so it may be called any
+   number of times on one state (an observer: a recorder's first row, sim:get). fe_step commits
+   next into state after its integration, as MuJoCo's mj_forward derives and mj_Euler advances. */
 
 // parameter layout of FE_CONN_SPRING and FE_CONN_ROTSPRING
 enum {
@@ -170,7 +172,8 @@ typedef struct {
   const double *disp;     // relative displacement b - a: point (3) then rotation (3)
   const double *vel;      // relative velocity
   const double *disp0;    // relative displacement at equilibrium (m->conn_d0 + 6 * id)
-  double *state;          // internal states (nstate of the type)
+  const double *state;    // internal states (nstate of the type), at the start of the step
+  double *next;           // the same after the step: every one written by the force function
   double dt;              // time step [s]
   int damping;            // 0 during equilibration: viscous terms off
 } feConnCtx;

@@ -7,14 +7,15 @@
 
 void fe_conn_airspring_force(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *d = c->disp, *v = c->vel;
-  double k2 = p[FE_AIR_K2], *s = c->state, branch = 0;
+  double k2 = p[FE_AIR_K2], branch = 0;
+  const double *s = c->state;
   double e = d[2] - c->disp0[2];      // reservoir branch works around the equilibrium
   if (!c->damping || k2 <= 0) {
-    s[0] = e;                         // equilibration: static stiffness k1 only
+    c->next[0] = e;                   // equilibration: static stiffness k1 only
   } else {
     double dt = c->dt, tau = p[FE_AIR_C] / k2, a = exp(-dt / tau), e0 = e - v[2] * dt;
-    s[0] = e - v[2] * tau + (s[0] - e0 + v[2] * tau) * a;
-    branch = k2 * (e - s[0]);
+    c->next[0] = e - v[2] * tau + (s[0] - e0 + v[2] * tau) * a;
+    branch = k2 * (e - c->next[0]);
   }
   f[0] = -p[FE_AIR_KX] * d[0];
   f[1] = -p[FE_AIR_KY] * d[1] - (c->damping ? p[FE_AIR_CY] * v[1] : 0);

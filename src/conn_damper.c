@@ -17,9 +17,11 @@ void fe_conn_damper_force(const feConnCtx *c, double f[6]) {
   double c1 = p[FE_DAMP_C], ks = p[FE_DAMP_KS], fb = p[FE_DAMP_FB], c2 = p[FE_DAMP_C2];
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double e = feu_dot3(n, rel), v = feu_dot3(n, c->vel), t;
-  double *s = c->state;
+  const double *s = c->state;
+  double *next = c->next;
+  next[0] = s[0];
   if (!c->damping) {                  // equilibration: dampers are out, the spring relaxed
-    s[0] = e;
+    next[0] = e;
     t = 0;
   } else if (ks <= 0) {
     t = damper_law(v, c1, fb, c2);
@@ -33,8 +35,8 @@ void fe_conn_damper_force(const feConnCtx *c, double f[6]) {
     // ds/dt = (e - off/ks - s) / tau, e linear in the step: exact solution
     double tau = cc / ks, a = exp(-dt / tau), shift = off / ks;
     double target1 = e - shift, target0 = e0 - shift;
-    s[0] = target1 - v * tau + (s[0] - target0 + v * tau) * a;
-    t = ks * (e - s[0]);
+    next[0] = target1 - v * tau + (s[0] - target0 + v * tau) * a;
+    t = ks * (e - next[0]);
   }
   f[0] = -t * n[0]; f[1] = -t * n[1]; f[2] = -t * n[2];
   f[3] = f[4] = f[5] = 0;

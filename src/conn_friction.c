@@ -21,32 +21,31 @@ static double dead_zone(double x, double gap) {
 /* Chatter watch: a slip opposite to the last slip (without crossing the stick branch long
    enough) adds one, a stick step removes a half, a slip in the same direction clears it. A
    physical motion cannot reverse its slip direction step after step; a step too large for the
-   serial stiffness does. */
-static void watch(const feConnCtx *c, double *last, double *count, double sign, double limit) {
-  if (sign == 0) {
-    *count = *count > 0.5 ? *count - 0.5 : 0;
-    return;
-  }
-  if (sign == -*last && limit > 0) {
-    if ((*count += 1) >= CHATTER_LIMIT) fe_connDiverged(c);
+   serial stiffness does. st: last sign and count now, next: after this step. */
+static void watch(const feConnCtx *c, const double st[2], double next[2], double sign, double limit) {
+  next[0] = sign != 0 ? sign : st[0];
+  if (sign == 0) next[1] = st[1] > 0.5 ? st[1] - 0.5 : 0;
+  else if (sign == -st[0] && limit > 0) {
+    next[1] = st[1] + 1;
+    if (next[1] >= CHATTER_LIMIT) fe_connDiverged(c);
   } else {
-    *count = 0;
+    next[1] = 0;
   }
-  *last = sign;
 }
 
-/* one regulated DOF: deflection e, rate v, state st (slip, last sign, count); returns the
-   element force T (the force on b is -T along the direction) */
-static double regulated(const feConnCtx *c, double e, double v, double *st, double ks, double cs,
-                        double gap, double limit) {
+/* one regulated DOF: deflection e, rate v, state st (slip, last sign, count) and its value after
+   the step in next; returns the element force T (the force on b is -T along the direction) */
+static double regulated(const feConnCtx *c, double e, double v, const double *st, double *next,
+                        double ks, double cs, double gap, double limit) {
   double elastic = dead_zone(e - st[0], gap);     // spring A-I deflection beyond the free play
   double t = ks * elastic + (elastic != 0 ? cs * v : 0);
   double sign = t > limit ? 1 : t < -limit ? -1 : 0;
+  next[0] = st[0];
   if (sign != 0) {                                // slip: A-I stays at the limit, I slides on B
     t = sign * limit;
-    st[0] = e - sign * (limit / ks + gap);
+    next[0] = e - sign * (limit / ks + gap);
   }
-  watch(c, &st[1], &st[2], sign, limit);
+  watch(c, st + 1, next + 1, sign, limit);
   return t;
 }
 
@@ -54,7 +53,7 @@ void fe_conn_friction_force(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_FRIC_DIR;
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double limit = p[FE_FRIC_MU] * normal_load(c, p[FE_FRIC_F0], p[FE_FRIC_GAIN], p[FE_FRIC_LOADC]);
-  double t = regulated(c, feu_dot3(n, rel), feu_dot3(n, c->vel), c->state, p[FE_FRIC_KS],
+  double t = regulated(c, feu_dot3(n, rel), feu_dot3(n, c->vel), c->state, c->next, p[FE_FRIC_KS],
                        p[FE_FRIC_CS], p[FE_FRIC_GAP], limit);
   f[0] = -t * n[0]; f[1] = -t * n[1]; f[2] = -t * n[2];
   f[3] = f[4] = f[5] = 0;
@@ -65,8 +64,8 @@ void fe_conn_friction_rot_force(const feConnCtx *c, double f[6]) {
   double rel[3] = { c->disp[3] - c->disp0[3], c->disp[4] - c->disp0[4], c->disp[5] - c->disp0[5] };
   double limit = p[FE_FRIC_MU] * p[FE_FRIC_RADIUS] *
                  normal_load(c, p[FE_FRIC_F0], p[FE_FRIC_GAIN], p[FE_FRIC_LOADC]);
-  double t = regulated(c, feu_dot3(n, rel), feu_dot3(n, c->vel + 3), c->state, p[FE_FRIC_KS],
-                       p[FE_FRIC_CS], p[FE_FRIC_GAP], limit);
+  double t = regulated(c, feu_dot3(n, rel), feu_dot3(n, c->vel + 3), c->state, c->next,
+                       p[FE_FRIC_KS], p[FE_FRIC_CS], p[FE_FRIC_GAP], limit);
   f[0] = f[1] = f[2] = 0;
   f[3] = -t * n[0]; f[4] = -t * n[1]; f[5] = -t * n[2];
 }
@@ -74,7 +73,8 @@ void fe_conn_friction_rot_force(const feConnCtx *c, double f[6]) {
 /* plane: trial force ks (e - p) + cs v in (t1, t2); radial return onto the circle mu N */
 void fe_conn_friction_plane_force(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *t1 = p + FE_FPL_T1, *t2 = p + FE_FPL_T2;
-  double *st = c->state, ks = p[FE_FPL_KS], cs = p[FE_FPL_CS];
+  const double *st = c->state;
+  double *next = c->next, ks = p[FE_FPL_KS], cs = p[FE_FPL_CS];
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double limit = p[FE_FPL_MU] * normal_load(c, p[FE_FPL_F0], p[FE_FPL_GAIN], p[FE_FPL_LOADC]);
   double e1 = feu_dot3(t1, rel), e2 = feu_dot3(t2, rel);
@@ -85,17 +85,19 @@ void fe_conn_friction_plane_force(const feConnCtx *c, double f[6]) {
     double norm = sqrt(norm2), u1 = a / norm, u2 = b / norm;
     a = limit * u1;
     b = limit * u2;
-    st[0] = e1 - a / ks;
-    st[1] = e2 - b / ks;
+    next[0] = e1 - a / ks;
+    next[1] = e2 - b / ks;
     if (limit > 0 && u1 * st[2] + u2 * st[3] < -0.5) {     // slip direction reversed
-      if ((st[4] += 1) >= CHATTER_LIMIT) fe_connDiverged(c);
+      next[4] = st[4] + 1;
+      if (next[4] >= CHATTER_LIMIT) fe_connDiverged(c);
     } else {
-      st[4] = 0;
+      next[4] = 0;
     }
-    st[2] = u1;
-    st[3] = u2;
+    next[2] = u1;
+    next[3] = u2;
   } else {
-    st[4] = st[4] > 0.5 ? st[4] - 0.5 : 0;
+    memcpy(next, st, 4 * sizeof(double));
+    next[4] = st[4] > 0.5 ? st[4] - 0.5 : 0;
   }
   for (int i = 0; i < 3; i++) f[i] = -(a * t1[i] + b * t2[i]);
   f[3] = f[4] = f[5] = 0;

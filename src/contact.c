@@ -482,7 +482,7 @@ void fe_contactForces(const feModel *m, feData *d) {
     for (int side = 0; side < 2; side++) {
       int wi = 2 * w + side;
       jump = fmax(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
-      d->wheel_N[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];
+      d->wheel_Nnext[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];   // wheel_N once fe_step commits
     }
     int n = (int)ceil(fmax(wdt / 0.5, jump / m->contact->jerk_tol));
     if (d->equilibrating || d->nstep == 0) n = (int)ceil(wdt / 0.5);

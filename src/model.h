@@ -101,9 +101,11 @@ typedef struct feModel {
   X(double, conn_v,     nconn * 6,  "relative velocity")                                           \
   X(double, conn_f,     nconn * 6,  "force and moment on body b [N, N m]")                         \
   X(double, conn_state, nstate,     "internal states of the connections")                          \
+  X(double, conn_snext, nstate,     "their next values: written by the forces, committed by fe_step") \
   X(double, dof_cdamp,  ndof,       "critical damping used during equilibration [N s/m]")         \
   X(double, wheel_out,  nwheel * FE_NWOUT, "contact outputs per wheel (contact.h FE_W_*)")         \
   X(double, wheel_N,    nwheel,     "normal force of the previous step, for the jerk test [N]")    \
+  X(double, wheel_Nnext, nwheel,    "normal force of this step: wheel_N once fe_step commits [N]")  \
   X(double, ws_cfrc,    nwheelset * 6, "contact force and moment on each wheelset")                \
   X(int,    ws_nsub,    nwheelset,  "contact sub-steps planned for this step, 0: none")           \
   X(double, ws_sub,     nwheelset * 12, "state of a sub-stepped wheelset at the end of the step") \

@@ -65,6 +65,7 @@ void fe_connForces(const feModel *m, feData *d) {
   const double *RA = m->conn_ra, *RB = m->conn_rb, *PAR = m->conn_par, *D0 = m->conn_d0;
   const double *qpos = d->qpos, *qvel = d->qvel;
   double *qfrc = d->qfrc, *CD = d->conn_d, *CV = d->conn_v, *CF = d->conn_f, *CS = d->conn_state;
+  double *CN = d->conn_snext;
   double sink[6];
   int equilibrating = d->equilibrating, n = m->nconn;
   for (int k = 0; k < n; k++) {
@@ -79,6 +80,7 @@ void fe_connForces(const feModel *m, feData *d) {
     if (m->track) fe_trackConnection(m, d, c, disp, vel);
     if (equilibrating && !type->in_equilibrium) {
       memset(f, 0, 6 * sizeof(double));   // non-linear elements are defined around equilibrium
+      memcpy(CN + sadr[c], CS + sadr[c], sizeof(double) * (size_t)type->nstate);   // and keep their states
       continue;
     }
     ctx.id = c;
@@ -87,6 +89,7 @@ void fe_connForces(const feModel *m, feData *d) {
     ctx.vel = vel;
     ctx.disp0 = D0 + 6 * c;
     ctx.state = CS + sadr[c];
+    ctx.next = CN + sadr[c];
     type->force(&ctx, f);
     apply_force(qfrc + dofadr[b], rb, f, 1.0);
     apply_force(a ? qfrc + dofadr[a] : sink, ra, f, -1.0);
@@ -162,7 +165,14 @@ int fe_checkState(const feModel *m, feData *d) {
   return FE_OK;
 }
 
-/* one step; the state is checked for divergence every 8 steps (fe_checkState) */
+void fe_commitStates(const feModel *m, feData *d) {
+  memcpy(d->conn_state, d->conn_snext, sizeof(double) * (size_t)m->nstate);
+  if (m->contact) memcpy(d->wheel_N, d->wheel_Nnext, sizeof(double) * (size_t)m->nwheel);
+}
+
+/* one step: fe_forward derives the forces (and changes no state), then the integration advances
+   positions, velocities, rail masses and internal states; the state is checked for divergence
+   every 8 steps (fe_checkState) */
 int fe_step(const feModel *m, feData *d) {
   double dt = m->opt.dt;
   fe_forward(m, d);
@@ -178,6 +188,7 @@ int fe_step(const feModel *m, feData *d) {
     memcpy(d->qvel + adr, d->ws_sub + 12 * w + 6, 6 * sizeof(double));
   }
   if (m->contact) fe_contactRails(m, d, dt);         // co-running rail masses, if any
+  fe_commitStates(m, d);
   d->time += dt;
   if (!d->frozen) d->dist += d->speed * dt;
   d->nstep++;

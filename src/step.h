@@ -8,10 +8,16 @@
 extern const char *const fe_dof_names[FE_NDOF];  // x y z phi chi psi
 
 void fe_connKinematics(const feModel *m, feData *d);  // conn_d, conn_v from qpos, qvel
-void fe_connForces(const feModel *m, feData *d);      // conn_f and conn_state; adds to qfrc
+void fe_connForces(const feModel *m, feData *d);      // conn_f and conn_snext; adds to qfrc
 void fe_bodyForces(const feModel *m, feData *d);      // gravity, gyroscopics, equilibration damping
-void fe_forward(const feModel *m, feData *d);         // all stages: qfrc and qacc at the current state
-int fe_step(const feModel *m, feData *d);             // one step; FE_DIVERGED with d->message
+// all stages: qfrc, qacc and the derived outputs at the current state; changes no state (the
+// next internal states go to conn_snext, wheel_Nnext), so observers may call it at any time
+void fe_forward(const feModel *m, feData *d);
+int fe_step(const feModel *m, feData *d);             // one step (forward, integrate, commit)
+// the next internal states the forces computed become the state (conn_snext -> conn_state,
+// wheel_Nnext -> wheel_N); fe_step calls it after its integration, a host imposing the motion
+// of the bodies itself (a test rig) after its own update
+void fe_commitStates(const feModel *m, feData *d);
 int fe_checkState(const feModel *m, feData *d);       // divergence test of qpos, qvel
 double fe_kineticEnergy(const feModel *m, const feData *d);
 

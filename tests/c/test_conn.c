@@ -46,12 +46,14 @@ static void rig_free(Rig *r) {
   fe_freeModel(&r->m);
 }
 
-/* imposed motion of the body: positions and velocities, then the connection forces */
+/* one step of an imposed motion of the body: positions and velocities, the connection forces,
+   and their internal states advanced */
 static void drive(Rig *r, const double q[6], const double v[6]) {
   memcpy(r->d.qpos, q, 6 * sizeof(double));
   memcpy(r->d.qvel, v, 6 * sizeof(double));
   memset(r->d.qfrc, 0, 6 * sizeof(double));
   fe_connForces(&r->m, &r->d);
+  fe_commitStates(&r->m, &r->d);
   r->d.time += r->m.opt.dt;
 }
 

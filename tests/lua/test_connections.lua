@@ -265,9 +265,9 @@ function T.packed_layouts(t)
           { ["1.x"] = 0.01, ["1.y"] = 0.01, ["1.z"] = -0.01, ["1.dy"] = 1, ["1.psi"] = 1 })
   t.near(f[1], -1e3, 1e-9)
   t.near(f[2], -2e3 - 1e3, 1e-9)
-  -- a sudden deflection meets k1 + k2; each get() before the first step evaluates the forces
-  -- again (one step of the reservoir each), and Fz is the third: k2 relaxed by exp(-3 dt / tau)
-  t.near(f[3], 3e3 + 6e3 * math.exp(-3 * 2.5e-4 / (3e4 / 6e5)), 1e-6, "air spring k1 + relaxing k2")
+  -- a sudden deflection meets k1 + k2, the reservoir relaxed over the first step: k2 exp(-dt / tau)
+  -- (every get() before that step sees the same forces: evaluating them advances no state)
+  t.near(f[3], 3e3 + 6e3 * math.exp(-2.5e-4 / (3e4 / 6e5)), 1e-6, "air spring k1 + relaxing k2")
   t.near(f[6], -3, 1e-12)
 end
 
