@@ -74,9 +74,9 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
   feEquilOption def;
   if (!o) { fe_defaultEquilOption(&def); o = &def; }
   memset(r, 0, sizeof(*r));
-  memset(m->body_qpos0, 0, sizeof(double) * 6 * (size_t)m->nbody);
-  memset(m->conn_d0, 0, sizeof(double) * 6 * (size_t)m->nconn);
-  memset(m->wheel_rail0, 0, sizeof(double) * 3 * (size_t)m->nwheel);
+  feEquilField eq[FE_NEQUIL];                   // the equilibrium found from zero
+  fe_equilibriumFields(m, eq);
+  for (int i = 0; i < FE_NEQUIL; i++) memset(eq[i].data, 0, sizeof(double) * (size_t)eq[i].count);
   feData d;
   if (fe_makeData(m, &d) != FE_OK) { snprintf(err, errlen, "out of memory"); return FE_ERROR; }
   feModel mm = *m;                              // same arrays, its own step

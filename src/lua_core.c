@@ -132,14 +132,24 @@ static void read_option(lua_State *L, int t, feOption *o) {
   lua_pop(L, 1);
 }
 
-/* spec.equilibrium = { qpos0 = {...}, d0 = {...}, f0 = {...} } flat arrays, optional */
+/* spec.equilibrium = { qpos0 = {...}, rail0 = {...}, d0 = {...}, f0 = {...} }: the flat arrays of
+   FE_MODEL_EQUILIBRIUM by their keys, optional (a missing array stays zero: a model saved before
+   it existed); an array of the wrong length is an error */
 static void read_equilibrium(lua_State *L, int t, feModel *m) {
   lua_getfield(L, t, "equilibrium");
   if (lua_istable(L, -1)) {
     int et = lua_gettop(L);
-    field_vector(L, et, "qpos0", m->body_qpos0, 6 * m->nbody, "equilibrium");
-    field_vector(L, et, "d0", m->conn_d0, 6 * m->nconn, "equilibrium");
-    field_vector(L, et, "f0", m->conn_f0, 6 * m->nconn, "equilibrium");
+    feEquilField eq[FE_NEQUIL];
+    fe_equilibriumFields(m, eq);
+    for (int i = 0; i < FE_NEQUIL; i++) {
+      lua_getfield(L, et, eq[i].key);
+      lua_Integer n = lua_istable(L, -1) ? luaL_len(L, -1) : eq[i].count;
+      lua_pop(L, 1);
+      if (n != eq[i].count)
+        luaL_error(L, "equilibrium: field '%s' has %d values, the model expects %d (%s)", eq[i].key, (int)n,
+                   eq[i].count, eq[i].name);
+      field_vector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
+    }
   }
   lua_pop(L, 1);
 }
@@ -291,13 +301,16 @@ static int model_equilibrate(lua_State *L) {
   return 1;
 }
 
-/* model:equilibrium() -> { qpos0, d0, f0 } flat arrays */
+/* model:equilibrium() -> { qpos0, rail0, d0, f0 }: every array of FE_MODEL_EQUILIBRIUM, flat */
 static int model_equilibrium(lua_State *L) {
   feModel *m = &check_model(L, 1)->m;
-  lua_createtable(L, 0, 3);
-  push_doubles(L, m->body_qpos0, 6 * m->nbody); lua_setfield(L, -2, "qpos0");
-  push_doubles(L, m->conn_d0, 6 * m->nconn); lua_setfield(L, -2, "d0");
-  push_doubles(L, m->conn_f0, 6 * m->nconn); lua_setfield(L, -2, "f0");
+  feEquilField eq[FE_NEQUIL];
+  fe_equilibriumFields(m, eq);
+  lua_createtable(L, 0, FE_NEQUIL);
+  for (int i = 0; i < FE_NEQUIL; i++) {
+    push_doubles(L, eq[i].data, eq[i].count);
+    lua_setfield(L, -2, eq[i].key);
+  }
   return 1;
 }
 

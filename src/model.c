@@ -46,6 +46,16 @@ int fe_copyModel(feModel *dst, const feModel *src) {
   return FE_OK;
 }
 
+void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]) {
+  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
+  int nwheelset = m->nwheelset, k = 0;
+  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
+#define E(type, fname, count, comment) \
+  f[k++] = (feEquilField){ #fname, strchr(#fname, '_') + 1, m->fname, (count) };
+  FE_MODEL_EQUILIBRIUM(E)
+#undef E
+}
+
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
   int ndof = m->ndof, nconn = m->nconn, nstate = m->nstate, nwheel = m->nwheel;

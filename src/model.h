@@ -1,6 +1,7 @@
 /* The compiled vehicle model (feModel, static: flat arrays by body and connection, built once)
    and the simulation state (feData, what the integrator advances). MuJoCo's mjModel/mjData shape:
-   every array is listed once in an X-macro table that drives allocation, copying and the Lua views. */
+   every array is listed once in an X-macro table that drives allocation, copying and the Lua views,
+   and marks the arrays that make the equilibrium (E rows), which drive saving and loading it. */
 #ifndef FERRO_MODEL_H
 #define FERRO_MODEL_H
 
@@ -34,8 +35,10 @@ typedef struct {          // numerical options, fixed for a model
   double max_angle;       // divergence bound on roll and yaw (and pitch except wheelsets) [rad]
 } feOption;
 
-// Model arrays: X(type, name, count, comment). Counts are expressions of the sizes below.
-#define FE_MODEL_ARRAYS(X)                                                                         \
+// Model arrays: X(type, name, count, comment). Counts are expressions of the sizes below. Rows
+// E(...) are the equilibrium (fe_equilibrate stores them; saved and loaded with the model as one
+// list, fe_equilibriumFields): FE_MODEL_ARRAYS(X) lists every array, FE_MODEL_EQUILIBRIUM(E) those.
+#define FE_MODEL_ARRAYS_MARKED(X, E)                                                               \
   X(int,    body_level,    nbody,          "feBodyLevel")                                          \
   X(int,    body_parent,   nbody,          "parent body, -1 for carbodies and the track")          \
   X(int,    body_ijk,      nbody * 3,      "I, J, K numbers (0 where absent)")                     \
@@ -45,8 +48,8 @@ typedef struct {          // numerical options, fixed for a model
   X(double, body_inertia,  nbody * 3,      "principal inertias roll, pitch, yaw [kg m2]")          \
   X(double, body_pos,      nbody * 3,      "nominal CoG position in the vehicle frame [m]")        \
   X(double, body_r0,       nbody,          "nominal rolling radius of a wheelset [m], else 0")     \
-  X(double, body_qpos0,    nbody * 6,      "equilibrium displacement (x y z phi chi psi)")         \
-  X(double, wheel_rail0,   nwheelset * 6,  "equilibrium of the rail masses (y z phi per wheel)")   \
+  E(double, body_qpos0,    nbody * 6,      "equilibrium displacement (x y z phi chi psi)")         \
+  E(double, wheel_rail0,   nwheelset * 6,  "equilibrium of the rail masses (y z phi per wheel)")   \
   X(int,    conn_type,     nconn,          "feConnKind")                                           \
   X(int,    conn_body,     nconn * 2,      "bodies a and b (0 = track)")                           \
   X(int,    conn_load,     nconn,          "connection whose force loads this one, -1 none")       \
@@ -57,8 +60,8 @@ typedef struct {          // numerical options, fixed for a model
   X(double, conn_ra,       nconn * 3,      "attachment point from body a's CoG [m]")               \
   X(double, conn_rb,       nconn * 3,      "attachment point from body b's CoG [m]")               \
   X(double, conn_par,      nconn * FE_NPAR, "type parameters (see conn.h)")                        \
-  X(double, conn_d0,       nconn * 6,      "relative displacement at equilibrium")                 \
-  X(double, conn_f0,       nconn * 6,      "force and moment on b at equilibrium [N, N m]")        \
+  E(double, conn_d0,       nconn * 6,      "relative displacement at equilibrium")                 \
+  E(double, conn_f0,       nconn * 6,      "force and moment on b at equilibrium [N, N m]")        \
   X(double, dof_kdiag,     ndof,           "diagonal stiffness of the linear connections")         \
   X(int,    wheelset_body, nwheelset,      "body of each wheelset")                                \
   X(int,    conn_geosrc,   nconn,          "connection whose track geometric terms this one shares") \
@@ -66,6 +69,17 @@ typedef struct {          // numerical options, fixed for a model
   X(double, dof_mass,      ndof,           "mass or inertia of each DOF [kg, kg m2]")              \
   X(double, dof_invmass,   ndof,           "1 / dof_mass")                                         \
   X(char,   names,         nnames,         "names, NUL-separated")
+
+#define FE_XSKIP(type, name, count, comment)
+#define FE_MODEL_ARRAYS(X) FE_MODEL_ARRAYS_MARKED(X, X)
+#define FE_MODEL_EQUILIBRIUM(E) FE_MODEL_ARRAYS_MARKED(FE_XSKIP, E)
+
+enum {                    // the equilibrium arrays, in table order
+#define FE_XENUM(type, name, count, comment) FE_EQUIL_##name,
+  FE_MODEL_EQUILIBRIUM(FE_XENUM)
+#undef FE_XENUM
+  FE_NEQUIL
+};
 
 typedef struct feModel {
   int nbody;              // bodies, including body 0 (the track)
@@ -151,6 +165,16 @@ typedef struct feData {
 int fe_allocModel(feModel *m);
 void fe_freeModel(feModel *m);
 int fe_copyModel(feModel *dst, const feModel *src);
+
+typedef struct {          // one array of the equilibrium
+  const char *name;       // field name (body_qpos0)
+  const char *key;        // its key in a saved model: the name after its object prefix (qpos0)
+  double *data;
+  int count;
+} feEquilField;
+
+// the equilibrium arrays of a model (FE_NEQUIL of them, FE_MODEL_EQUILIBRIUM order)
+void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]);
 
 // state: allocate for a model and set to the equilibrium at rest
 int fe_makeData(const feModel *m, feData *d);

@@ -223,6 +223,16 @@ function T.save_load_keeps_the_whole_equilibrium(t)
     local file = t.tmpdir .. "/whole.model"
     v:save(file)
     local v2 = ferro.load(file)
+    local ea, eb, keys, same_eq = v:model():equilibrium(), v2:model():equilibrium(), 0, true
+    for k, x in pairs(ea) do
+      keys = keys + 1
+      same_eq = same_eq and #eb[k] == #x
+      for i = 1, #x do same_eq = same_eq and eb[k][i] == x[i] end
+    end
+    t.check(same_eq and keys == 4, c.name .. ": every equilibrium array of the model comes back (" .. keys .. ")")
+    if c.track == roll then
+      t.near_rel(ea.rail0[2], -54595 / 100e6, 0.01, "rail masses: their equilibrium sink Q / k_z is saved")
+    end
     local a, Qa = run(v, c, t.tmpdir .. "/whole_a.csv")
     local b, Qb = run(v2, c, t.tmpdir .. "/whole_b.csv")
     local same = #a == #b and #a > 0
@@ -237,6 +247,16 @@ function T.save_load_keeps_the_whole_equilibrium(t)
       t.near_rel(Qb, weight / 8, 2e-3, c.name .. ": an eighth of the weight on each wheel")
     end
   end
+end
+
+function T.equilibrium_of_the_wrong_size_is_refused(t)
+  local v = ferro.vehicle { name = "one" }
+  local car = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+  v:connect(v.track, car, ferro.spring { k = { 1e6, 1e6, 1e6 } })
+  v:equilibrate()
+  v.equilibrium.d0[#v.equilibrium.d0 + 1] = 0
+  v._model = nil
+  t.check_error(function() v:model() end, "equilibrium: field 'd0' has 7 values, the model expects 6")
 end
 
 function T.model_files_cannot_run_code(t)
