@@ -80,7 +80,7 @@ void fe_connForces(const feModel *m, feData *d) {
     if (m->track) fe_trackConnection(m, d, c, disp, vel);
     if (equilibrating && !type->in_equilibrium) {
       memset(f, 0, 6 * sizeof(double));   // non-linear elements are defined around equilibrium
-      memcpy(CN + sadr[c], CS + sadr[c], sizeof(double) * (size_t)type->nstate);   // and keep their states
+      for (int j = 0; j < type->nstate; j++) CN[sadr[c] + j] = CS[sadr[c] + j];   // states kept
       continue;
     }
     ctx.id = c;
