@@ -146,8 +146,8 @@ static void read_equilibrium(lua_State *L, int t, feModel *m) {
       lua_Integer n = lua_istable(L, -1) ? luaL_len(L, -1) : eq[i].count;
       lua_pop(L, 1);
       if (n != eq[i].count)
-        luaL_error(L, "equilibrium: field '%s' has %d values, the model expects %d (%s)", eq[i].key, (int)n,
-                   eq[i].count, eq[i].name);
+        luaL_error(L, "equilibrium: field '%s' has %d values, the model expects %d (%s)", eq[i].key,
+                   (int)n, eq[i].count, eq[i].name);
       field_vector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
     }
   }

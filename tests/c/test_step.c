@@ -212,7 +212,8 @@ static int stateful_rig(feModel *m) {
   feBodySpec b[2] = { track_spec(),
     { .name = "1", .level = FE_CARBODY, .parent = -1, .ijk = { 1, 0, 0 }, .mass = 1000,
       .inertia = { 500, 500, 500 }, .pos = { 0, 0, 1 } } };
-  feConnSpec c[FE_CONN_NTYPE + 1] = { { .name = "base", .type = FE_CONN_SPRING, .a = 0, .b = 1, .load = -1 } };
+  feConnSpec c[FE_CONN_NTYPE + 1] = {
+    { .name = "base", .type = FE_CONN_SPRING, .a = 0, .b = 1, .load = -1 } };
   for (int j = 0; j < 3; j++) {
     c[0].par[FE_SPRING_K + j] = 1e6;
     c[0].par[FE_SPRING_KR + j] = 1e5;
@@ -221,7 +222,8 @@ static int stateful_rig(feModel *m) {
   int n = 1;
   for (int type = 0; type < FE_CONN_NTYPE; type++) {
     if (fe_conn_types[type].nstate == 0) continue;
-    if (!CHECK(stateful_conn(type, &c[n]))) printf("# type %s has states but no rig\n", fe_conn_types[type].name);
+    if (!CHECK(stateful_conn(type, &c[n])))
+      printf("# type %s has states but no rig\n", fe_conn_types[type].name);
     else n++;
   }
   feOption o;
