@@ -270,8 +270,8 @@ static void test_forward_observes_connections(void) {
   fe_freeData(&a); fe_freeData(&b); fe_freeModel(&m);
 }
 
-/* a wheelset dropped onto its rails (cone contact, stiff vertical springs): the normal force
-   jumps by more than jerk_tol per step, so the contact sub-steps; observing between steps must
+/* a wheelset dropped onto its rails (cone contact, 1.2 GN/m per wheel): the normal force jumps
+   by more than jerk_tol (20 kN) per step, so the contact sub-steps; observing between steps must
    neither hide the jump from the jerk rule nor change the run */
 static void test_forward_observes_contact(void) {
   feBodySpec b[2] = { track_spec(),
@@ -296,8 +296,8 @@ static void test_forward_observes_contact(void) {
   fe_makeData(&m, &d2);
   for (feData *d = &d1; d; d = d == &d1 ? &d2 : NULL) {
     d->speed = 10;
-    d->qpos[2] = -8.9e-3 / 2 + 1e-4;             // just above its static sink (9 kN / 1.2 GN/m per wheel)
-    d->qvel[2] = -0.05;                          // approaching at 5 cm/s: 15 kN per step and wheel
+    d->qpos[2] = 1e-4;                           // 0.1 mm above the rails
+    d->qvel[2] = -0.1;                           // falling at 0.1 m/s: 30 kN per step and wheel
     d->qvel[1] = 0.02;
   }
   observed_run(&m, &d1, 400, 0);
