@@ -46,6 +46,16 @@ int fe_copyModel(feModel *dst, const feModel *src) {
   return FE_OK;
 }
 
+void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]) {
+  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
+  int nwheelset = m->nwheelset, k = 0;
+  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
+#define E(type, fname, count, comment) \
+  f[k++] = (feEquilField){ #fname, strchr(#fname, '_') + 1, m->fname, (count) };
+  FE_MODEL_EQUILIBRIUM(E)
+#undef E
+}
+
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
   int ndof = m->ndof, nconn = m->nconn, nstate = m->nstate, nwheel = m->nwheel;
@@ -89,6 +99,7 @@ void fe_resetData(const feModel *m, feData *d) {
   memset(d->qacc, 0, sizeof(double) * (size_t)m->ndof);
   memset(d->qfrc, 0, sizeof(double) * (size_t)m->ndof);
   memset(d->conn_state, 0, sizeof(double) * (size_t)m->nstate);
+  memset(d->conn_snext, 0, sizeof(double) * (size_t)m->nstate);
   memset(d->rail_state, 0, sizeof(double) * 6 * (size_t)m->nwheel);
   for (int wi = 0; wi < m->nwheel; wi++)    // the rail masses at their stored equilibrium
     memcpy(d->rail_state + 6 * wi, m->wheel_rail0 + 3 * wi, 3 * sizeof(double));
