@@ -98,16 +98,23 @@ static void fill_bodies(feModel *m, const feBodySpec *body, int *used) {
   }
 }
 
-/* diagonal stiffness that a connection of element stiffness k (6) at arm r adds to a body */
-static void add_kdiag(feModel *m, int body, const double r[3], const double k[6]) {
+/* diagonal stiffness that a connection of element stiffness k (6) at arm r adds to a body whose
+   pitch DOF enters the connection with weight pitch (0: a wheelset's spin, see conn_pitch) */
+static void add_kdiag(feModel *m, int body, const double r[3], const double k[6], double pitch) {
   if (!body) return;
   double *kd = m->dof_kdiag + m->body_dofadr[body];
   kd[0] += k[0];
   kd[1] += k[1];
   kd[2] += k[2];
   kd[3] += k[1] * r[2] * r[2] + k[2] * r[1] * r[1] + k[3];
-  kd[4] += k[0] * r[2] * r[2] + k[2] * r[0] * r[0] + k[4];
+  kd[4] += pitch * (k[0] * r[2] * r[2] + k[2] * r[0] * r[0] + k[4]);
   kd[5] += k[0] * r[1] * r[1] + k[1] * r[0] * r[0] + k[5];
+}
+
+/* a connection end on a wheelset is an axlebox: it follows the wheelset's x, y, z, roll and yaw,
+   not its rotation about the axle (the pitch DOF of a wheelset is its spin) */
+static double end_pitch(const feModel *m, int body) {
+  return body && m->body_level[body] == FE_WHEELSET ? 0.0 : 1.0;
 }
 
 static void fill_conns(feModel *m, const feConnSpec *conn, int *used) {
@@ -132,11 +139,13 @@ static void fill_conns(feModel *m, const feConnSpec *conn, int *used) {
       m->conn_ra[3 * c + k] = s->at[k];
       m->conn_rb[3 * c + k] = point - pb[k];
     }
+    m->conn_pitch[2 * c] = end_pitch(m, s->a);
+    m->conn_pitch[2 * c + 1] = end_pitch(m, s->b);
     if (t->in_equilibrium && t->stiffness) {
       double k6[6];
       t->stiffness(s->par, k6);
-      add_kdiag(m, s->a, m->conn_ra + 3 * c, k6);
-      add_kdiag(m, s->b, m->conn_rb + 3 * c, k6);
+      add_kdiag(m, s->a, m->conn_ra + 3 * c, k6, m->conn_pitch[2 * c]);
+      add_kdiag(m, s->b, m->conn_rb + 3 * c, k6, m->conn_pitch[2 * c + 1]);
     }
   }
   // connections between the same two bodies at the same abscissa share their track geometric terms

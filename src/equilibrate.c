@@ -9,6 +9,7 @@
 #include "contact.h"
 #include "equilibrate.h"
 #include "interrupt.h"
+#include "loadpath.h"
 #include "step.h"
 
 void fe_defaultEquilOption(feEquilOption *o) {
@@ -25,10 +26,10 @@ static double total_weight(const feModel *m) {
   return w;
 }
 
-/* diagonal stiffness of each DOF: the load-carrying connections, plus an estimate of the
-   wheel-rail contact (two serial stiffnesses in z, their roll stiffness about the wheelset) */
-static void equilibrium_stiffness(const feModel *m, double *k) {
-  memcpy(k, m->dof_kdiag, sizeof(double) * (size_t)m->ndof);
+/* an estimate of the wheel-rail contact's stiffness to the track of each DOF (two serial
+   stiffnesses in z, their roll stiffness about the wheelset), 0 without contact */
+static void contact_stiffness(const feModel *m, double *k) {
+  memset(k, 0, sizeof(double) * (size_t)m->ndof);
   const feContact *c = m->contact;
   if (!c) return;
   for (int w = 0; w < m->nwheelset; w++) {
@@ -37,6 +38,12 @@ static void equilibrium_stiffness(const feModel *m, double *k) {
     k[adr + 2] += 2 * kz;
     k[adr + 3] += 2 * kz * 0.75 * 0.75;
   }
+}
+
+/* diagonal stiffness of each DOF: the load-carrying connections plus the contact's estimate */
+static void equilibrium_stiffness(const feModel *m, double *k) {
+  contact_stiffness(m, k);
+  for (int j = 0; j < m->ndof; j++) k[j] += m->dof_kdiag[j];
 }
 
 /* step small enough for the stiffest DOF: omega·dt <= 0.25 */
@@ -79,6 +86,11 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
   memset(m->wheel_rail0, 0, sizeof(double) * 3 * (size_t)m->nwheel);
   feData d;
   if (fe_makeData(m, &d) != FE_OK) { snprintf(err, errlen, "out of memory"); return FE_ERROR; }
+  contact_stiffness(m, d.dof_cdamp);            // every body's weight must reach the track
+  if (fe_checkLoadPath(m, d.dof_cdamp, err, errlen) != FE_OK) {
+    fe_freeData(&d);
+    return FE_ERROR;
+  }
   feModel mm = *m;                              // same arrays, its own step
   equilibrium_stiffness(m, d.dof_cdamp);
   mm.opt.dt = o->dt > 0 ? o->dt : stable_dt(m, d.dof_cdamp);

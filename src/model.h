@@ -63,6 +63,7 @@ typedef struct {          // numerical options, fixed for a model
   X(int,    wheelset_body, nwheelset,      "body of each wheelset")                                \
   X(int,    conn_geosrc,   nconn,          "connection whose track geometric terms this one shares") \
   X(double, conn_rho,      nconn * 2,      "point: lateral position, height above rail [m]")       \
+  X(double, conn_pitch,    nconn * 2,      "weight of each end body's pitch DOF: 0 on a wheelset")  \
   X(double, dof_mass,      ndof,           "mass or inertia of each DOF [kg, kg m2]")              \
   X(double, dof_invmass,   ndof,           "1 / dof_mass")                                         \
   X(char,   names,         nnames,         "names, NUL-separated")

@@ -24,15 +24,17 @@ static const double *body_q(const feModel *m, const double *q, int body) {
   return body ? q + m->body_dofadr[body] : zero6;
 }
 
-/* relative motion (b - a) of the two ends of a connection: point (3) then rotation (3) */
+/* relative motion (b - a) of the two ends of a connection: point (3) then rotation (3). pa, pb
+   weigh each end's pitch DOF: 0 on a wheelset, whose axlebox does not turn with the axle */
 static inline void relative_motion(const double *restrict qa, const double *restrict qb,
                                    const double *restrict ra, const double *restrict rb,
-                                   double *restrict out) {
-  out[0] = (qb[0] + qb[4] * rb[2] - qb[5] * rb[1]) - (qa[0] + qa[4] * ra[2] - qa[5] * ra[1]);
+                                   double pa, double pb, double *restrict out) {
+  double ca = pa * qa[4], cb = pb * qb[4];
+  out[0] = (qb[0] + cb * rb[2] - qb[5] * rb[1]) - (qa[0] + ca * ra[2] - qa[5] * ra[1]);
   out[1] = (qb[1] + qb[5] * rb[0] - qb[3] * rb[2]) - (qa[1] + qa[5] * ra[0] - qa[3] * ra[2]);
-  out[2] = (qb[2] + qb[3] * rb[1] - qb[4] * rb[0]) - (qa[2] + qa[3] * ra[1] - qa[4] * ra[0]);
+  out[2] = (qb[2] + qb[3] * rb[1] - cb * rb[0]) - (qa[2] + qa[3] * ra[1] - ca * ra[0]);
   out[3] = qb[3] - qa[3];
-  out[4] = qb[4] - qa[4];
+  out[4] = cb - ca;
   out[5] = qb[5] - qa[5];
 }
 
@@ -40,19 +42,21 @@ void fe_connKinematics(const feModel *m, feData *d) {
   for (int c = 0; c < m->nconn; c++) {
     int a = m->conn_body[2 * c], b = m->conn_body[2 * c + 1];
     const double *ra = m->conn_ra + 3 * c, *rb = m->conn_rb + 3 * c;
-    relative_motion(body_q(m, d->qpos, a), body_q(m, d->qpos, b), ra, rb, d->conn_d + 6 * c);
-    relative_motion(body_q(m, d->qvel, a), body_q(m, d->qvel, b), ra, rb, d->conn_v + 6 * c);
+    double pa = m->conn_pitch[2 * c], pb = m->conn_pitch[2 * c + 1];
+    relative_motion(body_q(m, d->qpos, a), body_q(m, d->qpos, b), ra, rb, pa, pb, d->conn_d + 6 * c);
+    relative_motion(body_q(m, d->qvel, a), body_q(m, d->qvel, b), ra, rb, pa, pb, d->conn_v + 6 * c);
   }
 }
 
-/* adds force f (3) and moment (3) acting at r on the body whose forces are q, times sign */
+/* adds force f (3) and moment (3) acting at r on the body whose forces are q, times sign: the
+   transpose of relative_motion (the same virtual work), so no moment on a wheelset's spin */
 static inline void apply_force(double *restrict q, const double *restrict r,
-                               const double *restrict f, double sign) {
+                               const double *restrict f, double sign, double pitch) {
   q[0] += sign * f[0];
   q[1] += sign * f[1];
   q[2] += sign * f[2];
   q[3] += sign * (r[1] * f[2] - r[2] * f[1] + f[3]);
-  q[4] += sign * (r[2] * f[0] - r[0] * f[2] + f[4]);
+  q[4] += sign * pitch * (r[2] * f[0] - r[0] * f[2] + f[4]);
   q[5] += sign * (r[0] * f[1] - r[1] * f[0] + f[5]);
 }
 
@@ -63,6 +67,7 @@ void fe_connForces(const feModel *m, feData *d) {
   const int *order = m->conn_order, *cbody = m->conn_body, *dofadr = m->body_dofadr;
   const int *ctype = m->conn_type, *sadr = m->conn_stateadr;
   const double *RA = m->conn_ra, *RB = m->conn_rb, *PAR = m->conn_par, *D0 = m->conn_d0;
+  const double *PITCH = m->conn_pitch;
   const double *qpos = d->qpos, *qvel = d->qvel;
   double *qfrc = d->qfrc, *CD = d->conn_d, *CV = d->conn_v, *CF = d->conn_f, *CS = d->conn_state;
   double sink[6];
@@ -74,8 +79,9 @@ void fe_connForces(const feModel *m, feData *d) {
     const double *qa = a ? qpos + dofadr[a] : zero6, *va = a ? qvel + dofadr[a] : zero6;
     const double *qb = qpos + dofadr[b], *vb = qvel + dofadr[b];
     double *f = CF + 6 * c, *disp = CD + 6 * c, *vel = CV + 6 * c;
-    relative_motion(qa, qb, ra, rb, disp);
-    relative_motion(va, vb, ra, rb, vel);
+    double pa = PITCH[2 * c], pb = PITCH[2 * c + 1];
+    relative_motion(qa, qb, ra, rb, pa, pb, disp);
+    relative_motion(va, vb, ra, rb, pa, pb, vel);
     if (m->track) fe_trackConnection(m, d, c, disp, vel);
     if (equilibrating && !type->in_equilibrium) {
       memset(f, 0, 6 * sizeof(double));   // non-linear elements are defined around equilibrium
@@ -88,8 +94,8 @@ void fe_connForces(const feModel *m, feData *d) {
     ctx.disp0 = D0 + 6 * c;
     ctx.state = CS + sadr[c];
     type->force(&ctx, f);
-    apply_force(qfrc + dofadr[b], rb, f, 1.0);
-    apply_force(a ? qfrc + dofadr[a] : sink, ra, f, -1.0);
+    apply_force(qfrc + dofadr[b], rb, f, 1.0, pb);
+    apply_force(a ? qfrc + dofadr[a] : sink, ra, f, -1.0, pa);
   }
 }
 

@@ -90,7 +90,8 @@ function T.connection_kinematics_on_a_wheelset(t)
   end
 end
 
--- bodies without a load path are named before equilibrating
+-- bodies without a load path are named before equilibrating. A carbody on two bogies; each bogie
+-- on track springs unless free_bogie names it, joined to the carbody unless its secondary is false
 local function vehicle_with(opts)
   local v = ferro.vehicle { name = "paths" }
   local car = v:carbody { mass = 32000, inertia = { 56.8e3, 1970e3, 1970e3 }, h = 1.8 }
@@ -98,10 +99,10 @@ local function vehicle_with(opts)
   for j, x in ipairs { 9.5, -9.5 } do
     local bog = car:bogie { x = x, mass = MB, inertia = { 1722, 1476, 3067 }, h = 0.6 }
     bogs[j] = bog
-    if not (opts.free_bogie == j) then
+    if opts.free_bogie ~= j then
       v:connect(v.track, bog, ferro.spring { at = { 0, 1.0, 0 }, k = { 5e6, 5e6, 2e6 } }, { mirror = "y" })
     end
-    if opts.secondary ~= false then
+    if (opts.secondary or {})[j] ~= false then
       v:connect(car, bog, ferro.spring { at = { x, 1.0, -0.8 }, k = { 160e3, 160e3, 430e3 } }, { mirror = "y" })
     end
   end
@@ -110,11 +111,14 @@ local function vehicle_with(opts)
 end
 
 function T.no_load_path_names_the_body(t)
-  local v = vehicle_with { secondary = false }
+  local v = vehicle_with { secondary = { false, false } }
   t.check_error(function() v:equilibrate() end, "body 1 has no load path to the track", "a carbody on nothing")
+  v = vehicle_with { free_bogie = 1, secondary = { true, false } }
+  t.check_error(function() v:equilibrate() end, "body 1.1 has no load path to the track: .* %(nor to 1%)",
+                "a carbody on a bogie that stands on nothing: the bogie is named, then the carbody", false)
   v = vehicle_with { free_bogie = 1 }
-  t.check_error(function() v:equilibrate() end, "body 1.1 has no load path to the track",
-                "a bogie on nothing under a carbody held by its other bogie: the bogie is named")
+  t.check_error(function() v:equilibrate() end, "body 1.1 has no stiffness in x, z that carries the weight of 1 ",
+                "a carbody on two bogies, one on nothing: the carbody pivots about the other's secondary", true)
   v = vehicle_with { wheelset = true }
   t.check_error(function() v:equilibrate() end, "body 1.1.1 has no load path to the track.*contact",
                 "a wheelset without contact and without a connection: named, and the contact suggested")
@@ -125,7 +129,7 @@ function T.no_stiffness_in_a_loaded_dof_names_it(t)
   v:carbody { mass = 1000, inertia = { 100, 100, 100 }, h = 1.0 }
   v:connect(v.track, v:body("1"), ferro.spring { at = { 2.0, 0, 0 }, k = { 0, 0, 1e6 } })
   v:connect(v.track, v:body("1"), ferro.spring { at = { 0, 0, 0 }, k = { 1e6, 1e6, 0 } })
-  t.check_error(function() v:equilibrate() end, "body 1 has no stiffness that carries its weight in z, chi",
+  t.check_error(function() v:equilibrate() end, "body 1 has no stiffness that carries its weight in x, z, chi",
                 "one vertical spring off the CoG: pitch free and loaded")
   -- the same with a second vertical spring is fine
   v:connect(v.track, v:body("1"), ferro.spring { at = { -2.0, 0, 0 }, k = { 0, 0, 1e6 } })
