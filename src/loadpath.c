@@ -224,7 +224,7 @@ static int report_unsupported(const feModel *m, const Group *g, const double *kg
   return fe_fail(FE_ERROR, err, errlen, "body %s has no load path to the track: no stiffness joins it "
                  "to the track, to a wheelset on its rails or to a body resting on them%s%s",
                  fe_bodyName(m, g->body[0]), others,
-                 ws && !contact ? "; a wheelset stands on its rails in an equilibration with a wheel-rail contact" : "");
+                 ws && !contact ? "; a wheelset stands on its rails only with a wheel-rail contact" : "");
 }
 
 int fe_checkLoadPath(const feModel *m, const double *kground, char *err, size_t errlen) {

@@ -1,12 +1,12 @@
 -- The examples of doc/manual.md run as printed: every ```lua block of the manual, in order, joined
 -- into one script (later blocks use the names the earlier ones made), run by the ferro binary in a
--- scratch folder so the files the examples write land there. The only file provided is the
--- measured wheel profile the contact example reads (wheel.txt: the S1002 sampled, in mm).
+-- scratch folder so the files the examples write land there (FERRO_MODELS names the checkout's
+-- models). The only file provided is the measured wheel profile the contact example reads
+-- (wheel.txt: the S1002 sampled, in mm).
 local T = {}
 
-local function manual_path()
-  local dir = debug.getinfo(1, "S").short_src:match("^(.*)/tests/lua/") or "."
-  return dir .. "/doc/manual.md"
+local function checkout()
+  return debug.getinfo(1, "S").short_src:match("^(.*)/tests/lua/") or "."
 end
 
 -- the code blocks of a markdown file, in order
@@ -44,7 +44,8 @@ local function absolute(p)
 end
 
 function T.manual_examples_run_as_printed(t)
-  local blocks = lua_blocks(manual_path())
+  local root = absolute(checkout())
+  local blocks = lua_blocks(root .. "/doc/manual.md")
   t.check(#blocks >= 8, "the manual has its examples (" .. #blocks .. " lua blocks)")
   local dir = absolute(t.tmpdir .. "/manual")
   os.execute("mkdir -p '" .. dir .. "'")
@@ -56,7 +57,8 @@ function T.manual_examples_run_as_printed(t)
   for i, b in ipairs(blocks) do blocks[i] = "-- block " .. i .. "\n" .. b end
   write(dir .. "/manual.lua", table.concat(blocks, "\n") .. "\nprint('manual: all examples ran')\n")
   local bin = absolute(os.getenv("FERRO") or "./ferro")
-  local ok = os.execute(string.format("cd '%s' && '%s' manual.lua > manual.log 2>&1", dir, bin))
+  local ok = os.execute(string.format("cd '%s' && FERRO_MODELS='%s/models' '%s' manual.lua > manual.log 2>&1",
+                                      dir, root, bin))
   local log = read(dir .. "/manual.log")
   t.check(ok and log:find("manual: all examples ran", 1, true),
           "every example of the manual runs" .. (ok and "" or (":\n" .. log:sub(-1500))))
