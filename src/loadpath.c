@@ -175,10 +175,11 @@ static int check_group(const feModel *m, const Group *g, const double *kground, 
   dsyev_("V", "U", &n, K, &n, w, &query, &lwork, &info);
   lwork = (int)query;
   double *work = info ? NULL : malloc(sizeof(double) * (size_t)lwork);
-  if (work) dsyev_("V", "U", &n, K, &n, w, work, &lwork, &info);
-  free(work);
   int status = FE_OK;
-  if (!work || info) status = fe_fail(FE_ERROR, err, errlen, "load path check: eigenvalues failed (%d)", info);
+  if (work) dsyev_("V", "U", &n, K, &n, w, work, &lwork, &info);
+  if (!work || info)
+    status = fe_fail(FE_ERROR, err, errlen, "load path check: the eigenvalues failed (info %d)", info);
+  free(work);
   double tol = NULL_TOL * w[n - 1], fnorm = 0, free_norm = 0;
   for (int e = 0; e < n && status == FE_OK; e++) {
     const double *v = K + (size_t)e * n;
@@ -216,7 +217,8 @@ static int report_unsupported(const feModel *m, const Group *g, const double *kg
   char others[96] = "";
   for (int i = 1; i < g->n && i <= 3; i++) {
     size_t at = strlen(others);
-    snprintf(others + at, sizeof(others) - at, "%s%s", i > 1 ? ", " : " (nor to ", i < 3 ? fe_bodyName(m, g->body[i]) : "...");
+    snprintf(others + at, sizeof(others) - at, "%s%s", i > 1 ? ", " : " (nor to ",
+             i < 3 ? fe_bodyName(m, g->body[i]) : "...");
   }
   if (g->n > 1) strncat(others, ")", sizeof(others) - strlen(others) - 1);
   int ws = m->body_level[g->body[0]] == FE_WHEELSET, contact = 0;
