@@ -67,20 +67,35 @@ static double integral(const feDeltaR *d, double y) {
   return d->S[i] + d->dr[i] * h + 0.5 * slope * h * h;
 }
 
-/* centre m of the cycle [m - a, m + a] with S(m - a) = S(m + a), by bisection */
-static double cycle_centre(const feDeltaR *d, double a) {
+/* F(m) = S(m + a) - S(m - a): zero at the centre of the cycle of amplitude a */
+static double imbalance(const feDeltaR *d, double m, double a) { return integral(d, m + a) - integral(d, m - a); }
+
+/* the centre m of the cycle [m - a, m + a] inside the table, with F(m) = 0, by bisection; -1 if F does
+   not change sign over the centres the table allows (the cycle leaves the table) */
+static int cycle_centre(const feDeltaR *d, double a, double *m) {
   double lo = d->y[0] + a, hi = d->y[d->n - 1] - a;
+  if (!(lo <= hi) || imbalance(d, lo, a) > 0 || imbalance(d, hi, a) < 0) return -1;
   for (int it = 0; it < 100; it++) {
-    double m = 0.5 * (lo + hi);
-    if (integral(d, m + a) - integral(d, m - a) > 0) hi = m; else lo = m;
+    double c = 0.5 * (lo + hi);
+    if (imbalance(d, c, a) > 0) hi = c; else lo = c;
   }
-  return 0.5 * (lo + hi);
+  *m = 0.5 * (lo + hi);
+  return 0;
+}
+
+double fe_conicity_reach(const feDeltaR *d) {
+  double m, lo = 0, hi = 0.5 * (d->y[d->n - 1] - d->y[0]);
+  if (cycle_centre(d, hi, &m) == 0) return hi;
+  for (int it = 0; it < 60; it++) {
+    double a = 0.5 * (lo + hi);
+    if (a > 0 && cycle_centre(d, a, &m) == 0) lo = a; else hi = a;
+  }
+  return lo;
 }
 
 int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge) {
-  if (!(amp > 0) || d->y[0] + amp >= d->y[d->n - 1] - amp) return -1;
-  double m = cycle_centre(d, amp);
-  if (m - amp < d->y[0] || m + amp > d->y[d->n - 1]) return -1;
+  double m;
+  if (!(amp > 0) || cycle_centre(d, amp, &m)) return -1;
   double C = 0.5 * (integral(d, m + amp) + integral(d, m - amp)), I = 0, h = M_PI / NQUAD;
   for (int k = 0; k < NQUAD; k++) {  /* y = m + amp sin t, dy = amp cos t dt */
     double t = -M_PI / 2 + (k + 0.5) * h, q = C - integral(d, m + amp * sin(t));

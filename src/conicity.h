@@ -25,7 +25,11 @@ double fe_deltar_eval(const feDeltaR *d, double y);
 
 /* Equivalent conicity at amplitude amp [m] (half the peak-to-peak lateral motion of the limit cycle).
    Writes tan(γe) (0 when Δr is flat over the whole cycle). Returns 0, or -1 if the cycle leaves the
-   table. Wavelength of the motion: λ = 2π sqrt(e0 r0 / tanγe) for half contact distance e0. */
+   table (its centre m, where S(m + amp) = S(m - amp), would put an end beyond the first or last node).
+   Wavelength of the motion: λ = 2π sqrt(e0 r0 / tanγe) for half contact distance e0. */
 int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge);
+/* The table's reach: the largest amplitude [m] whose cycle fits the table (0 if none does). An offset
+   Δr (unequal wheel radii) moves the cycle off y = 0, so the reach is less than half the table's width. */
+double fe_conicity_reach(const feDeltaR *d);
 
 #endif

@@ -4,6 +4,7 @@
 #include <lauxlib.h>
 #include <lua.h>
 #include <math.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -289,13 +290,18 @@ static int geo_table(lua_State *L) {
 static int geo_conicity(lua_State *L) {
   GeoHandle *h = check_geo(L, 1);
   double amp = luaL_checknumber(L, 2), tg;
-  char err[256];
+  char err[512];
   if (!h->has_dr) {
     if (fe_deltar_from_wheelrail(&h->dr, &h->g, err, sizeof(err)) != 0) return luaL_error(L, "conicity: %s", err);
     h->has_dr = 1;
   }
-  if (fe_conicity_en15302(&h->dr, amp, &tg) != 0)
-    return luaL_error(L, "conicity: amplitude %f m outside the tabulated range", amp);
+  if (fe_conicity_en15302(&h->dr, amp, &tg) != 0) {
+    const feDeltaR *d = &h->dr;
+    snprintf(err, sizeof(err), "conicity: the limit cycle at amplitude %.3f mm does not fit the Δr table "
+             "(y from %.3f to %.3f mm: its cycles reach amplitudes up to %.3f mm); build the geometry with a "
+             "larger dy_max", 1e3 * amp, 1e3 * d->y[0], 1e3 * d->y[d->n - 1], 1e3 * fe_conicity_reach(d));
+    return luaL_error(L, "%s", err);
+  }
   lua_pushnumber(L, tg);
   return 1;
 }

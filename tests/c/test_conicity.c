@@ -167,6 +167,45 @@ static void en15302_cases_from_profiles(void) {
   }
 }
 
+/* E5: wheels R-UIC519-A on both sides, diameters 920 mm (right) and 918 mm (left), rail S-UIC519-A:
+   Δr is offset by -1 mm, so the limit cycle sits off centre. Reference tan ge and its band from
+   EN 15302:2008 Annex E case E5 (a selection of amplitudes; band ± min(0.05, 0.5 tan ge), Annex F).
+   With the Δr table ending at ±8.5 mm the cycle at 8.2 mm amplitude does not fit: no value, and the
+   reach names how far it goes. */
+static void e5_offset_cycle_and_the_table_reach(void) {
+  static const double ref[][2] = { { 1.0, 0.280 }, { 2.0, 0.272 }, { 3.0, 0.261 }, { 4.0, 0.269 },
+                                   { 5.0, 0.307 }, { 6.0, 0.395 }, { 7.0, 0.492 }, { 7.5, 0.623 } };
+  feProfile w, rail;
+  feWheelRail g;
+  if (!CHECK(fe_profile_load(&w, data_path("en15302/profile_RUIC519A.txt"),
+                             &(feProfileOpts){ .kind = FE_WHEEL, .unit_mm = 1 }, err, sizeof err) == 0)) return;
+  if (!CHECK(fe_profile_load(&rail, data_path("en15302/profile_SUIC519A.txt"),
+                             &(feProfileOpts){ .kind = FE_RAIL, .unit_mm = 1, .top_at_origin = 1 }, err, sizeof err) == 0)) return;
+  feWheelRailSpec s = { .wheel = { &w, &w }, .rail = { &rail, &rail }, .gauge = 1.435, .flange_back = 1.360,
+                        .r0 = { 0.459, 0.460 }, .dy_max = 0.0085, .ddy = 1e-5, .rigid_only = 1, .no_roll = 1,
+                        .r_band = 1e-6 };
+  if (!CHECK(fe_wheelrail_build(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
+  feDeltaR d;
+  CHECK(fe_deltar_from_wheelrail(&d, &g, err, sizeof err) == 0);
+  NEAR(fe_deltar_eval(&d, 0), -1e-3, 1e-6);
+  for (int i = 0; i < (int)(sizeof ref / sizeof ref[0]); i++) {
+    double t = -1, tol = fmin(0.05, 0.5 * ref[i][1]);
+    CHECK(fe_conicity_en15302(&d, ref[i][0] * 1e-3, &t) == 0);
+    printf("# E5 amplitude %.1f mm: tan ge %.4f, reference %.3f\n", ref[i][0], t, ref[i][1]);
+    NEAR(t, ref[i][1], tol);
+  }
+  double t = -1, reach = fe_conicity_reach(&d);
+  printf("# E5 with Δr over ±8.5 mm: cycles fit up to %.3f mm amplitude\n", reach * 1e3);
+  CHECK(fe_conicity_en15302(&d, 0.0082, &t) == -1);   /* was 0 with tan ge = 0 */
+  CHECK(reach > 0.0075 && reach < 0.0082);
+  CHECK(fe_conicity_en15302(&d, reach * (1 - 1e-6), &t) == 0 && t > 0.6);
+  CHECK(fe_conicity_en15302(&d, reach * (1 + 1e-3), &t) == -1);
+  fe_deltar_free(&d);
+  fe_wheelrail_free(&g);
+  fe_profile_free(&w);
+  fe_profile_free(&rail);
+}
+
 /* r_band: on a cone (z linear in y) the band mean of the radius is the radius at the rigid point */
 static void band_radius_on_a_cone_is_the_point_radius(void) {
   feProfile w, rail;
@@ -194,5 +233,6 @@ int main(void) {
   T_RUN(reference_delta_r_gives_reference_conicity);
   T_RUN(band_radius_on_a_cone_is_the_point_radius);
   T_RUN(en15302_cases_from_profiles);
+  T_RUN(e5_offset_cycle_and_the_table_reach);
   return t_done();
 }
