@@ -14,6 +14,8 @@
 #define MATCH_DU 2e-3       /* zones of neighbouring nodes closer than this on the rail are the same [m] */
 #define GAUGE_DEPTH 0.014   /* gauge measured this far below the top of rail [m] */
 #define BAND_SUB 20         /* sub-steps of a wheel sampling step in the band mean of the rolling radius */
+#define ROLL_FIRST 1e-3     /* first half width of the roll bracket [rad] */
+#define ROLL_MAX 0.256      /* widest roll tried [rad] (ROLL_FIRST doubled 8 times) */
 
 #define fail(...) fe_fail(-1, __VA_ARGS__)
 
@@ -232,19 +234,57 @@ static double roll_residual(const feWheelRail *g, double y, double phi) {
   return side_clearance(g, FE_LEFT, y, phi) - side_clearance(g, FE_RIGHT, y, phi);
 }
 
-/* root of the roll residual in [a, b] by the Illinois variant of regula falsi */
+/* last point before phi_bad (residual not finite: a wheel off its rail) coming from phi_ok, by bisection */
+static double last_finite(const feWheelRail *g, double y, double phi_ok, double phi_bad, double *f) {
+  for (int it = 0; it < 40; it++) {
+    double m = 0.5 * (phi_ok + phi_bad), fm = roll_residual(g, y, m);
+    if (isfinite(fm)) { phi_ok = m; *f = fm; } else phi_bad = m;
+  }
+  return phi_ok;
+}
+
+/* a bracket [a, b] of the roll residual's sign change: from phi = 0 outwards on both sides, the half
+   width doubled from ROLL_FIRST up to ROLL_MAX; a side ends where a wheel leaves its rail. Returns 0, or
+   FE_ROLL_OFF_RAIL if no roll tried puts both wheels over their rails, FE_ROLL_NO_ROOT if no sign change */
+static int roll_bracket(const feWheelRail *g, double y, double *a, double *fa, double *b, double *fb) {
+  double f0 = roll_residual(g, y, 0), last[2] = { 0, 0 }, flast[2] = { f0, f0 };
+  int open[2] = { 1, 1 }, finite = isfinite(f0);
+  if (f0 == 0) { *a = *b = 0; *fa = *fb = 0; return 0; }
+  for (double h = ROLL_FIRST; h <= ROLL_MAX * (1 + 1e-9); h *= 2)
+    for (int k = 0; k < 2; k++) {
+      if (!open[k]) continue;
+      double phi = k ? h : -h, f = roll_residual(g, y, phi);
+      if (!isfinite(f) && isfinite(flast[k])) {   /* the edge of the rail: its last finite point */
+        phi = last_finite(g, y, last[k], phi, &f);
+        f = roll_residual(g, y, phi);
+        open[k] = 0;
+      }
+      if (!isfinite(f)) continue;
+      finite = 1;
+      if (isfinite(flast[k]) && f * flast[k] <= 0) {
+        *a = last[k]; *fa = flast[k]; *b = phi; *fb = f;
+        return 0;
+      }
+      last[k] = phi;
+      flast[k] = f;
+    }
+  return finite ? FE_ROLL_NO_ROOT : FE_ROLL_OFF_RAIL;
+}
+
+/* root of the roll residual by the Illinois variant of regula falsi inside the bracket */
 static int solve_roll(const feWheelRail *g, double y, double *phi) {
-  double a = -0.05, b = 0.05, fa = roll_residual(g, y, a), fb = roll_residual(g, y, b);
-  if (!(fa * fb < 0)) return -1;
+  double a, b, fa, fb;
+  int rc = roll_bracket(g, y, &a, &fa, &b, &fb);
+  if (rc) return rc;
+  if (fa == 0) b = a, fb = 0;
   int keep = 0;
-  for (int it = 0; it < 100 && fabs(b - a) > 1e-12; it++) {
+  for (int it = 0; it < 100 && fb != 0 && fabs(b - a) > 1e-12; it++) {
     double c = (a * fb - b * fa) / (fb - fa), fc = roll_residual(g, y, c);
-    if (!isfinite(fc)) return -1;
+    if (!isfinite(fc)) return FE_ROLL_OFF_RAIL;
     if (fc * fb < 0) { a = b; fa = fb; keep = 0; }
     else if (++keep > 1) fa *= 0.5;
     b = c;
     fb = fc;
-    if (fc == 0) break;
   }
   *phi = b;
   return 0;
@@ -282,12 +322,13 @@ int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out) {
   if (g->spec.no_roll) {  /* each wheel lowered onto its rail on its own, roll held at zero */
     drop[0] = side_clearance(g, FE_LEFT, y, 0);
     drop[1] = side_clearance(g, FE_RIGHT, y, 0);
-    if (!isfinite(drop[0]) || !isfinite(drop[1])) return -1;
+    if (!isfinite(drop[0]) || !isfinite(drop[1])) return FE_ROLL_OFF_RAIL;
     out->z = -0.5 * (drop[0] + drop[1]);
     drop[0] -= -out->z;
     drop[1] -= -out->z;
   } else {
-    if (solve_roll(g, y, &out->phi)) return -1;
+    int rc = solve_roll(g, y, &out->phi);
+    if (rc) return rc;
     out->z = -side_clearance(g, FE_LEFT, y, out->phi);
   }
   for (int k = 0; k < 2; k++) {
@@ -424,10 +465,16 @@ static void fill_defaults(feWheelRailSpec *s) {
 static int build_rigid(feWheelRail *g, char *err, size_t errlen) {
   g->rig = calloc((size_t)g->ndy, sizeof(feRigid));
   if (!g->rig) return fail(err, errlen, "wheelrail: out of memory");
-  for (int i = 0; i < g->ndy; i++)
-    if (fe_wheelrail_rigid_solve(g, g->dy_lo + i * g->ddy, &g->rig[i]))
-      return fail(err, errlen, "wheelrail: no rigid contact at y = %.2f mm (profiles do not meet)",
-                  (g->dy_lo + i * g->ddy) * 1e3);
+  for (int i = 0; i < g->ndy; i++) {
+    double y = g->dy_lo + i * g->ddy;
+    int rc = fe_wheelrail_rigid_solve(g, y, &g->rig[i]);
+    if (rc == FE_ROLL_NO_ROOT)
+      return fail(err, errlen, "wheelrail: no rigid contact at y = %.2f mm (no wheelset roll within +-%.3f rad "
+                  "puts both wheels on their rails at once; reduce dy_max)", y * 1e3, ROLL_MAX);
+    if (rc)
+      return fail(err, errlen, "wheelrail: no rigid contact at y = %.2f mm (a wheel misses its rail: the profiles "
+                  "do not meet at this shift; reduce dy_max)", y * 1e3);
+  }
   return 0;
 }
 

@@ -114,8 +114,11 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
 void fe_wheelrail_gaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        double u0, double du, int n, double *gap);
 
-/* Rigid contact solved directly at wheelset lateral displacement y. Returns 0, or -1 if the roll
-   could not be bracketed. */
+/* Rigid contact solved directly at wheelset lateral displacement y. The roll is bracketed from 0
+   outwards (half width doubled from 1 mrad to 0.256 rad). Returns 0, FE_ROLL_OFF_RAIL if a wheel misses
+   its rail at every roll tried, or FE_ROLL_NO_ROOT if no roll puts both wheels on their rails at once. */
+#define FE_ROLL_OFF_RAIL (-1)
+#define FE_ROLL_NO_ROOT  (-2)
 int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out);
 
 /* The tabulated rigid solution: node i (0..ndy-1, y = dy_lo + i ddy), and Δr(y) interpolated [m]. */

@@ -118,6 +118,37 @@ static void cone_on_crowned_rail(void) {
   fe_profile_free(&r);
 }
 
+/* a 1:40 cone on 60E1 1:40 with the roll free, over the default ±20 mm: the roll that levels both
+   wheels on their rails is found wherever it lies (a fixed ±0.05 rad bracket put the left wheel off
+   its rail at y = -20 mm). The contact sits on the R300 crown (cone and rail inclination both 1:40);
+   the roll phi = Δr / (2 e) (e: half the contact distance) moves each wheel by (r0 + R) phi across its
+   rail (r0 phi at the axle's height, R phi as the contact rolls over the crown), so
+   Δr = 2 gamma (y + (r0 + R) phi) = 2 gamma y / (1 - gamma (r0 + R) / e). */
+static void cone_with_free_roll(void) {
+  feProfile c, r;
+  const double gamma = 0.025;
+  CHECK(fe_profile_cone(&c, gamma, 0.46, -0.035, 0, err, sizeof err) == 0);
+  CHECK(fe_profile_uic60(&r, 1.0 / 40, err, sizeof err) == 0);
+  feWheelRailSpec s = { .wheel = { &c, &c }, .rail = { &r, &r }, .rigid_only = 1, .dy_max = 0.020, .ddy = 1e-3 };
+  feWheelRail g;
+  if (!CHECK(fe_wheelrail_build(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
+  double worst_dr = 0, worst_phi = 0;
+  for (int i = 0; i < g.ndy; i++) {
+    const feRigid *o = fe_wheelrail_rigid_node(&g, i);
+    if (fabs(o->y) < 1e-3) continue;
+    double e = 0.5 * (g.y_rail[0] + o->zone[0][0].u_rail + g.y_rail[1] + o->zone[1][0].u_rail);
+    worst_dr = fmax(worst_dr, fabs(o->dr * (1 - gamma * (0.46 + 0.3) / e) / (2 * gamma * o->y) - 1));
+    worst_phi = fmax(worst_phi, fabs(o->phi * 2 * e / o->dr - 1));
+  }
+  printf("# cone 1:40 on 60E1 1:40, |y| <= 20 mm: Δr against 2 gamma y / (1 - gamma (r0 + R) / e) within %.2e (relative), roll x contact"
+         " distance / Δr - 1 within %.2e\n", worst_dr, worst_phi);
+  CHECK(worst_dr < 2e-3);
+  CHECK(worst_phi < 0.02);
+  fe_wheelrail_free(&g);
+  fe_profile_free(&c);
+  fe_profile_free(&r);
+}
+
 static void symmetric_wheelset(void) {
   feProfile w, r;
   fe_profile_s1002(&w, err, sizeof err);
@@ -218,6 +249,7 @@ int main(void) {
   T_RUN(manchester_a22_builtin_profiles);
   T_RUN(manchester_a22_benchmark_point_lists);
   T_RUN(cone_on_crowned_rail);
+  T_RUN(cone_with_free_roll);
   T_RUN(symmetric_wheelset);
   T_RUN(zone_lookup);
   T_RUN(strip_gaps_match_zone_gap);
