@@ -25,16 +25,16 @@ static void load_residual(Problem *p, double res[2]) {
   res[1] = r[1].out[FE_W_Q] - p->s->load;
 }
 
-/* Newton on z alone for the left wheel's load (roll prescribed) */
-static int solve_left_load(Problem *p) {
+/* Newton on z alone for the load of one wheel (roll prescribed) */
+static int solve_one_load(Problem *p, int side) {
   double tol = 1e-7 * p->s->load;
   for (int it = 0; it < 200; it++) {
     double r[2], rz[2], hz = 1e-8;
     load_residual(p, r);
-    if (fabs(r[0]) < tol) return it;
-    if (r[0] <= -p->s->load) { p->q[2] -= 2e-5; continue; }
+    if (fabs(r[side]) < tol) return it;
+    if (r[side] <= -p->s->load) { p->q[2] -= 2e-5; continue; }
     p->q[2] += hz; load_residual(p, rz); p->q[2] -= hz;
-    double dz = -r[0] / ((rz[0] - r[0]) / hz);
+    double dz = -r[side] / ((rz[side] - r[side]) / hz);
     p->q[2] += fmax(-5e-5, fmin(5e-5, dz));
   }
   return -1;
@@ -99,6 +99,10 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
     snprintf(err, errlen, "solve: load, speed and r0 must be > 0");
     return -1;
   }
+  if (s->wheel != FE_LEFT && s->wheel != FE_RIGHT) {
+    snprintf(err, errlen, "solve: wheel must be FE_LEFT or FE_RIGHT, got %d", s->wheel);
+    return -1;
+  }
   p.q[1] = s->y;
   p.q[5] = s->yaw;
   if (c->kind == FE_CONTACT_MULTIHERTZ) {
@@ -109,7 +113,7 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   if (s->fix_omega) p.v[4] = s->omega - s->V / s->r0;
   int total = 0;
   for (int pass = 0; pass < 4; pass++) {    // loads and spin are weakly coupled
-    int n = s->fix_roll ? solve_left_load(&p) : solve_loads(&p);
+    int n = s->fix_roll ? solve_one_load(&p, s->wheel) : solve_loads(&p);
     if (n < 0) {
       snprintf(err, errlen, "solve: the wheel loads did not converge at y = %g m", s->y);
       return -1;

@@ -1,6 +1,7 @@
 /* A wheelset held at a prescribed lateral position and yaw under a vertical load per wheel, rolling
    freely at a speed: the quasi-static contact problem of the Manchester contact benchmark. Finds the
-   wheelset height, roll and spin that balance the loads and the longitudinal forces. */
+   wheelset height, roll and spin that balance the loads and the longitudinal forces (or, with the roll
+   prescribed, the height that balances one wheel's load). */
 #ifndef FERRO_CONTACT_SOLVE_H
 #define FERRO_CONTACT_SOLVE_H
 
@@ -13,11 +14,12 @@ typedef struct {
   double load;            // vertical load on each wheel [N]
   double V;               // rolling speed [m/s]
   double r0;              // nominal rolling radius [m]
-  int fix_roll;           // 1: the roll is prescribed (`roll`), only the left wheel's load is
+  int fix_roll;           // 1: the roll is prescribed (`roll`), only the load of wheel `wheel` is
                           //    balanced, through z (a one-wheel problem, as CONTACT solves it)
   double roll;            // prescribed roll [rad]
   int fix_omega;          // 1: the wheelset angular velocity is prescribed (`omega`)
   double omega;           // prescribed angular velocity about the axle [rad/s]
+  int wheel;              // with fix_roll: the wheel whose load is balanced, FE_LEFT or FE_RIGHT
 } feSolveSpec;
 
 typedef struct {

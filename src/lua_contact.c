@@ -183,6 +183,11 @@ static int l_contact_geometry(lua_State *L) {
   s.dy_max = opt_number(L, 1, "dy_max", 0);
   s.ddy = opt_number(L, 1, "ddy", 0);
   s.r_band = opt_number(L, 1, "r_band", 0);
+  if (!(s.dy_max >= 0 && s.dy_max < 1))      // 0: the default
+    return luaL_error(L, "contact geometry: field 'dy_max' = %f m must be > 0 and below 1 m (the lateral reach of the tables)", s.dy_max);
+  if (!(s.ddy >= 0 && s.ddy <= (s.dy_max > 0 ? s.dy_max : 0.012)))
+    return luaL_error(L, "contact geometry: field 'ddy' = %f m must be > 0 and at most dy_max", s.ddy);
+  if (!(s.r_band >= 0)) return luaL_error(L, "contact geometry: field 'r_band' = %f m must be > 0", s.r_band);
   lua_getfield(L, 1, "no_roll"); s.no_roll = lua_toboolean(L, -1); lua_pop(L, 1);
   lua_getfield(L, 1, "rigid_only"); s.rigid_only = lua_toboolean(L, -1); lua_pop(L, 1);
   if (!(s.gauge > 1 && s.gauge < 2)) return luaL_error(L, "contact geometry: field 'gauge' = %f m is not a track gauge", s.gauge);
@@ -373,12 +378,15 @@ static int l_contact_setup(lua_State *L) {
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);
-  lua_getfield(L, 1, "fastsim_flex");
-  const char *flex = luaL_optstring(L, -1, "three");
-  if (!strcmp(flex, "three")) c->fastsim_flex = FE_FASTSIM_FLEX3;
-  else if (!strcmp(flex, "one")) c->fastsim_flex = FE_FASTSIM_FLEX1;
-  else if (!strcmp(flex, "blend")) c->fastsim_flex = FE_FASTSIM_BLEND;
-  else return luaL_error(L, "contact: fastsim_flex '%s' unknown (expected three, one or blend)", flex);
+  lua_getfield(L, 1, "fastsim_flex");       // nil: the default of fe_contactDefaults
+  if (!lua_isnil(L, -1)) {
+    const char *flex = lua_tostring(L, -1);
+    if (!flex) return luaL_error(L, "contact: fastsim_flex must be a string (three, one or blend)");
+    if (!strcmp(flex, "three")) c->fastsim_flex = FE_FASTSIM_FLEX3;
+    else if (!strcmp(flex, "one")) c->fastsim_flex = FE_FASTSIM_FLEX1;
+    else if (!strcmp(flex, "blend")) c->fastsim_flex = FE_FASTSIM_BLEND;
+    else return luaL_error(L, "contact: fastsim_flex '%s' unknown (expected three, one or blend)", flex);
+  }
   lua_pop(L, 1);
   if (c->fastsim_n < 0 || c->fastsim_n > FE_FASTSIM_NMAX)
     return luaL_error(L, "contact: fastsim_grid must be 1..%d", FE_FASTSIM_NMAX);
@@ -493,19 +501,29 @@ static void push_wheel(lua_State *L, const feWheelResult *r) {
   lua_setfield(L, -2, "force");
 }
 
-/* contact:solve(w, { y, yaw, load, speed, r0 }) -> { z, phi, omega, left = {...}, right = {...} } */
+/* contact:solve(w, { y, yaw, load, speed, r0, roll, omega, wheel = "left"|"right" })
+   -> { z, phi, omega, iterations, left = {...}, right = {...} } */
 static int contact_solve(lua_State *L) {
   const feContact *c = fe_lua_checkcontact(L, 1);
   int w = (int)luaL_checkinteger(L, 2) - 1;
   luaL_argcheck(L, w >= 0 && w < c->nwheelset, 2, "wheelset index");
   luaL_checktype(L, 3, LUA_TTABLE);
   feSolveSpec s = { opt_number(L, 3, "y", 0), opt_number(L, 3, "yaw", 0), opt_number(L, 3, "load", 0),
-                    opt_number(L, 3, "speed", 0), opt_number(L, 3, "r0", 0.46), 0, 0, 0, 0 };
+                    opt_number(L, 3, "speed", 0), opt_number(L, 3, "r0", 0.46), 0, 0, 0, 0, FE_LEFT };
   lua_getfield(L, 3, "roll");
   if (!lua_isnil(L, -1)) { s.fix_roll = 1; s.roll = luaL_checknumber(L, -1); }
   lua_getfield(L, 3, "omega");
   if (!lua_isnil(L, -1)) { s.fix_omega = 1; s.omega = luaL_checknumber(L, -1); }
-  lua_pop(L, 2);
+  lua_getfield(L, 3, "wheel");               // the wheel balanced when the roll is prescribed
+  if (!lua_isnil(L, -1)) {
+    static const char *const wheels[] = { "left", "right", NULL };
+    const char *name = lua_tostring(L, -1);
+    int k = -1;
+    for (int i = 0; name && wheels[i]; i++) if (!strcmp(name, wheels[i])) k = i;
+    if (k < 0) return luaL_error(L, "solve: field 'wheel' must be \"left\" or \"right\"");
+    s.wheel = k ? FE_RIGHT : FE_LEFT;
+  }
+  lua_pop(L, 3);
   feSolveResult *r = lua_newuserdatauv(L, sizeof(feSolveResult), 0);
   char err[256];
   if (fe_contactSolve(c, w, &s, r, err, sizeof(err)) != 0) return luaL_error(L, "%s", err);

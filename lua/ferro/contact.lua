@@ -172,23 +172,30 @@ function Geometry:export(path)
 end
 
 local SOLVE_FIELDS = util.set { "y", "yaw", "load", "speed", "mu", "model", "creep", "E", "nu", "k_serial",
-                                "roll", "omega", "fastsim_flex", "fastsim_grid" }
+                                "roll", "omega", "wheel", "fastsim_flex", "fastsim_grid" }
 
 -- geo:solve{ y =, yaw =, load =, speed =, mu =, creep = } -> the contact of a wheelset held at y
 -- and yaw under a vertical load per wheel, rolling freely (y a number or a list of numbers).
--- With roll = (prescribed roll) only the left wheel's load is balanced (the one-wheel problem of
--- CONTACT); with omega = the angular velocity about the axle is prescribed instead of free rolling.
+-- With roll = (prescribed roll) only one wheel's load is balanced, the left one or wheel = "right"
+-- (the one-wheel problem of CONTACT); with omega = the angular velocity about the axle is prescribed
+-- instead of free rolling. doc/manual.md lists every field.
 function Geometry:solve(t)
   local where = "solve"
   util.check_fields(t, SOLVE_FIELDS, where)
+  if t.wheel ~= nil and t.wheel ~= "left" and t.wheel ~= "right" then
+    fail("%s: field 'wheel' must be \"left\" or \"right\", got %s", where, tostring(t.wheel))
+  end
+  if t.wheel ~= nil and t.roll == nil then
+    fail("%s: field 'wheel' chooses the wheel balanced under a prescribed roll: give 'roll' too", where)
+  end
   local setup = contact.setup({ self }, { model = t.model or "multi-hertz", creep = t.creep or "fastsim",
-    mu = t.mu, E = t.E, nu = t.nu, k_serial = t.k_serial or 1e15, fastsim_flex = t.fastsim_flex or "blend",
+    mu = t.mu, E = t.E, nu = t.nu, k_serial = t.k_serial or 1e15, fastsim_flex = t.fastsim_flex,
     fastsim_grid = t.fastsim_grid }, where)
   local function pick(v, i) if type(v) == "table" then return v[i] end return v end
   local function one(y, yaw, i)
     local ok, r = pcall(setup.solve, setup, 1, { y = y, yaw = yaw, load = util.number(t, "load", where, { positive = true }),
       speed = util.number(t, "speed", where, { default = 2 }), r0 = self.r0 or 0.46,
-      roll = pick(t.roll, i), omega = pick(t.omega, i) })
+      roll = pick(t.roll, i), omega = pick(t.omega, i), wheel = t.wheel })
     if not ok then fail("%s", r) end
     r.y, r.yaw = y, yaw
     return r
@@ -228,26 +235,30 @@ end
 local geometry_cache = setmetatable({}, { __mode = "v" })
 
 -- the geometry of a wheelset on a track, shared by every wheelset with the same wheel and rail
--- profiles (by their descriptions), gauge, flange-back distance and radius
-function contact.wheelset_geometry(ws, track)
+-- profiles (by their descriptions), gauge, flange-back distance, radius and lateral reach dy_max
+-- (nil: the default of ferro.contact_geometry)
+function contact.wheelset_geometry(ws, track, dy_max)
   local wheel = ws.wheel
   if not contact.is_profile(wheel) then
     fail("wheelset %s has no wheel profile (field 'wheel' = ferro.profile.s1002() ...)", ws.name)
   end
   local key = table.concat({ util.serialise(wheel:describe()), util.serialise(track.rail:describe()),
-                             string.format("%.17g|%.17g|%.17g", track.gauge, ws.flange_back or 1.36, ws.r0) }, "|")
+                             string.format("%.17g|%.17g|%.17g|%s", track.gauge, ws.flange_back or 1.36, ws.r0,
+                                           dy_max and string.format("%.17g", dy_max) or "-") }, "|")
   local g = geometry_cache[key]
   if not g then
     g = contact.geometry { wheel = wheel, rail = track.rail, gauge = track.gauge, r0 = ws.r0,
-                           flange_back = ws.flange_back }
+                           flange_back = ws.flange_back, dy_max = dy_max }
     geometry_cache[key] = g
   end
   return g
 end
 
 local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max_substeps", "E", "nu",
-                                "fastsim_flex", "fastsim_grid", "implicit",
+                                "fastsim_flex", "fastsim_grid", "implicit", "dy_max",
                                 "conicity", "flange_gap", "k_flange", "k_vertical" }
+-- options that build the wheelsets' geometries or cones, not the set-up itself
+local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical" }
 
 -- the set-up of a vehicle on a track for contact = "multi-hertz" | "cone"
 function contact.for_vehicle(v, track, model, creep, mu, opts, where)
@@ -261,19 +272,21 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   if nws == 0 then fail("%s: contact = %q but the vehicle has no wheelset", where, model) end
   local load = weight / (2 * nws)
   local E, nu = opts.E or 2.1e11, opts.nu or 0.28
+  -- lateral reach of the contact tables [m]: beyond it the lookup holds the last node
+  local dy_max = opts.dy_max ~= nil and util.number(opts, "dy_max", where .. ": contact_options", { positive = true }) or nil
   for _, b in ipairs(v.bodies) do
     if b.level == 3 then
       if model == "multi-hertz" then
-        wheelsets[#wheelsets + 1] = contact.wheelset_geometry(b, track)
+        wheelsets[#wheelsets + 1] = contact.wheelset_geometry(b, track, dy_max)
         for i, c in ipairs(track.rail_changes or {}) do   -- the geometry of each later rail profile
           changes = changes or {}
           changes[i] = changes[i] or { s0 = c.s, s1 = c.s + c.length, wheelsets = {} }
-          local g = contact.wheelset_geometry(b, { rail = c.rail, gauge = track.gauge })
+          local g = contact.wheelset_geometry(b, { rail = c.rail, gauge = track.gauge }, dy_max)
           changes[i].wheelsets[#wheelsets] = g._h
         end
       else
         local conicity = opts.conicity
-        local geo = contact.is_profile(b.wheel) and contact.wheelset_geometry(b, track)
+        local geo = contact.is_profile(b.wheel) and contact.wheelset_geometry(b, track, dy_max)
         if not conicity then
           if not geo then fail("%s: cone contact needs contact_options.conicity or wheel profiles", where) end
           conicity = geo:conicity(0.003)
@@ -289,7 +302,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   end
   local o = { model = model, creep = creep, mu = mu, rail_changes = changes, rail_support = track.rail_support }
   for k, val in pairs(opts) do
-    if k ~= "conicity" and k ~= "flange_gap" and k ~= "k_flange" and k ~= "k_vertical" then o[k] = val end
+    if not GEOMETRY_OPTS[k] then o[k] = val end
   end
   return contact.setup(wheelsets, o, where)
 end
