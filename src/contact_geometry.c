@@ -243,31 +243,39 @@ static double last_finite(const feWheelRail *g, double y, double phi_ok, double 
   return phi_ok;
 }
 
-/* a bracket [a, b] of the roll residual's sign change: from phi = 0 outwards on both sides, the half
-   width doubled from ROLL_FIRST up to ROLL_MAX; a side ends where a wheel leaves its rail. Returns 0, or
-   FE_ROLL_OFF_RAIL if no roll tried puts both wheels over their rails, FE_ROLL_NO_ROOT if no sign change */
-static int roll_bracket(const feWheelRail *g, double y, double *a, double *fa, double *b, double *fb) {
-  double f0 = roll_residual(g, y, 0), last[2] = { 0, 0 }, flast[2] = { f0, f0 };
-  int open[2] = { 1, 1 }, finite = isfinite(f0);
-  if (f0 == 0) { *a = *b = 0; *fa = *fb = 0; return 0; }
-  for (double h = ROLL_FIRST; h <= ROLL_MAX * (1 + 1e-9); h *= 2)
-    for (int k = 0; k < 2; k++) {
-      if (!open[k]) continue;
-      double phi = k ? h : -h, f = roll_residual(g, y, phi);
-      if (!isfinite(f) && isfinite(flast[k])) {   /* the edge of the rail: its last finite point */
-        phi = last_finite(g, y, last[k], phi, &f);
-        f = roll_residual(g, y, phi);
-        open[k] = 0;
-      }
-      if (!isfinite(f)) continue;
-      finite = 1;
-      if (isfinite(flast[k]) && f * flast[k] <= 0) {
-        *a = last[k]; *fa = flast[k]; *b = phi; *fb = f;
-        return 0;
-      }
-      last[k] = phi;
-      flast[k] = f;
+/* a sign change of the roll residual on one side (dir = -1 or +1) of phi = 0 (residual f0 there): the
+   half width doubled from ROLL_FIRST up to ROLL_MAX, stopping where a wheel leaves its rail. Returns 1
+   with the bracket [a, b], else 0; *finite tells whether any residual on the way was finite */
+static int roll_side(const feWheelRail *g, double y, double f0, double dir, double *a, double *fa, double *b,
+                     double *fb, int *finite) {
+  double last = 0, flast = f0;
+  for (double h = ROLL_FIRST; h <= ROLL_MAX * (1 + 1e-9); h *= 2) {
+    double phi = dir * h, f = roll_residual(g, y, phi);
+    int edge = !isfinite(f) && isfinite(flast);
+    if (edge) {   /* the edge of the rail: its last finite point */
+      phi = last_finite(g, y, last, phi, &f);
+      f = roll_residual(g, y, phi);
     }
+    if (isfinite(f)) {
+      *finite = 1;
+      if (isfinite(flast) && f * flast <= 0) { *a = last; *fa = flast; *b = phi; *fb = f; return 1; }
+      last = phi;
+      flast = f;
+    }
+    if (edge) return 0;
+  }
+  return 0;
+}
+
+/* a bracket [a, b] of the roll residual's sign change, searched first on the side the residual at
+   phi = 0 points to (it grows with phi: raising the left wheel opens its gap), then on the other.
+   Returns 0, or FE_ROLL_OFF_RAIL if no roll tried puts both wheels over their rails, FE_ROLL_NO_ROOT if
+   the residual does not change sign */
+static int roll_bracket(const feWheelRail *g, double y, double *a, double *fa, double *b, double *fb) {
+  double f0 = roll_residual(g, y, 0), first = f0 > 0 ? -1 : 1;
+  int finite = isfinite(f0);
+  if (f0 == 0) { *a = *b = 0; *fa = *fb = 0; return 0; }
+  if (roll_side(g, y, f0, first, a, fa, b, fb, &finite) || roll_side(g, y, f0, -first, a, fa, b, fb, &finite)) return 0;
   return finite ? FE_ROLL_NO_ROOT : FE_ROLL_OFF_RAIL;
 }
 
