@@ -18,7 +18,7 @@ local sim = ferro.simulation { vehicle = v, track = track, speed = V, contact = 
 print(string.format("static wheel loads: %.2f kN (left), %.2f kN (right) on wheelset 1.1.1",
                     sim:get("1.1.1.L.Q") / 1e3, sim:get("1.1.1.R.Q") / 1e3))
 sim:set { ["1.1.1.y"] = 0.005 }
-sim:record { file = "build/demo.csv", every = 0.1, channels = { "1.1.1.y", "1.y", "1.ay" }, contact = { "1.1.1" } }
+sim:record { file = "build/demo.csv", every = 0.12, channels = { "1.1.1.y", "1.y", "1.ay" }, contact = { "1.1.1" } }
 print(string.format("%8s %8s %12s %12s %12s %10s", "t [s]", "s [m]", "1.1.1 y [mm]", "1.1.1.L Q [kN]", "Y/Q right", "car a_y"))
 for k = 1, 10 do
   sim:run { time = 2 }

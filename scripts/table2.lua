@@ -32,7 +32,7 @@ local runs = {
 local function simulate(r, dt, record)
   local sim = ferro.simulation { vehicle = v, track = track, speed = r.V, dt = dt, start = r.start,
                                  contact = model, creep = "polach" }
-  if r.start > 0 then sim:settle { time = 5 } end
+  if r.start > 0 then sim:settle() end      -- at most 30 s; an error if it does not settle
   if record then
     sim:record { file = string.format("%s/run_%g_%s.csv", out, r.V, r.rate and "50Hz" or "22mm"),
                  every = r.every, rate = r.rate, contact = { "1.1.1" } }

@@ -70,6 +70,15 @@ static void store_equilibrium(feModel *m, feData *d) {
   }
 }
 
+/* residual and kinetic energy of the state reached, with the forces at its own time */
+static void final_report(const feModel *mm, feData *d, const feEquilOption *o, double weight,
+                         feEquilReport *r) {
+  d->gscale = d->time < 18 * o->tau ? 1 - exp(-d->time / o->tau) : 1;
+  fe_forward(mm, d);
+  r->residual = static_residual(mm, d, weight);
+  r->kinetic = fe_kineticEnergy(mm, d);
+}
+
 int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *err, size_t errlen) {
   feEquilOption def;
   if (!o) { fe_defaultEquilOption(&def); o = &def; }
@@ -114,8 +123,13 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
   if (status == FE_DIVERGED) snprintf(err, errlen, "equilibration %s", d.message);
   else if (status == FE_INTERRUPTED) snprintf(err, errlen, "equilibration interrupted");
   else if (!r->converged) {
+    final_report(&mm, &d, o, weight, r);
+    char ramp[128] = "";
+    if (d.time < ramp_end)
+      snprintf(ramp, sizeof(ramp), " (gravity still rising: %.4g %% of g; its ramp takes 18 tau = %g s)",
+               100 * d.gscale, ramp_end);
     snprintf(err, errlen, "equilibration did not converge in %g s: residual %.3g of the weight, "
-             "kinetic energy %.3g J", o->tmax, r->residual, r->kinetic);
+             "kinetic energy %.3g J%s", o->tmax, r->residual, r->kinetic, ramp);
     status = FE_ERROR;
   }
   if (status == FE_OK) {
@@ -130,13 +144,49 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
   return status;
 }
 
+static int is_spin(const feModel *m, int j) {
+  return j % FE_NDOF == 4 && m->body_level[1 + j / FE_NDOF] == FE_WHEELSET;
+}
+
+/* kinetic energy of the motion that settles: every DOF but the wheelsets' spin perturbation, whose
+   steady value (the rolling radius the wheelset runs on) is part of the rolling state */
+static double settling_energy(const feModel *m, const feData *d) {
+  double e = 0;
+  for (int j = 0; j < m->ndof; j++)
+    if (!is_spin(m, j)) e += 0.5 * m->dof_mass[j] * d->qvel[j] * d->qvel[j];
+  return e;
+}
+
+/* largest torque imbalance on a wheelset's spin [N m] */
+static double spin_imbalance(const feModel *m, const feData *d) {
+  double t = 0;
+  for (int j = 0; j < m->ndof; j++) if (is_spin(m, j)) t = fmax(t, fabs(d->qfrc[j]));
+  return t;
+}
+
+#define SETTLE_VRMS 1e-4   // at rest: mass-weighted rms velocity below this [m/s]
+#define SETTLE_SPIN 1e-5   // and spin torques balanced to this x the vehicle's mass [N m / kg]
+
+typedef struct { double energy, spin; } settleTol;   // [J], [N m]
+
+static settleTol settle_tol(const feModel *m) {
+  double mass = 0;
+  for (int i = 1; i < m->nbody; i++) mass += m->body_mass[i];
+  return (settleTol){ 0.5 * mass * SETTLE_VRMS * SETTLE_VRMS, SETTLE_SPIN * mass };
+}
+
+static int settled(const feModel *m, const feData *d, settleTol tol) {
+  return settling_energy(m, d) < tol.energy && spin_imbalance(m, d) < tol.spin;
+}
+
 int fe_settle(const feModel *m, feData *d, double tmax, feEquilReport *r, char *err, size_t errlen) {
   memset(r, 0, sizeof(*r));
   feModel mm = *m;
   equilibrium_stiffness(m, d->dof_cdamp);
   mm.opt.dt = stable_dt(m, d->dof_cdamp);
   for (int j = 0; j < m->ndof; j++) d->dof_cdamp[j] = 2 * sqrt(d->dof_cdamp[j] * m->dof_mass[j]);
-  double t0 = d->time, weight = total_weight(m);
+  double t0 = d->time;
+  settleTol tol = settle_tol(m);
   long long n0 = d->nstep;
   int status = FE_OK;
   d->frozen = d->settling = 1;
@@ -144,19 +194,27 @@ int fe_settle(const feModel *m, feData *d, double tmax, feEquilReport *r, char *
   while (d->time - t0 < tmax) {
     if ((status = fe_step(&mm, d)) != FE_OK) break;
     if (fe_interrupt) { status = FE_INTERRUPTED; break; }
-    if ((d->nstep & 63) == 0 && fe_kineticEnergy(m, d) < 1e-10 * weight) { r->converged = 1; break; }
+    if ((d->nstep & 63) == 0 && settled(m, d, tol)) { r->converged = 1; break; }
   }
   fe_running = 0;
   d->frozen = d->settling = 0;
   r->steps = d->nstep - n0;
   r->time = d->time - t0;
   r->dt = mm.opt.dt;
-  r->kinetic = fe_kineticEnergy(m, d);
+  r->kinetic = settling_energy(m, d);
+  double spin = spin_imbalance(m, d);
   d->time = t0;
   d->nstep = n0;
-  memset(d->qvel, 0, sizeof(double) * (size_t)m->ndof);
+  for (int j = 0; j < m->ndof; j++) if (!is_spin(m, j)) d->qvel[j] = 0;
   d->frame_valid = 0;
   if (status == FE_DIVERGED) snprintf(err, errlen, "settle %s", d->message);
   else if (status == FE_INTERRUPTED) snprintf(err, errlen, "settle interrupted");
+  else if (!r->converged) {
+    snprintf(err, errlen, "settle did not converge in %g s: kinetic energy %.3g J (at rest: below %.3g J, "
+             "an rms velocity of %g m/s), wheelset spin torque imbalance %.3g N m (below %.3g N m); the "
+             "state reached is kept, settle again or give a longer time", tmax, r->kinetic,
+             tol.energy, SETTLE_VRMS, spin, tol.spin);
+    status = FE_ERROR;
+  }
   return status;
 }

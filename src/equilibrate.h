@@ -30,8 +30,12 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
 
 // Settles a running simulation where it stands: the vehicle held at its place on the track (the
 // frame does not advance; in a constant curve or on straight track that is the same as running on),
-// every DOF critically damped on top of all forces, until the kinetic energy is below kinetic_tol
-// of the weight x 1 m or tmax has passed. Velocities are zeroed at the end; time is left as it was.
+// every DOF critically damped on top of all forces, until the kinetic energy of every DOF but the
+// wheelsets' spin is below 1/2 M (1e-4 m/s)^2 (an rms velocity of 0.1 mm/s, M the vehicle's mass)
+// and the spin torques balance to 1e-5 N m per kg of the vehicle (the spin perturbation settles to
+// the rolling radius the wheelset runs on: it is kept). Other velocities are zeroed at the end;
+// time is left as it was. FE_ERROR (err says so, with the kinetic energy) when tmax passes first;
+// the state reached is kept. r->kinetic: that kinetic energy [J].
 int fe_settle(const feModel *m, feData *d, double tmax, feEquilReport *r, char *err, size_t errlen);
 
 #endif

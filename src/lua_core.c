@@ -34,6 +34,7 @@ typedef struct {
   feData d;
   feRecorder rec;
   feSpeed speed;          // speed profile (x, v carved after the handle), if any
+  feRunStats total;       // all runs since the simulation was made or reset
   int valid;
 } SimHandle;
 
@@ -352,6 +353,18 @@ static int l_simulation(lua_State *L) {
   h->m.irr = irr;
   h->m.speed = nspeed ? &h->speed : NULL;
   h->m.s_start = field_number(L, 2, "start", 0, "simulation");
+  lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
+  if (!lua_isnil(L, -1)) {
+    h->m.track_ends = 1;
+    h->m.track_s0 = field_number(L, 2, "track_s0", 0, "simulation");
+    h->m.track_s1 = field_number(L, 2, "track_s1", 0, "simulation");
+    if (!(h->m.track_s1 > h->m.track_s0))
+      return luaL_error(L, "simulation: the track's range %g to %g m is empty", h->m.track_s0, h->m.track_s1);
+  }
+  lua_pop(L, 1);
+  h->m.irr_fade_in = field_number(L, 2, "fade_in", 0, "simulation");
+  if (!(h->m.irr_fade_in >= 0) || !isfinite(h->m.irr_fade_in))
+    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", h->m.irr_fade_in);
   h->m.track_refresh = field_number(L, 2, "track_refresh", 0.2, "simulation");
   h->m.track_gauge = field_number(L, 2, "gauge", 1.435, "simulation");
   h->m.hold_speed = field_number(L, 2, "hold_speed", 0, "simulation");
@@ -379,8 +392,8 @@ static int sim_free(lua_State *L) {
 static int sim_tostring(lua_State *L) {
   SimHandle *h = luaL_checkudata(L, 1, SIM_MT);
   if (!h->valid) lua_pushliteral(L, "ferro.Sim (closed)");
-  else lua_pushfstring(L, "ferro.Sim (t = %f s, s = %f m, %d steps)", h->d.time, h->d.dist,
-                       (int)h->d.nstep);
+  else lua_pushfstring(L, "ferro.Sim (t = %f s, s = %f m, %d steps)", h->d.time,
+                       h->m.s_start + h->d.dist, (int)h->d.nstep);
   return 1;
 }
 
@@ -430,13 +443,15 @@ static int sim_unit(lua_State *L) {
   return 1;
 }
 
-/* sim:record(path, {channel names}, by_distance, interval) */
+/* sim:record(path, {channel names}, by_distance, interval, step) -> interval used, steps a row:
+   the interval on the grid of step (seconds or metres a step; nil: as asked, fe_recorderGrid) */
 static int sim_record(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   const char *path = luaL_checkstring(L, 2);
   luaL_checktype(L, 3, LUA_TTABLE);
   int by_distance = lua_toboolean(L, 4);
-  double interval = luaL_checknumber(L, 5);
+  long long nsteps;
+  double interval = fe_recorderGrid(luaL_checknumber(L, 5), luaL_optnumber(L, 6, 0), &nsteps);
   int n = (int)luaL_len(L, 3);
   feChannel *ch = lua_newuserdatauv(L, sizeof(feChannel) * (size_t)(n + 1), 0);
   const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
@@ -453,7 +468,9 @@ static int sim_record(lua_State *L) {
   if (fe_recorderOpen(&h->rec, path, ch, names, units, n, by_distance, interval, err,
                       sizeof(err)) != FE_OK)
     return luaL_error(L, "%s", err);
-  return 0;
+  lua_pushnumber(L, interval);
+  lua_pushinteger(L, (lua_Integer)nsteps);
+  return 2;
 }
 
 static int sim_close_record(lua_State *L) {
@@ -463,7 +480,7 @@ static int sim_close_record(lua_State *L) {
 }
 
 static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
-  lua_createtable(L, 0, 8);
+  lua_createtable(L, 0, 9);
   lua_pushinteger(L, (lua_Integer)st->steps); lua_setfield(L, -2, "steps");
   lua_pushnumber(L, st->wall); lua_setfield(L, -2, "wall");
   lua_pushnumber(L, st->simulated); lua_setfield(L, -2, "simulated");
@@ -474,7 +491,8 @@ static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
   lua_pushinteger(L, (lua_Integer)h->rec.rows); lua_setfield(L, -2, "rows");
 }
 
-/* sim:run(time_end, dist_end, progress) -> stats, status ("ok", "interrupted", "diverged"), msg */
+/* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
+   "interrupted", "diverged", "off_track"), msg. dist_end is a distance run (|d->dist|) */
 static int sim_run(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL),
@@ -485,8 +503,16 @@ static int sim_run(lua_State *L) {
     return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
   feRunStats st;
   int status = fe_run(&h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
+  feRunStats *tot = &h->total;
+  tot->steps += st.steps;
+  tot->wall += st.wall;
+  tot->simulated += st.simulated;
+  tot->realtime_ratio = tot->wall > 0 ? tot->simulated / tot->wall : HUGE_VAL;
+  push_stats(L, h, tot);
   push_stats(L, h, &st);
-  lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" : "diverged");
+  lua_setfield(L, -2, "last");
+  lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" :
+                    status == FE_OFF_TRACK ? "off_track" : "diverged");
   lua_pushstring(L, h->d.message);
   return 3;
 }
@@ -496,7 +522,7 @@ static int sim_settle(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   feEquilReport r;
   char err[FE_ERRLEN];
-  if (fe_settle(&h->m, &h->d, luaL_optnumber(L, 2, 10), &r, err, sizeof(err)) != FE_OK)
+  if (fe_settle(&h->m, &h->d, luaL_optnumber(L, 2, 30), &r, err, sizeof(err)) != FE_OK)
     return luaL_error(L, "%s", err);
   lua_createtable(L, 0, 4);
   lua_pushinteger(L, (lua_Integer)r.steps); lua_setfield(L, -2, "iterations");
@@ -506,13 +532,16 @@ static int sim_settle(lua_State *L) {
   return 1;
 }
 
-/* sim:clock() -> time, distance, steps */
+/* sim:clock() -> time, position of the vehicle's reference on the track, steps, distance run, speed */
 static int sim_clock(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   lua_pushnumber(L, h->d.time);
-  lua_pushnumber(L, h->d.dist);
+  lua_pushnumber(L, h->m.s_start + h->d.dist);
   lua_pushinteger(L, (lua_Integer)h->d.nstep);
-  return 3;
+  lua_pushnumber(L, h->d.dist);
+  double accel;
+  lua_pushnumber(L, h->m.speed ? fe_speedAt(h->m.speed, h->d.time, h->d.dist, &accel) : h->d.speed);
+  return 5;
 }
 
 static int sim_set_speed(lua_State *L) {
@@ -528,6 +557,7 @@ static int sim_reset(lua_State *L) {
   double speed = h->d.speed;
   fe_resetData(&h->m, &h->d);
   h->d.speed = speed;
+  memset(&h->total, 0, sizeof(h->total));
   return 0;
 }
 

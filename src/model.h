@@ -24,7 +24,8 @@ typedef enum {            // status codes of engine functions
   FE_OK = 0,
   FE_ERROR = 1,           // bad input; message in the err buffer
   FE_DIVERGED = 2,        // the integration left its sane bounds; diagnosis in d->message
-  FE_INTERRUPTED = 3      // stopped by fe_interrupt (Ctrl-C)
+  FE_INTERRUPTED = 3,     // stopped by fe_interrupt (Ctrl-C)
+  FE_OFF_TRACK = 4        // the vehicle ran past an end of the described track (d->message)
 } feStatus;
 
 typedef struct {          // numerical options, fixed for a model
@@ -81,6 +82,9 @@ typedef struct feModel {
   const struct feIrregularity *irr; // rail irregularities (irregularity.h), NULL: none
   const struct feSpeed *speed;      // speed profile (speed.h), NULL: constant d->speed
   double s_start;         // abscissa of the vehicle's reference (x = 0) at distance 0 [m]
+  int track_ends;         // 1: the run stops at the ends of the described track, track_s0 and track_s1
+  double track_s0, track_s1;  // described range of the track [m] (with track_ends)
+  double irr_fade_in;     // irregularities rise from 0 over the first this many metres run [m] (0: none)
   double track_refresh;   // exact track frames every this many metres, Taylor steps between [m]
   double track_gauge;     // the gauge of the contact geometry tables [m]
   double hold_speed;      // > 0: each carbody is held at the running speed by a longitudinal

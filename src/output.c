@@ -106,7 +106,7 @@ static double felt_acceleration(const feModel *m, const feData *d, int i, int k)
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
   switch (ch.kind) {
     case FE_CH_TIME: return d->time;
-    case FE_CH_DIST: return d->dist;
+    case FE_CH_DIST: return m->s_start + d->dist;   // position on the track
     case FE_CH_QPOS: return d->qpos[ch.index];
     case FE_CH_QVEL: return d->qvel[ch.index];
     case FE_CH_QACC: return d->qacc[ch.index];
@@ -116,6 +116,14 @@ double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
     case FE_CH_FELT: return felt_acceleration(m, d, ch.index / 3, ch.index % 3);
     default: return NAN;
   }
+}
+
+double fe_recorderGrid(double interval, double step, long long *nsteps) {
+  *nsteps = 0;
+  if (!(step > 0) || !isfinite(step) || !(interval > 0) || !isfinite(interval)) return interval;
+  double n = fmax(1, floor(interval / step + 0.5));
+  *nsteps = (long long)n;
+  return n * step;
 }
 
 int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const char *const *names,

@@ -36,6 +36,11 @@ typedef struct {
 int fe_channelParse(const feModel *m, const char *name, feChannel *ch, const char **unit);
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch);
 
+// the sampling interval that falls on the step grid: the nearest whole number of steps (at least
+// one) of `step` (dt for a rate in time, |V| dt for a spacing along the track at constant speed),
+// written to *nsteps; step <= 0 (speed not constant): the interval as asked, *nsteps = 0
+double fe_recorderGrid(double interval, double step, long long *nsteps);
+
 // opens the file and writes the header; names[i] labels channel i
 int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const char *const *names,
                     const char *const *units, int n, int by_distance, double interval,

@@ -105,6 +105,17 @@ void fe_trackBodyLoads(const feModel *m, feData *d, double g) {
   }
 }
 
+/* fade-in factor of the irregularities after |dist| metres run, f = smoothstep5(|dist| / L), and its
+   derivative along the direction of running (so that the rate is V (f r' + df r)) */
+static void fade_in(const feModel *m, const feData *d, double *f, double *df) {
+  double L = m->irr_fade_in, u = L > 0 ? fabs(d->dist) / L : 1;
+  *f = 1;
+  *df = 0;
+  if (u >= 1) return;
+  *f = fe_smoothstep5(u);
+  *df = 30 * u * u * (u - 1) * (u - 1) / L * (d->dist < 0 ? -1 : 1);
+}
+
 void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], double rate[2][2]) {
   int b = m->wheelset_body[w];
   memset(rail, 0, 4 * sizeof(double));
@@ -118,10 +129,11 @@ void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], 
   if (m->irr) {
     feIrrPoint p;
     fe_irr_at(m->irr, body_s(m, d, b), (int *)&d->irr_hint[w], &p);
-    double V = d->speed;
-    rail[0][0] += p.yl; rail[0][1] += p.zl;
-    rail[1][0] += p.yr; rail[1][1] += p.zr;
-    rate[0][0] = V * p.dyl; rate[0][1] = V * p.dzl;
-    rate[1][0] = V * p.dyr; rate[1][1] = V * p.dzr;
+    double V = d->speed, f, df;
+    fade_in(m, d, &f, &df);
+    rail[0][0] += f * p.yl; rail[0][1] += f * p.zl;
+    rail[1][0] += f * p.yr; rail[1][1] += f * p.zr;
+    rate[0][0] = V * (f * p.dyl + df * p.yl); rate[0][1] = V * (f * p.dzl + df * p.zl);
+    rate[1][0] = V * (f * p.dyr + df * p.yr); rate[1][1] = V * (f * p.dzr + df * p.zr);
   }
 }

@@ -11,7 +11,11 @@ Sim.__name = "ferro.Simulation"
 
 local DOFS = { "x", "y", "z", "phi", "chi", "psi" }
 local SIM_FIELDS = util.set { "vehicle", "track", "speed", "dt", "contact", "creep", "mu", "contact_options",
-                              "start", "track_refresh", "hold_speed" }
+                              "start", "track_refresh", "hold_speed", "fade_in" }
+
+-- irregularities rise from 0 over the first this many metres of a simulation (smoothstep5 of the
+-- distance run): the vehicle, equilibrated on smooth rails, starts at its static loads
+local FADE_IN = 50
 
 -- speed = 30, or a profile { time = { ... }, v = { ... } } / { distance = { ... }, v = { ... } }
 local function read_speed(t)
@@ -64,18 +68,33 @@ function simulation.new(t)
                  -- would slow a free vehicle); false: a free vehicle; a number: its frequency [Hz]
                  hold_speed = t.hold_speed == false and 0 or util.number(t.hold_speed == true and {} or t, "hold_speed", "ferro.simulation",
                                                                          { default = 0.5, positive = true }) }
+  opts.fade_in = util.number(t, "fade_in", "ferro.simulation", { default = FADE_IN, nonneg = true })
+  if t.track and t.track:length() ~= math.huge then     -- runs stop at the ends of the track
+    local info = t.track:info()
+    opts.track_s0, opts.track_s1 = info.s0, info.s1
+  end
   if profile then for k, val in pairs(profile) do opts[k] = val end end
   local ok, h = pcall(core.simulation, model, opts, setup, t.track and t.track._h)
   if not ok then fail("%s", h) end
-  return setmetatable({ _h = h, vehicle = v, speed = profile and "profile" or speed, dt = dt, time = 0, distance = 0,
-                        contact = t.contact, track = t.track,
-                        stats = { steps = 0, wall = 0, simulated = 0, realtime_ratio = 0, min_substep = 0 } },
-                      Sim)
+  local sim = setmetatable({ _h = h, vehicle = v, speed = profile and "profile" or speed, dt = dt, time = 0,
+                             start = opts.start, distance = opts.start, distance_run = 0, fade_in = opts.fade_in,
+                             contact = t.contact, track = t.track }, Sim)
+  sim:_zero_stats()
+  return sim
+end
+
+-- statistics before any run (sim.stats covers every run since the simulation was made or reset)
+function Sim:_zero_stats()
+  local function zero() return { steps = 0, wall = 0, simulated = 0, realtime_ratio = 0, steps_per_second = 0,
+                                 min_substep = 0, rows = 0 } end
+  self.stats = zero()
+  self.stats.last = zero()
 end
 
 function Sim:__tostring()
-  return string.format("simulation of %q: t = %.6g s, s = %.6g m, V = %g m/s, dt = %g s", self.vehicle.name,
-                       self.time, self.distance, self.speed, self.dt)
+  local _, _, _, _, V = self._h:clock()
+  return string.format("simulation of %q: t = %.6g s, s = %.6g m, V = %.6g m/s%s, dt = %g s", self.vehicle.name,
+                       self.time, self.distance, V, self.speed == "profile" and " (profile)" or "", self.dt)
 end
 
 -- sim:set{ ["1.1.1.y"] = 0.002, ["1.1.1.dpsi"] = 0 }
@@ -143,10 +162,11 @@ function Sim:record(t)
   util.check_fields(t, RECORD_FIELDS, "record")
   if type(t.file) ~= "string" then fail("record: field 'file' must be a file name") end
   if (t.every == nil) == (t.rate == nil) then fail("record: give either 'every' (metres) or 'rate' (Hz)") end
-  local by_distance, interval = false, nil
+  local by_distance, interval, step = false, nil, self.dt
   if t.every ~= nil then
     by_distance, interval = true, util.number(t, "every", "record", { positive = true })
     if self.speed == 0 then fail("record: 'every' samples along the track, but the simulation runs at rest; use 'rate'") end
+    step = self.speed ~= "profile" and math.abs(self.speed) * self.dt or nil   -- metres a step
   else
     interval = 1 / util.number(t, "rate", "record", { positive = true })
   end
@@ -163,9 +183,20 @@ function Sim:record(t)
       end
     end
   end
-  local ok, err = pcall(self._h.record, self._h, t.file, channels, by_distance, interval)
-  if not ok then fail("%s", err) end
-  self.recording = { file = t.file, channels = channels }
+  local ok, used, nsteps = pcall(self._h.record, self._h, t.file, channels, by_distance, interval, step)
+  if not ok then fail("%s", used) end
+  -- rows fall on the step grid: the interval is the nearest whole number of steps
+  local rec = { file = t.file, channels = channels, interval = used, steps = nsteps > 0 and nsteps or nil }
+  local key, unit, value = "rate", "Hz", 1 / used
+  if by_distance then key, unit, value = "every", "m", used end
+  rec[key], rec.requested = value, t[key]
+  if math.abs(used - interval) > 1e-9 * interval then
+    rec.warning = string.format("record: %s = %.6g %s is not a whole number of steps (dt = %g s%s): using %s = %.6g %s "
+                                .. "(%d steps), so that every row falls on a step", key, t[key], unit, self.dt,
+                                by_distance and string.format(", %.6g m a step", step) or "", key, value, unit, nsteps)
+    io.stderr:write(rec.warning, "\n")
+  end
+  self.recording = rec
   return self
 end
 
@@ -176,7 +207,7 @@ local RUN_FIELDS = util.set { "time", "distance", "progress" }
 function Sim:run(t)
   local time_end, dist_end
   local h = self._h
-  local t0, s0 = h:clock()
+  local t0, _, _, run0 = h:clock()
   if t == nil then
     if not self._target then fail("run: give { time = } or { distance = }") end
     time_end, dist_end = self._target[1], self._target[2]
@@ -186,32 +217,37 @@ function Sim:run(t)
     if t.time ~= nil then time_end = t0 + util.number(t, "time", "run", { positive = true }) end
     if t.distance ~= nil then
       if self.speed == 0 then fail("run: a distance needs a speed (the simulation runs at rest)") end
-      dist_end = math.abs(s0) + util.number(t, "distance", "run", { positive = true })
+      dist_end = math.abs(run0) + util.number(t, "distance", "run", { positive = true })
     end
   end
   self._target = { time_end, dist_end }
   local progress = t and t.progress
   if progress == nil then progress = core.isatty(2) end
   local stats, status, msg = h:run(time_end, dist_end, progress)
-  self.time, self.distance = h:clock()
-  self.stats = stats
+  self.time, self.distance, _, self.distance_run = h:clock()
+  self.stats = stats                  -- every run so far; stats.last: this one
   if status == "interrupted" then
     error(string.format("interrupted at t = %.6g s, s = %.6g m; output flushed, state kept: sim:run() finishes the run",
                         self.time, self.distance), 2)
   elseif status == "diverged" then
     local where = self.recording and ("; output up to the divergence is in " .. self.recording.file) or ""
     error("simulation " .. msg .. where, 2)
+  elseif status == "off_track" then
+    local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
+    error("simulation " .. msg .. where, 2)
   end
   self._target = nil
-  return stats
+  return stats.last
 end
 
--- sim:settle{ time = 10 }: the vehicle settles where it stands on the track (held in place, all DOFs
+-- sim:settle{ time = 30 }: the vehicle settles where it stands on the track (held in place, all DOFs
 -- critically damped, every force acting), e.g. at the start of a run in a curve; velocities end at 0
+-- but the wheelsets' spin perturbation (part of the rolling state). An error when it does not
+-- settle within the time (the state reached is kept)
 function Sim:settle(t)
   t = t or {}
   util.check_fields(t, util.set { "time" }, "settle")
-  local ok, r = pcall(self._h.settle, self._h, util.number(t, "time", "settle", { default = 10, positive = true }))
+  local ok, r = pcall(self._h.settle, self._h, util.number(t, "time", "settle", { default = 30, positive = true }))
   if not ok then fail("%s", r) end
   return r
 end
@@ -223,7 +259,9 @@ end
 
 function Sim:reset()
   self._h:reset()
-  self.time, self.distance = 0, 0
+  self.time, self.distance, _, self.distance_run = self._h:clock()
+  self._target = nil
+  self:_zero_stats()
 end
 
 simulation.Sim = Sim

@@ -9,6 +9,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -19,6 +20,7 @@
 
 static const char *ferro_bin;  // $FERRO
 static char tmpdir[64];        // HOME of the prompt sessions, and scripts
+static const char *session_dir;  // working directory of the next session (NULL: this one)
 
 /*---------------------------------------------------------------- helpers */
 
@@ -171,6 +173,13 @@ static int session_start(Session *s, const char *home, const char *arg1, const c
     setenv("TERM", "dumb", 1);
     setenv("INPUTRC", "/dev/null", 1);
     unsetenv("FERRO_INIT");
+    if (session_dir) {   // the models folder and the binary stay found from another folder
+      static char models[4096], bin[4096];
+      if (getcwd(models, sizeof(models) - 8)) strcat(models, "/models");
+      setenv("FERRO_MODELS", models, 1);
+      if (realpath(ferro_bin, bin)) ferro_bin = bin;
+      if (chdir(session_dir) != 0) _exit(126);
+    }
     execlp(ferro_bin, ferro_bin, arg1, arg2, (char *)NULL);
     _exit(127);
   }
@@ -364,6 +373,55 @@ static void test_no_home(void) {
   CHECK(session_end(s, WAIT_MS) == 0);
 }
 
+/* the README's session at the prompt, typed as printed: each line gives its prompt back (">> " where
+   the README continues a statement) and no error; run in a folder of its own (it writes run.csv) */
+static void test_readme_session(void) {
+  static char readme[1 << 16];
+  char dir[128];
+  CHECK(read_file("README.md", readme, sizeof(readme)) > 0);
+  char *start = strstr(readme, "## A first what-if at the prompt"), *end = NULL;
+  if (start) start = strstr(start, "```\n");
+  if (start) end = strstr(start += 4, "```");
+  CHECK(start && end);
+  if (!start || !end) return;
+  *end = '\0';
+  snprintf(dir, sizeof(dir), "%s/readme", tmpdir);
+  mkdir(dir, 0700);
+  Session *s = &sess;
+  session_dir = dir;
+  CHECK(session_start(s, NULL, NULL, NULL));
+  session_dir = NULL;
+  CHECK(expect_prompt(s));
+  int lines = 0;
+  for (char *line = start, *next; *line; line = next) {
+    char *nl = strchr(line, '\n');
+    next = nl ? nl + 1 : line + strlen(line);
+    if (nl) *nl = '\0';
+    int cont = !strncmp(line, ">> ", 3);
+    if (!cont && strncmp(line, "> ", 2)) continue;    // "$ ./ferro" and output lines
+    char keys[1024];
+    snprintf(keys, sizeof(keys), "%s\n", line + (cont ? 3 : 2));
+    size_t from = s->mark;
+    type_keys(s, keys);
+    int more = !strncmp(next, ">> ", 3);              // the README goes on with this statement
+    int ok = expect(s, more ? "\n>> " : "\n> ", 60000);
+    char *out = s->text + (from < s->mark ? from : s->mark), saved = s->text[s->mark];
+    s->text[s->mark] = '\0';
+    int clean = !strstr(out, "stdin:") && !strstr(out, "stack traceback");
+    if (!clean) printf("#   README line \"%s\" gave:\n#   %s\n", line, out);
+    s->text[s->mark] = saved;
+    CHECK(ok && clean);
+    lines++;
+  }
+  CHECK(lines >= 10);
+  type_keys(s, "os.exit(0)\n");
+  CHECK(session_end(s, WAIT_MS) == 0);
+  char csv[160];
+  snprintf(csv, sizeof(csv), "%s/run.csv", dir);
+  unlink(csv);
+  rmdir(dir);
+}
+
 /*---------------------------------------------------------------- the command line, through pipes */
 
 typedef struct {
@@ -516,6 +574,7 @@ int main(void) {
   T_RUN(test_interactive_script);
   T_RUN(test_no_home);
   T_RUN(test_simulation_interrupt);
+  T_RUN(test_readme_session);
   remove_tmpdir();
   return t_done();
 }

@@ -78,7 +78,7 @@ function T.steady_state_holds_after_a_full_turn(t)
   for i, n in ipairs(names) do early[i] = sim:get(n) end
   sim:run { distance = 2 * math.pi * R }
   for i, n in ipairs(names) do
-    t.near(sim:get(n), early[i], 1e-6, string.format("%s after %.0f m (a full turn more) = at 100 m", n, sim.distance))
+    t.near(sim:get(n), early[i], 1e-6, string.format("%s after %.0f m (a full turn more) = at 100 m", n, sim.distance_run))
   end
 end
 
@@ -154,7 +154,7 @@ function T.stop_and_reverse_at_low_speed_in_a_curve(t)
   t.check(range > 100, string.format("curving creep forces present: |Fy| up to %.0f N", range))
   -- (the speed profile has corners at 20, 30 and 40 s: the forces' slopes change there)
   t.check(jump < 0.1 * range, string.format("smooth: largest second difference %.1f N against %.0f N", jump, range))
-  t.check(math.abs(sim.distance) < 0.01, string.format("back where it started: s = %.4f m", sim.distance))
+  t.check(math.abs(sim.distance - 300) < 0.01, string.format("back where it started: s = %.4f m", sim.distance))
 end
 
 -- the rail profile changes along the track (60E1 at 1:40, then 1:20 from s = 100 m over 20 m): the
