@@ -38,15 +38,16 @@ local function simulate(r, dt, record)
                  every = r.every, rate = r.rate, contact = { "1.1.1" } }
   end
   local ok, err = pcall(sim.run, sim, { distance = r.distance, progress = false })
+  local rec = sim.recording      -- the sampling used: rows fall on the step grid
   sim:close()
-  return ok, err, sim
+  return ok, err, sim, rec and (rec.rate or r.V / rec.every)
 end
 
 print(string.format("Table 2 - %s contact (Polach), Manchester vehicle 1, R = %g m curve with transitions and irregularities", model, R))
 print(string.format("%-9s %10s %14s %14s %16s %16s", "variant", "speed", "nominal step", "minimal step", "output sampling", "real time ratio"))
 for i, r in ipairs(runs) do
-  local ok, err, sim = simulate(r, r.dt, true)
-  local sampling = r.rate and string.format("%g Hz", r.rate) or string.format("%g Hz", r.V / r.every)
+  local ok, err, sim, hz = simulate(r, r.dt, true)
+  local sampling = string.format("%.4g Hz", hz)
   if ok then
     print(string.format("%-9d %8g m/s %12.3g s %12.3g s %16s %16.2f", i, r.V, r.dt,
       sim.stats.min_substep > 0 and sim.stats.min_substep or r.dt, sampling, sim.stats.realtime_ratio))
