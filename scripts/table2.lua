@@ -32,21 +32,22 @@ local runs = {
 local function simulate(r, dt, record)
   local sim = ferro.simulation { vehicle = v, track = track, speed = r.V, dt = dt, start = r.start,
                                  contact = model, creep = "polach" }
-  if r.start > 0 then sim:settle { time = 5 } end
+  if r.start > 0 then sim:settle() end      -- at most 30 s; an error if it does not settle
   if record then
     sim:record { file = string.format("%s/run_%g_%s.csv", out, r.V, r.rate and "50Hz" or "22mm"),
                  every = r.every, rate = r.rate, contact = { "1.1.1" } }
   end
   local ok, err = pcall(sim.run, sim, { distance = r.distance, progress = false })
+  local rec = sim.recording      -- the sampling used: rows fall on the step grid
   sim:close()
-  return ok, err, sim
+  return ok, err, sim, rec and (rec.rate or r.V / rec.every)
 end
 
 print(string.format("Table 2 - %s contact (Polach), Manchester vehicle 1, R = %g m curve with transitions and irregularities", model, R))
 print(string.format("%-9s %10s %14s %14s %16s %16s", "variant", "speed", "nominal step", "minimal step", "output sampling", "real time ratio"))
 for i, r in ipairs(runs) do
-  local ok, err, sim = simulate(r, r.dt, true)
-  local sampling = r.rate and string.format("%g Hz", r.rate) or string.format("%g Hz", r.V / r.every)
+  local ok, err, sim, hz = simulate(r, r.dt, true)
+  local sampling = string.format("%.4g Hz", hz)
   if ok then
     print(string.format("%-9d %8g m/s %12.3g s %12.3g s %16s %16.2f", i, r.V, r.dt,
       sim.stats.min_substep > 0 and sim.stats.min_substep or r.dt, sampling, sim.stats.realtime_ratio))
