@@ -182,6 +182,8 @@ static void e5_offset_cycle_and_the_table_reach(void) {
                                    { 5.0, 0.307 }, { 6.0, 0.395 }, { 7.0, 0.492 }, { 7.5, 0.623 } };
   feProfile w, rail;
   feWheelRail g;
+  NEED_DATA("en15302/profile_RUIC519A.txt");
+  NEED_DATA("en15302/profile_SUIC519A.txt");
   if (!CHECK(fe_profile_load(&w, data_path("en15302/profile_RUIC519A.txt"),
                              &(feProfileOpts){ .kind = FE_WHEEL, .unit_mm = 1 }, err, sizeof err) == 0)) return;
   if (!CHECK(fe_profile_load(&rail, data_path("en15302/profile_SUIC519A.txt"),
