@@ -65,6 +65,40 @@ function T.klingel_wavelength_of_a_coned_wheelset(t)
   end
 end
 
+-- the same on real coned profiles (ferro.profile.cone on 60E1 1:40), multi-Hertzian contact: the
+-- tabulated rigid solution gives the rolling radius difference dr = 2 gamma_e y (the roll's shift of
+-- the contacts included), the roll phi = phi' y, the contact half-distance b and the radius r; the
+-- creep-free motion is then Klingel's with the conicity measured against the wheel's shift at rail
+-- level, gamma = gamma_e / (1 + r phi'): lambda = 2 pi sqrt(r b (1 + r phi') / gamma_e)
+function T.klingel_wavelength_on_coned_profiles(t)
+  local rail = ferro.profile.uic60 { incline = 1 / 40 }
+  local track = ferro.track { rail = rail, ferro.straight { length = 600 } }
+  for _, gamma in ipairs { 0.02, 0.05, 0.1, 0.2, 0.4 } do
+    local wheel = ferro.profile.cone { conicity = gamma, r0 = R0 }
+    local geo = ferro.contact_geometry { wheel = wheel, rail = rail }
+    local y = 1e-3
+    local ge = (geo:delta_r(y) - geo:delta_r(-y)) / (4 * y)
+    local dphi = (geo:rigid(y).phi - geo:rigid(-y).phi) / (2 * y)
+    local centred = geo:rigid(0).left[1]
+    local b = 1.36 / 2 - wheel:info().y_back + centred.s_wheel
+    local v = ferro.vehicle { name = "coned wheelset" }
+    local ws = v:wheelset { mass = 1500, inertia = { 800, 100, 800 }, r0 = R0, wheel = wheel }
+    v:connect(v.track, ws, ferro.spring { at = { 0, 0, R0 }, k = { 1e5, 0, 0 } })
+    v:equilibrate { contact = "multi-hertz", track = track }
+    local sim = ferro.simulation { vehicle = v, track = track, speed = 5, contact = "multi-hertz", creep = "linear" }
+    sim:set { ["0.0.1.y"] = 0.002, ["0.0.1.phi"] = geo:rigid(0.002).phi }
+    local file = string.format("%s/klingel_profile_%g.csv", t.tmpdir, gamma)
+    sim:record { file = file, every = 0.005, channels = { "0.0.1.y" } }
+    sim:run { distance = 150 }
+    sim:close()
+    local L, n = wavelength(file)
+    local expect = 2 * math.pi * math.sqrt(centred.r * b * (1 + centred.r * dphi) / ge)
+    t.check(n >= 5, string.format("cone %g on 60E1: %d periods", gamma, n))
+    t.near_rel(L, expect, 0.01, string.format("cone %g on 60E1: gamma_e %.4f, r phi' %.4f, b %.4f m: wavelength %.4f m, Klingel %.4f m",
+                                            gamma, ge, centred.r * dphi, b, L, expect))
+  end
+end
+
 -- rigid bogie (wheelsets at +-a held rigidly in lateral and yaw): the quasi-static creep balance with
 -- the same kinematics gives lambda = 2 pi sqrt(r0 b (1 + (f22/f11) q a^2/b^2) / gamma), q = 1 / (1 - k),
 -- k = gamma r0 / b (the lateral slip of the roll rate); Klingel's rigid-bogie formula is its k = 0,
