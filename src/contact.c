@@ -321,7 +321,9 @@ static void cone_wheel(const feContact *c, int w, int side, const feWheelsetKin 
 /* one wheel of either model, outputs finished; what limits the step added to st */
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                           Stiffness *st) {
-  memset(r, 0, sizeof(*r));
+  memset(r->force, 0, sizeof(r->force));    // the patches are written as they come
+  memset(r->out, 0, sizeof(r->out));
+  r->npatch = 0;
   if (c->kind == FE_CONTACT_CONE) cone_wheel(c, w, side, k, r, st);
   else multihertz_wheel(c, w, side, k, r, st);
   finish_outputs(side, r);

@@ -240,7 +240,7 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
       prev = nc++;
       top = gi;
     } else if (isfinite(gi)) {
-      top = fmax(top, gi);
+      if (gi > top) top = gi;
       last = gi;
     }
     gm2 = gm1;
@@ -472,14 +472,16 @@ feZone fe_zone_lerp(const feZone *a, const feZone *b, double t) {
    two zones that split one region carry together about what one zone would */
 static double load_measure(double p) { return p * sqrt(p); }
 
-double fe_zone_indentation(const feZone *z) {
-  double d1 = z->depth, d2 = fmax(z->depth2, d1), pen = z->pen;
-  if (!(pen > d1)) return z->weight * pen;
+static double indentation(const feZone *z, double pen) {
+  double d1 = z->depth, d2 = fmax(z->depth2, d1);
+  if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
   double x1 = load_measure(d1), x2 = load_measure(fmin(pen, d2));
   double x = x1 + z->share * (x2 - x1 + z->share2 * (load_measure(fmax(pen, d2)) - load_measure(d2)));
   double c = cbrt(x);
   return z->weight * c * c;
 }
+
+double fe_zone_indentation(const feZone *z) { return indentation(z, z->pen); }
 
 /* A group of zones taken for one zone of the blend: its member in each of up to four lists (table
    corners, or rail profiles), and a key to pair it by (the members' mean rail position). */
@@ -621,16 +623,18 @@ int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dph
 int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone) {
   int m = 0;
   for (int k = 0; k < n; k++) {
-    feZone z = all[k];
-    z.pen = -(z.gap + dz);
-    z.pen = fe_zone_indentation(&z);
-    if (!(z.pen > 0)) continue;
-    int i;                                        /* keep the deepest, sorted */
-    if (m < maxzone) i = m++;
-    else if (zone[maxzone - 1].pen >= z.pen) continue;
-    else i = maxzone - 1;
-    while (i > 0 && zone[i - 1].pen < z.pen) { zone[i] = zone[i - 1]; i--; }
-    zone[i] = z;
+    double pen = -(all[k].gap + dz);
+    if (!(pen > 0)) continue;
+    int i = m;
+    if (m == maxzone) {                  /* full: replace the shallowest if this one is deeper */
+      i = 0;
+      for (int j = 1; j < m; j++) if (zone[j].pen < zone[i].pen) i = j;
+    }
+    double eff = indentation(&all[k], pen);
+    if (!(eff > 0) || (m == maxzone && !(eff > zone[i].pen))) continue;
+    zone[i] = all[k];
+    zone[i].pen = eff;
+    if (m < maxzone) m++;
   }
   return m;
 }

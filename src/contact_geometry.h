@@ -115,7 +115,7 @@ void fe_wheelrail_pose(const feWheelRail *g, int side, double y, double z, doubl
 /* Contact zones of wheel `side` displaced by (dy, dz) and rolled by dphi about its tape point, all
    in TRACK axes (dy + left, dz + up, dphi + raises the left side), as fe_wheelrail_pose gives them.
    Interpolated from the tables; writes the zones with an indentation pen = fe_zone_indentation > 0
-   (at most maxzone) and returns their number. No allocation. */
+   (the deepest maxzone) and returns their number. No allocation. */
 int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        feZone *zone, int maxzone);
 
@@ -132,8 +132,8 @@ int fe_wheelrail_blend(const feZone *a, int na, const feZone *b, int nb, double 
 /* Every zone of the tables at the pose (no indentation filter, pen unset); at most FE_MAXBLEND. */
 int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dphi, feZone *zone);
 
-/* The zones of a list that are in contact with the wheel at dz: pen = fe_zone_indentation > 0, the
-   deepest first when more than maxzone are. Returns their number. */
+/* The zones of a list that are in contact with the wheel at dz: pen = fe_zone_indentation > 0 (the
+   deepest maxzone when more are). Returns their number. */
 int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone);
 
 /* Same zones computed directly from the profiles (slow; used to build the tables): every local minimum
