@@ -1,7 +1,7 @@
 -- Runs one Lua test file inside the ferro binary: the file returns a table of named test
 -- functions; each gets a fresh `t` with near/check/check_error helpers, t.data (a reference data file,
--- or a skip when it is absent) and t.skip. Prints TAP lines and a closing "N passed, N failed,
--- N skipped" line.
+-- or a skip when it is absent) and t.skip. Every assertion is one TAP line; a test function that
+-- asserts nothing (and does not skip) fails. Prints a closing "N passed, N failed, N skipped" line.
 local path = arg[1]
 local chunk = assert(loadfile(path))
 local tests = chunk()
@@ -82,7 +82,7 @@ for _, name in ipairs(names) do
     n = n + 1; skipped = skipped + 1
     print(string.format("ok %d - %s # SKIP %s", n, current, (err.reason:gsub("\n", " "))))
   elseif not ok then report(false, "raised an error", tostring(err))
-  elseif n == before then report(true, "ran without error") end
+  elseif n == before then report(false, "checks nothing", "a test function must assert what it tests (t.check, t.near, ...)") end
 end
 print("1.." .. n)
 print(string.format("%d passed, %d failed, %d skipped", pass, fail, skipped))
