@@ -1,7 +1,6 @@
 /* fe_compile (see compile.h): checks every input, then fills the flat arrays of the model and the
    arrays derived from them. Nothing here runs in the time loop. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <string.h>
 

@@ -4,15 +4,15 @@
 #include "conicity.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
+#include "model.h"      // feStatus
 
 #define NQUAD 4000   /* midpoint nodes in the phase variable */
 
-#define fail(...) fe_fail(-1, __VA_ARGS__)
+#define fail(...) fe_fail(FE_ERROR, __VA_ARGS__)
 
 int fe_deltar_init(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen) {
   memset(d, 0, sizeof *d);
@@ -54,12 +54,6 @@ static int node(const feDeltaR *d, double y) {
   return lo;
 }
 
-double fe_deltar_eval(const feDeltaR *d, double y) {
-  int i = node(d, y);
-  double t = (y - d->y[i]) / (d->y[i + 1] - d->y[i]);
-  return d->dr[i] + t * (d->dr[i + 1] - d->dr[i]);
-}
-
 /* S(y): exact integral of the piecewise linear Δr */
 static double integral(const feDeltaR *d, double y) {
   int i = node(d, y);
@@ -95,7 +89,7 @@ double fe_conicity_reach(const feDeltaR *d) {
 
 int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge) {
   double m;
-  if (!(amp > 0) || cycle_centre(d, amp, &m)) return -1;
+  if (!(amp > 0) || cycle_centre(d, amp, &m)) return FE_ERROR;
   double C = 0.5 * (integral(d, m + amp) + integral(d, m - amp)), I = 0, h = M_PI / NQUAD;
   for (int k = 0; k < NQUAD; k++) {  /* y = m + amp sin t, dy = amp cos t dt */
     double t = -M_PI / 2 + (k + 0.5) * h, q = C - integral(d, m + amp * sin(t));

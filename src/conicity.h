@@ -16,15 +16,14 @@ typedef struct {
   double *S;      /* running integral of dr from y[0] [m^2] (n) */
 } feDeltaR;
 
-/* From a table (copied). Returns 0, or -1 with a message. */
+/* From a table (copied). FE_OK, or FE_ERROR with a message. */
 int fe_deltar_init(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen);
 /* From the rigid solution of a wheelset on its track (its whole lateral grid). */
 int fe_deltar_from_wheelrail(feDeltaR *d, const feWheelRail *g, char *err, size_t errlen);
 void fe_deltar_free(feDeltaR *d);
-double fe_deltar_eval(const feDeltaR *d, double y);
 
 /* Equivalent conicity at amplitude amp [m] (half the peak-to-peak lateral motion of the limit cycle).
-   Writes tan(γe) (0 when Δr is flat over the whole cycle). Returns 0, or -1 if the cycle leaves the
+   Writes tan(γe) (0 when Δr is flat over the whole cycle). FE_OK, or FE_ERROR if the cycle leaves the
    table (its centre m, where S(m + amp) = S(m - amp), would put an end beyond the first or last node).
    Wavelength of the motion: λ = 2π sqrt(e0 r0 / tanγe) for half contact distance e0. */
 int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge);

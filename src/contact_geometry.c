@@ -4,11 +4,11 @@
 #include "contact_geometry.h"
 
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
+#include "model.h"      // feStatus
 
 #define WHEEL_STEP 1e-4     /* wheel sampling step of the gap scan [m] */
 #define MATCH_DU 2e-3       /* zones of table nodes next in y closer than this on the rail are the
@@ -20,7 +20,7 @@
 #define ROLL_FIRST 1e-3     /* first half width of the roll bracket [rad] */
 #define ROLL_MAX 0.256      /* widest roll tried [rad] (ROLL_FIRST doubled 8 times) */
 
-#define fail(...) fe_fail(-1, __VA_ARGS__)
+#define fail(...) fe_fail(FE_ERROR, __VA_ARGS__)
 
 static double pick(double v, double dflt) { return v != 0 ? v : dflt; }
 

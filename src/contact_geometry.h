@@ -102,7 +102,7 @@ typedef struct {
   feRigid *rig;               /* rigid solution at y = dy_lo + i ddy (ndy) */
 } feWheelRail;
 
-/* Builds everything once (about a second). Returns 0, or -1 with a message. */
+/* Builds everything once (about a second). FE_OK, or FE_ERROR with a message. */
 int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, size_t errlen);
 void fe_wheelrail_free(feWheelRail *g);
 

@@ -6,7 +6,6 @@
 
 #include <math.h>
 
-static const double PI = 3.14159265358979323846;
 static const double G_MIN = 1e-7;   /* smallest semi-axis ratio the solver searches */
 
 void fe_ellip_kebd(double g, double *K, double *E, double *B, double *D) {
@@ -22,7 +21,7 @@ void fe_ellip_kebd(double g, double *K, double *E, double *B, double *D) {
     a = an;
     w *= 2.0;
   }
-  double kK = PI / (2.0 * a);
+  double kK = M_PI / (2.0 * a);
   double dD = kK * (0.5 + d0 / (4.0 * (1.0 + g)) * sum);
   double bB = kK - dD;
   if (K) *K = kK;
@@ -97,7 +96,7 @@ static void axes(feHertz *h, double c, double sg, double N, double delta) {
   else { h->a = c * sg; h->b = c / sg; }
   h->N = N;
   h->delta = delta;
-  h->p0 = 3.0 * N / (2.0 * PI * c * c);
+  h->p0 = 3.0 * N / (2.0 * M_PI * c * c);
   h->kn = 1.5 * N / delta;
 }
 
@@ -115,7 +114,7 @@ int fe_hertz_mn(double A, double B, double *m, double *n) {
   if (st) return st;
   clear(&h, A, B);
   if ((st = shape(A, B, &h))) return st;
-  *m = cbrt(2.0 * h.E / (PI * h.g * h.g));
+  *m = cbrt(2.0 * h.E / (M_PI * h.g * h.g));
   *n = *m * h.g;
   return FE_HERTZ_OK;
 }
@@ -126,7 +125,7 @@ int fe_hertz_force(double A, double B, double Estar, double N, feHertz *h) {
   if (st || (st = shape(A, B, h))) return st;
   if (!(N > 0.0)) return FE_HERTZ_NOCONTACT;
   double sg = sqrt(h->g), s = A + B;
-  double c = cbrt(3.0 * N * h->E / (2.0 * PI * Estar * s * sg));
+  double c = cbrt(3.0 * N * h->E / (2.0 * M_PI * Estar * s * sg));
   axes(h, c, sg, N, c * c * h->g * s * h->K / h->E);
   return FE_HERTZ_OK;
 }
@@ -138,7 +137,7 @@ int fe_hertz_approach(double A, double B, double Estar, double delta, feHertz *h
   if (!(delta > 0.0)) return FE_HERTZ_NOCONTACT;
   double sg = sqrt(h->g), s = A + B;
   double c = sqrt(delta * h->E / (h->g * s * h->K));
-  axes(h, c, sg, 2.0 * PI / 3.0 * Estar * s * c * c * c * sg / h->E, delta);
+  axes(h, c, sg, 2.0 * M_PI / 3.0 * Estar * s * c * c * c * sg / h->E, delta);
   return FE_HERTZ_OK;
 }
 
@@ -183,7 +182,7 @@ int fe_hertz_force_tab(const feHertzTable *t, double A, double B, double Estar, 
   h->g = v[0] * v[0];
   h->K = h->E = NAN;   /* not tabulated */
   if (!(N > 0.0)) return FE_HERTZ_NOCONTACT;
-  double s = A + B, c = v[1] * cbrt(3.0 * N / (2.0 * PI * Estar * s));
+  double s = A + B, c = v[1] * cbrt(3.0 * N / (2.0 * M_PI * Estar * s));
   axes(h, c, v[0], N, c * c * s * v[2]);
   return FE_HERTZ_OK;
 }
@@ -198,7 +197,7 @@ int fe_hertz_approach_tab(const feHertzTable *t, double A, double B, double Esta
   h->K = h->E = NAN;
   if (!(delta > 0.0)) return FE_HERTZ_NOCONTACT;
   double s = A + B, c = sqrt(delta / (s * v[2]));
-  axes(h, c, v[0], 2.0 * PI / 3.0 * Estar * s * c * c * c * v[3], delta);
+  axes(h, c, v[0], 2.0 * M_PI / 3.0 * Estar * s * c * c * c * v[3], delta);
   return FE_HERTZ_OK;
 }
 

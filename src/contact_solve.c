@@ -1,10 +1,10 @@
 /* fe_contactSolve (see contact_solve.h): Newton on the two wheel loads for (z, phi) with a
    finite-difference Jacobian, alternated with a secant search of the free-rolling spin. */
 #include <math.h>
-#include <stdio.h>
 #include <string.h>
 
 #include "contact_solve.h"
+#include "error.h"
 
 typedef struct {
   const feContact *c;
@@ -96,12 +96,10 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   Problem p = { .c = c, .w = w, .s = s };
   memset(out, 0, sizeof(*out));
   if (!(s->load > 0) || !(s->V != 0) || !(s->r0 > 0)) {
-    snprintf(err, errlen, "solve: load, speed and r0 must be > 0");
-    return -1;
+    return fe_fail(FE_ERROR, err, errlen, "solve: load, speed and r0 must be > 0");
   }
   if (s->wheel != FE_LEFT && s->wheel != FE_RIGHT) {
-    snprintf(err, errlen, "solve: wheel must be FE_LEFT or FE_RIGHT, got %d", s->wheel);
-    return -1;
+    return fe_fail(FE_ERROR, err, errlen, "solve: wheel must be FE_LEFT or FE_RIGHT, got %d", s->wheel);
   }
   p.q[1] = s->y;
   p.q[5] = s->yaw;
@@ -115,13 +113,11 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   for (int pass = 0; pass < 4; pass++) {    // loads and spin are weakly coupled
     int n = s->fix_roll ? solve_one_load(&p, s->wheel) : solve_loads(&p);
     if (n < 0) {
-      snprintf(err, errlen, "solve: the wheel loads did not converge at y = %g m", s->y);
-      return -1;
+      return fe_fail(FE_ERROR, err, errlen, "solve: the wheel loads did not converge at y = %g m", s->y);
     }
     int m = s->fix_omega ? 0 : solve_spin(&p);
     if (m < 0) {
-      snprintf(err, errlen, "solve: no free-rolling spin found at y = %g m", s->y);
-      return -1;
+      return fe_fail(FE_ERROR, err, errlen, "solve: no free-rolling spin found at y = %g m", s->y);
     }
     total += n + m;
   }
@@ -130,5 +126,5 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   out->phi = p.q[3];
   out->omega = s->V / s->r0 + p.v[4];
   out->iterations = total;
-  return 0;
+  return FE_OK;
 }

@@ -5,7 +5,6 @@
 
 #include <math.h>
 
-static const double PI = 3.14159265358979323846;
 
 /* flexibilities L1, L2, L3 [m/Pa] reproducing Kalker's linear theory, then the chosen weighting */
 static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double L[3]) {
@@ -13,7 +12,7 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
   double xi = in->xi, eta = in->eta, phi = in->phi;
   L[0] = 8.0 * a / (3.0 * k->C11 * G);
   L[1] = 8.0 * a / (3.0 * k->C22 * G);
-  L[2] = PI * a * sqrt(a / b) / (4.0 * k->C23 * G);
+  L[2] = M_PI * a * sqrt(a / b) / (4.0 * k->C23 * G);
   if (in->flex == FE_FASTSIM_FLEX1) {
     double n = sqrt(xi * xi + eta * eta + c * c * phi * phi);
     double l1 = (fabs(xi) * L[0] + fabs(eta) * L[1] + c * fabs(phi) * L[2]) / n;
@@ -23,7 +22,7 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
     double muN = in->mu * in->N, cx = muN / (c * c * G * k->C11), cy = muN / (c * c * G * k->C22);
     double cp = muN / (c * c * G * k->C23);   /* c * (saturating spin) */
     double f = sqrt((xi * xi + eta * eta + c * c * phi * phi) / (cx * cx + cy * cy + cp * cp));
-    double w = f < 3.0 ? f / 3.0 : 1.0, ps = phi * 3.0 * PI * a / 32.0;
+    double w = f < 3.0 ? f / 3.0 : 1.0, ps = phi * 3.0 * M_PI * a / 32.0;
     double lc = (xi * xi + eta * eta + ps * ps) / (xi * xi / L[0] + eta * eta / L[1] + ps * ps / L[2]);
     for (int i = 0; i < 3; i++) L[i] = (1.0 - w) * L[i] + w * lc;
   }

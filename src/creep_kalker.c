@@ -4,7 +4,6 @@
 
 #include <math.h>
 
-static const double PI = 3.14159265358979323846;
 
 /* rows: a/b = 0.1 ... 1.0, then b/a = 0.9 ... 0.1; per coefficient C11, C22, C23, C33 the values at
    nu = 0, 0.25, 0.5. C11-C23: Kalker's Table E.3; C33: doc/reference 2.2 (from memory of the same
@@ -71,15 +70,15 @@ static void table(int wide, double g, double nu, double c[4]) {
 /* Kalker's asymptotes for g -> 0 (C33: pi^2/(16(1-nu)g) for a << b, held constant for a >> b) */
 static void asymptote(int wide, double g, double nu, const double c01[4], double c[4]) {
   if (wide) {
-    c[0] = PI * PI / (4 * (1 - nu));
-    c[1] = PI * PI / 4;
-    c[2] = PI * sqrt(g) / (3 * (1 - nu)) * (1 + nu * (log(16 / g) - 5));
-    c[3] = PI * PI / (16 * (1 - nu) * g);
+    c[0] = M_PI * M_PI / (4 * (1 - nu));
+    c[1] = M_PI * M_PI / 4;
+    c[2] = M_PI * sqrt(g) / (3 * (1 - nu)) * (1 + nu * (log(16 / g) - 5));
+    c[3] = M_PI * M_PI / (16 * (1 - nu) * g);
   } else {
     double L = log(16 / (g * g)), ln4 = log(4.0);
-    c[0] = 2 * PI / ((L - 2 * nu) * g) * (1 + (3 - ln4) / (L - 2 * nu));
-    c[1] = 2 * PI / g * (1 + (1 - nu) * (3 - ln4) / ((1 - nu) * L + 2 * nu)) / ((1 - nu) * L + 2 * nu);
-    c[2] = 2 * PI / (3 * g * sqrt(g) * ((1 - nu) * L - 2 + 4 * nu));
+    c[0] = 2 * M_PI / ((L - 2 * nu) * g) * (1 + (3 - ln4) / (L - 2 * nu));
+    c[1] = 2 * M_PI / g * (1 + (1 - nu) * (3 - ln4) / ((1 - nu) * L + 2 * nu)) / ((1 - nu) * L + 2 * nu);
+    c[2] = 2 * M_PI / (3 * g * sqrt(g) * ((1 - nu) * L - 2 + 4 * nu));
     c[3] = c01 ? c01[3] : 0;
   }
 }

@@ -5,7 +5,6 @@
 #include <math.h>
 
 
-static const double PI = 3.14159265358979323846;
 
 /* Polach's spin weight K_M(eps_M): 2|eps|/3 for small eps, -> 0 for large (pure spin, full slip) */
 static double spin_weight(double em) {
@@ -26,8 +25,8 @@ void fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResul
   double F = 0.0;
   if (s > 0.0) {
     double cjj = fe_norm2(k->C11 * sx / s, k->C22 * sy / s);
-    double eps = 0.25 * G * PI * a * b * cjj * sc / Qmu, ea = kA * eps;
-    F = 2.0 * Qmu / PI * (ea / (1.0 + ea * ea) + atan(kS * eps));
+    double eps = 0.25 * G * M_PI * a * b * cjj * sc / Qmu, ea = kA * eps;
+    F = 2.0 * Qmu / M_PI * (ea / (1.0 + ea * ea) + atan(kS * eps));
   }
   double ks = 1.0 + 6.3 * (1.0 - exp(-a / b));
   double em = 8.0 / 3.0 * G * b * sqrt(a * b) * k->C23 * syc / (Qmu * ks);

@@ -1,9 +1,12 @@
 /* Error messages of the engine: functions that fail write what went wrong into a caller's buffer
-   and return a status code (never exit, never longjmp). */
+   and return a status code (feStatus: FE_OK, FE_ERROR, ...; never exit, never longjmp). One buffer
+   size for every message, FE_ERRLEN. */
 #ifndef FERRO_ERROR_H
 #define FERRO_ERROR_H
 
 #include <stddef.h>
+
+#define FE_ERRLEN 256   // size of every error-message buffer [bytes]
 
 // formats the message into err (if err and errlen) and returns code
 int fe_fail(int code, char *err, size_t errlen, const char *fmt, ...)

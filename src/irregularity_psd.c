@@ -2,23 +2,17 @@
    German formulas of doc/track.md §7, a splitmix64 generator, a radix-2 FFT to evaluate the
    harmonic sum on the sampling grid. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
 
+#include "error.h"
 #include "irregularity_psd.h"
 #include "model.h"
 #include "quadrature.h"
 
-static int fail(char *err, size_t errlen, const char *fmt, ...) {
-  va_list ap;
-  va_start(ap, fmt);
-  if (err && errlen) vsnprintf(err, errlen, fmt, ap);
-  va_end(ap);
-  return FE_ERROR;
-}
+#define fail(...) fe_fail(FE_ERROR, __VA_ARGS__)
 
 /* ---- spectra ---- */
 

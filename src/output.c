@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "error.h"
 #include "output.h"
 #include "step.h"
 #include "track_frame.h"
@@ -131,20 +132,17 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
                     char *err, size_t errlen) {
   memset(r, 0, sizeof(*r));
   if (!(interval > 0) || !isfinite(interval)) {
-    snprintf(err, errlen, "record: the sampling interval must be > 0, got %g", interval);
-    return FE_ERROR;
+    return fe_fail(FE_ERROR, err, errlen, "record: the sampling interval must be > 0, got %g", interval);
   }
   r->file = fopen(path, "w");
   if (!r->file) {
-    snprintf(err, errlen, "record: cannot open '%s' for writing: %s", path, strerror(errno));
-    return FE_ERROR;
+    return fe_fail(FE_ERROR, err, errlen, "record: cannot open '%s' for writing: %s", path, strerror(errno));
   }
   r->buffer = malloc(1 << 20);
   r->channel = malloc(sizeof(feChannel) * (size_t)(n ? n : 1));
   if (!r->buffer || !r->channel) {
     fe_recorderClose(r);
-    snprintf(err, errlen, "record: out of memory");
-    return FE_ERROR;
+    return fe_fail(FE_ERROR, err, errlen, "record: out of memory");
   }
   setvbuf(r->file, r->buffer, _IOFBF, 1 << 20);
   memcpy(r->channel, ch, sizeof(feChannel) * (size_t)n);

@@ -5,15 +5,15 @@
 
 #include <ctype.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
+#include "model.h"      // feStatus
 
 #define MIN_POINTS 5
 
-#define fail(...) fe_fail(-1, __VA_ARGS__)
+#define fail(...) fe_fail(FE_ERROR, __VA_ARGS__)
 
 /* ---------------------------------------------------------------- spline */
 

@@ -39,7 +39,7 @@ typedef struct {
   int top_at_origin;     /* rail: the top of rail is z = 0 of the file (EN 15302 files), not its highest point */
 } feProfileOpts;
 
-/* Build from points (y strictly increasing, in m). Returns 0, or -1 with a message in err. */
+/* Build from points (y strictly increasing, in m). FE_OK, or FE_ERROR with a message in err. */
 int fe_profile_from_points(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen);
 void fe_profile_free(feProfile *p);

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <time.h>
 
+#include "error.h"
 #include "interrupt.h"
 #include "run.h"
 #include "step.h"
@@ -46,11 +47,11 @@ static int on_track(const feModel *m, feData *d, int lead, int trail) {
   double s = m->s_start + d->dist, s_lead = s + m->body_pos[3 * lead], s_trail = s + m->body_pos[3 * trail];
   int past_end = d->speed > 0 && s_lead > m->track_s1, past_start = d->speed < 0 && s_trail < m->track_s0;
   if (!past_end && !past_start) return FE_OK;
-  snprintf(d->message, sizeof(d->message), "ran past the %s of the track (s = %.6g to %.6g m, %.6g m long) "
-           "at t = %.6g s: leading body %s at s = %.6g m, trailing body %s at s = %.6g m",
-           past_end ? "end" : "start", m->track_s0, m->track_s1, m->track_s1 - m->track_s0, d->time,
-           fe_bodyName(m, lead), s_lead, fe_bodyName(m, trail), s_trail);
-  return FE_OFF_TRACK;
+  return fe_fail(FE_OFF_TRACK, d->message, sizeof(d->message),
+                 "ran past the %s of the track (s = %.6g to %.6g m, %.6g m long) "
+                 "at t = %.6g s: leading body %s at s = %.6g m, trailing body %s at s = %.6g m",
+                 past_end ? "end" : "start", m->track_s0, m->track_s1, m->track_s1 - m->track_s0, d->time,
+                 fe_bodyName(m, lead), s_lead, fe_bodyName(m, trail), s_trail);
 }
 
 /* end reached, within half a step (so 40 s at dt = 2.5e-4 s is exactly 160000 steps) */

@@ -1,7 +1,6 @@
 /* The design track (track.h): building its four channels from segments or tables, with the input
    checks; evaluation at s; the local geometric terms of a connection; plane position for plots. */
 #include <math.h>
-#include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -382,12 +381,6 @@ void fe_track_geometric(const feTrack *t, double s_c, double r_ax, double r_bx, 
   cant_roll(t->b0, cb, pb);
   out->phi = pb[0] - pa[0];
   out->dphi = pb[1] - pa[1];
-}
-
-void fe_track_rel_point(const feTrackRel *rel, double rho_y, double rho_z, double g[3]) {
-  g[0] = -rel->psi * rho_y - rel->grade * rho_z;
-  g[1] = rel->y - rel->phi * rho_z;
-  g[2] = rel->z + rel->phi * rho_y;
 }
 
 void fe_track_xy(const feTrack *t, double s, double *X, double *Y) {

@@ -120,10 +120,6 @@ void fe_track_at(const feTrack *t, double s, feTrackCursor *cur, feTrackPoint *p
 void fe_track_geometric(const feTrack *t, double s_c, double r_ax, double r_bx, feTrackCursor *cur,
                         feTrackRel *out);
 
-// Extra relative displacement g (b minus a) of a connection point at rho = (r_ax, y, z above rail
-// level), in the track frame at s_a: g = (-psi y - grade z, G_h - phi z, G_v + phi y).
-void fe_track_rel_point(const feTrackRel *rel, double rho_y, double rho_z, double g[3]);
-
 // 1 when the track is straight and level with a constant gauge everywhere (no frame terms at all)
 int fe_track_is_straight(const feTrack *t);
 

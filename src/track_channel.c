@@ -128,10 +128,6 @@ double fe_chan_start(const feTrackChannel *ch) {
   return ch->n > 1 ? ch->brk[1] : 0;
 }
 
-double fe_chan_end(const feTrackChannel *ch) {
-  return ch->n > 1 ? ch->brk[ch->n - 1] : 0;
-}
-
 int fe_chan_find(const feTrackChannel *ch, double s, int *hint) {
   const double *b = ch->brk;
   int i = hint ? *hint : 0;

@@ -23,9 +23,8 @@ int fe_chan_push(feTrackChannel *ch, double s0, double s1, const double coef[FE_
 int fe_chan_finish(feTrackChannel *ch);
 void fe_chan_free(feTrackChannel *ch);
 
-// start and end of the described range (first and last finite breaks) [m]
+// start of the described range (the first finite break) [m]
 double fe_chan_start(const feTrackChannel *ch);
-double fe_chan_end(const feTrackChannel *ch);
 
 // index of the piece holding s; *hint (may be NULL) is the piece of the previous query, updated
 int fe_chan_find(const feTrackChannel *ch, double s, int *hint);

@@ -116,7 +116,7 @@ static void fade_in(const feModel *m, const feData *d, double *f, double *df) {
   *df = 30 * u * u * (u - 1) * (u - 1) / L * (d->dist < 0 ? -1 : 1);
 }
 
-void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], double rate[2][2]) {
+void fe_trackRails(const feModel *m, feData *d, int w, double rail[2][2], double rate[2][2]) {
   int b = m->wheelset_body[w];
   memset(rail, 0, 4 * sizeof(double));
   memset(rate, 0, 4 * sizeof(double));
@@ -128,7 +128,7 @@ void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], 
   }
   if (m->irr) {
     feIrrPoint p;
-    fe_irr_at(m->irr, body_s(m, d, b), (int *)&d->irr_hint[w], &p);
+    fe_irr_at(m->irr, body_s(m, d, b), &d->irr_hint[w], &p);
     double V = d->speed, f, df;
     fade_in(m, d, &f, &df);
     rail[0][0] += f * p.yl; rail[0][1] += f * p.zl;

@@ -4,11 +4,13 @@
    en15302/; skipped when absent). */
 #include "t.h"
 #include "conicity.h"
+#include "error.h"
+#include "model.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static char err[256];
+static char err[FE_ERRLEN];
 
 /* reads up to 4 numeric columns of a data file (mm as stored); returns the row count */
 static int read_columns(const char *rel, double c[4][200]) {
@@ -37,7 +39,7 @@ static void cone_gives_its_conicity(void) {
     NEAR(t, 0.15, 1e-4);
   }
   double t;
-  CHECK(fe_conicity_en15302(&d, 0.0101, &t) == -1);  /* cycle leaves the table */
+  CHECK(fe_conicity_en15302(&d, 0.0101, &t) == FE_ERROR);  /* cycle leaves the table */
   fe_deltar_free(&d);
 }
 
@@ -194,7 +196,8 @@ static void e5_offset_cycle_and_the_table_reach(void) {
   if (!CHECK(fe_wheelrail_build(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
   feDeltaR d;
   CHECK(fe_deltar_from_wheelrail(&d, &g, err, sizeof err) == 0);
-  NEAR(fe_deltar_eval(&d, 0), -1e-3, 1e-6);
+  NEAR(d.y[d.n / 2], 0, 1e-12);                 /* the centre node, y = 0: Δr = -1 mm there */
+  NEAR(d.dr[d.n / 2], -1e-3, 1e-6);
   for (int i = 0; i < (int)(sizeof ref / sizeof ref[0]); i++) {
     double t = -1, tol = fmin(0.05, 0.5 * ref[i][1]);
     CHECK(fe_conicity_en15302(&d, ref[i][0] * 1e-3, &t) == 0);
@@ -203,10 +206,10 @@ static void e5_offset_cycle_and_the_table_reach(void) {
   }
   double t = -1, reach = fe_conicity_reach(&d);
   printf("# E5 with Δr over ±8.5 mm: cycles fit up to %.3f mm amplitude\n", reach * 1e3);
-  CHECK(fe_conicity_en15302(&d, 0.0082, &t) == -1);   /* was 0 with tan ge = 0 */
+  CHECK(fe_conicity_en15302(&d, 0.0082, &t) == FE_ERROR);   /* was 0 with tan ge = 0 */
   CHECK(reach > 0.0075 && reach < 0.0082);
   CHECK(fe_conicity_en15302(&d, reach * (1 - 1e-6), &t) == 0 && t > 0.6);
-  CHECK(fe_conicity_en15302(&d, reach * (1 + 1e-3), &t) == -1);
+  CHECK(fe_conicity_en15302(&d, reach * (1 + 1e-3), &t) == FE_ERROR);
   fe_deltar_free(&d);
   fe_wheelrail_free(&g);
   fe_profile_free(&w);

@@ -5,9 +5,10 @@
 #include <string.h>
 
 #include "contact.h"
+#include "error.h"
 #include "t.h"
 
-static char err[256];
+static char err[FE_ERRLEN];
 static const double Q0 = 54.6e3;      /* static wheel load of the Manchester vehicle 1 [N] */
 
 typedef struct {

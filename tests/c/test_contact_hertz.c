@@ -4,7 +4,6 @@
 #include "contact_hertz.h"
 #include "t.h"
 
-static const double PI = 3.14159265358979323846;
 
 static void test_elliptic_integrals(void) {
   /* m = k^2 = 1 - g^2 -> K(m), E(m) (Abramowitz & Stegun 17.3; 25-digit values); column 0 is g */
@@ -22,14 +21,14 @@ static void test_elliptic_integrals(void) {
   }
   double K, E, B, D;
   fe_ellip_kebd(1.0, &K, &E, &B, &D);
-  NEAR(K, PI / 2, 1e-15);
-  NEAR(E, PI / 2, 1e-15);
-  NEAR(B, PI / 4, 1e-15);
-  NEAR(D, PI / 4, 1e-15);
+  NEAR(K, M_PI / 2, 1e-15);
+  NEAR(E, M_PI / 2, 1e-15);
+  NEAR(B, M_PI / 4, 1e-15);
+  NEAR(D, M_PI / 4, 1e-15);
   /* no cancellation near the circle: D - B = (K - 2E + g^2 K)/k^2 -> 0 smoothly */
   fe_ellip_kebd(1.0 - 1e-12, &K, &E, &B, &D);
-  NEAR(D, PI / 4, 1e-11);
-  NEAR(B, PI / 4, 1e-11);
+  NEAR(D, M_PI / 4, 1e-11);
+  NEAR(B, M_PI / 4, 1e-11);
 }
 
 static void test_mn_table(void) {
@@ -43,7 +42,7 @@ static void test_mn_table(void) {
   };
   for (int i = 0; i < 9; i++) {
     /* A/B from theta exactly: cos(theta) = (B - A)/(A + B) with B = 1 */
-    double ct = cos(tab[i][0] * PI / 180.0), A = (1.0 - ct) / (1.0 + ct), m, n, g;
+    double ct = cos(tab[i][0] * M_PI / 180.0), A = (1.0 - ct) / (1.0 + ct), m, n, g;
     NEAR(A, tab[i][1], 6e-6);
     CHECK(fe_hertz_mn(A, 1.0, &m, &n) == FE_HERTZ_OK);
     NEAR(m, tab[i][3], 6e-5);
@@ -76,7 +75,7 @@ static void test_circle(void) {
   NEAR_REL(h.a, h.b, 1e-14);
   NEAR_REL(h.a, cbrt(3 * N * R / (4 * Es)), 1e-13);
   NEAR_REL(h.delta, h.a * h.a / R, 1e-13);
-  NEAR_REL(h.p0, 3 * N / (2 * PI * h.a * h.a), 1e-14);
+  NEAR_REL(h.p0, 3 * N / (2 * M_PI * h.a * h.a), 1e-14);
   NEAR_REL(h.kn, 2 * Es * h.a, 1e-12);   /* dN/d(delta) = 2 E* a */
 }
 
@@ -98,7 +97,7 @@ static void test_wheel_rail(void) {
   NEAR_REL(hs.a, h.b, 1e-12);
   NEAR_REL(hs.b, h.a, 1e-12);
   /* N = 3 p0 pi a b / 2 and delta = (A+B) b_minor^2 K/E */
-  NEAR_REL(h.N, 2 * PI * h.a * h.b * h.p0 / 3, 1e-14);
+  NEAR_REL(h.N, 2 * M_PI * h.a * h.b * h.p0 / 3, 1e-14);
   NEAR_REL(h.delta, (A + B) * h.b * h.b * h.K / h.E, 1e-12);
   /* concave wheel (hollow tread, lateral radius 0.5 m) on the 0.3 m crown: still positive B */
   CHECK(fe_hertz_curvatures(1 / 0.46, -1 / 0.5, 0, 1 / 0.3, &A, &B) == FE_HERTZ_OK);
@@ -111,7 +110,7 @@ static void test_wheel_rail(void) {
   CHECK(fe_hertz_force(1, 1, 0, N, &h) == FE_HERTZ_EMAT);
   CHECK(fe_hertz_force(1, 1, Es, 0, &h) == FE_HERTZ_NOCONTACT && h.a == 0 && h.N == 0);
   CHECK(fe_hertz_approach(1, 1, Es, -1e-6, &h) == FE_HERTZ_NOCONTACT && h.kn == 0);
-  NEAR(fe_hertz_wheel_curvature(0.5, PI / 3), 1.0, 1e-14);
+  NEAR(fe_hertz_wheel_curvature(0.5, M_PI / 3), 1.0, 1e-14);
 }
 
 static void test_approach_inverse(void) {

@@ -4,7 +4,6 @@
 #include "creep.h"
 #include "t.h"
 
-static const double PI = 3.14159265358979323846;
 
 static feCreepInput base(double a, double b) {
   return (feCreepInput){.a = a, .b = b, .N = 1e4, .mu = 0.3, .G = 82e9, .nu = 0.28};
@@ -25,8 +24,8 @@ static void test_linear_limit(void) {
       else NEAR_REL(f.Fy, l.Fy, 0.02);
       CHECK(f.slip == 0.0);
       /* the simplified theory's moment: (3 pi/32) G a^2 b C22 eta and -8 a^2 b^3 phi/(15 L3) */
-      double a = in.a, b = in.b, L3 = PI * a * sqrt(a / b) / (4 * l.coef.C23 * in.G);
-      if (n == 1) NEAR_REL(f.Mz, 3 * PI / 32 * in.G * a * a * b * l.coef.C22 * in.eta, 0.015);
+      double a = in.a, b = in.b, L3 = M_PI * a * sqrt(a / b) / (4 * l.coef.C23 * in.G);
+      if (n == 1) NEAR_REL(f.Mz, 3 * M_PI / 32 * in.G * a * a * b * l.coef.C22 * in.eta, 0.015);
       if (n == 2) NEAR_REL(f.Mz, -8 * a * a * b * b * b * in.phi / (15 * L3), 0.015);
     }
   }

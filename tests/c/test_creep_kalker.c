@@ -67,16 +67,16 @@ static void test_contact_runs(void) {
 }
 
 static void test_asymptotes(void) {
-  const double PI = 3.14159265358979323846, nu = 0.28;
+  const double nu = 0.28;
   feKalkerCoef k, lo, hi;
   /* a << b: C11 -> pi^2/(4(1-nu)), C22 -> pi^2/4 (Kalker) */
   fe_kalker_coef(1e-4, nu, &k);
-  NEAR_REL(k.C11, PI * PI / (4 * (1 - nu)), 1e-3);
-  NEAR_REL(k.C22, PI * PI / 4, 1e-3);
+  NEAR_REL(k.C11, M_PI * M_PI / (4 * (1 - nu)), 1e-3);
+  NEAR_REL(k.C22, M_PI * M_PI / 4, 1e-3);
   /* a >> b: C23 -> 2 pi/(3 g^1.5 ((1-nu) L - 2 + 4 nu)), L = ln(16/g^2) */
   double g = 1e-4, L = log(16 / (g * g));
   fe_kalker_coef(1 / g, nu, &k);
-  NEAR_REL(k.C23, 2 * PI / (3 * pow(g, 1.5) * ((1 - nu) * L - 2 + 4 * nu)), 2e-3);
+  NEAR_REL(k.C23, 2 * M_PI / (3 * pow(g, 1.5) * ((1 - nu) * L - 2 + 4 * nu)), 2e-3);
   /* continuous where the table meets the asymptotes, on both sides */
   for (int side = 0; side < 2; side++) {
     fe_kalker_coef(side ? 1 / 0.0999999 : 0.0999999, nu, &lo);

@@ -4,7 +4,6 @@
 #include "creep.h"
 #include "t.h"
 
-static const double PI = 3.14159265358979323846;
 
 static feCreepInput base(void) {
   return (feCreepInput){.a = 6e-3, .b = 4e-3, .N = 8e4, .mu = 0.3, .G = 82e9, .nu = 0.28};
@@ -48,9 +47,9 @@ static void test_eps_one(void) {
   feKalkerCoef k;
   fe_kalker_coef(in.a / in.b, in.nu, &k);
   in.kA = in.kS = 1.0;
-  in.xi = 4 * in.N * in.mu / (in.G * PI * in.a * in.b * k.C11);
+  in.xi = 4 * in.N * in.mu / (in.G * M_PI * in.a * in.b * k.C11);
   fe_creep(FE_CREEP_POLACH, &in, &p);
-  NEAR_REL(-p.Fx, 2 * in.mu * in.N / PI * (0.5 + PI / 4), 1e-12);
+  NEAR_REL(-p.Fx, 2 * in.mu * in.N / M_PI * (0.5 + M_PI / 4), 1e-12);
 }
 
 static void test_saturation_monotonic(void) {

@@ -1,12 +1,14 @@
 /* Tests of profile.c: the spline, the S1002 and 60E1 builders against the Manchester benchmark point
    lists (reference data, FERRO_DATA profiles/; skipped when absent), the cone, and the point-file reader's error messages. */
 #include "t.h"
+#include "error.h"
+#include "model.h"
 #include "profile.h"
 
 #include <stdlib.h>
 #include <string.h>
 
-static char err[256];
+static char err[FE_ERRLEN];
 
 /* largest normal distance [m] from the points of q (optionally shifted) to the curve p,
    over the points of q with y in [ylo, yhi] and z >= zlo */
@@ -163,17 +165,17 @@ static int load_text(const char *text, const char *path) {
 
 static void loader_reports_bad_files(void) {
   const char *path = "build/tests/bad_profile.txt";
-  CHECK(load_text("# two points\n0 0\n1 1\n", path) == -1);
+  CHECK(load_text("# two points\n0 0\n1 1\n", path) == FE_ERROR);
   CHECK(strstr(err, "bad_profile.txt") && strstr(err, "points"));
-  CHECK(load_text("0 0\n1 0\n2 0\n1.5 0\n3 0\n4 0\n", path) == -1);
+  CHECK(load_text("0 0\n1 0\n2 0\n1.5 0\n3 0\n4 0\n", path) == FE_ERROR);
   CHECK(strstr(err, "bad_profile.txt:4:") && strstr(err, "monotonic"));
-  CHECK(load_text("0 0\n1 0\n2 nan\n3 0\n4 0\n5 0\n", path) == -1);
+  CHECK(load_text("0 0\n1 0\n2 nan\n3 0\n4 0\n5 0\n", path) == FE_ERROR);
   CHECK(strstr(err, "bad_profile.txt:3:"));
-  CHECK(load_text("0 0\n1 0\n2 0\n3 0\n40 0\n41 0\n42 0\n", path) == -1);
+  CHECK(load_text("0 0\n1 0\n2 0\n3 0\n40 0\n41 0\n42 0\n", path) == FE_ERROR);
   CHECK(strstr(err, "bad_profile.txt:5:") && strstr(err, "gap"));
   CHECK(load_text("% ok\n0, 0\n1, 0\n2, 0\n3, 0\n4, 0\n", path) == 0);
   feProfile p;
-  CHECK(fe_profile_load(&p, "no/such/file.txt", NULL, err, sizeof err) == -1);
+  CHECK(fe_profile_load(&p, "no/such/file.txt", NULL, err, sizeof err) == FE_ERROR);
   CHECK(strstr(err, "no/such/file.txt") != NULL);
 }
 
