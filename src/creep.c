@@ -1,19 +1,45 @@
 /* creep.c - the entry point of the tangential contact problem (fe_creep: input checks, Kalker
-   coefficients, law selection, rolling direction, work measures) and the low-speed creepage helpers. */
+   coefficients, law selection from the registry of creep_law.h, rolling direction, work measures),
+   the names of the laws and FASTSIM variants, and the low-speed creepage helpers. */
 #include "creep.h"
 
 #include <math.h>
+#include <stddef.h>
 
+
+typedef struct {           /* a row of the registry (creep_law.h FE_CREEP_LAWS) */
+  int (*fn)(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out);
+  int slip;                /* 1: the law reports the slip area fraction */
+  const char *doc;
+} LawRow;
+
+static const LawRow laws[FE_CREEP_NLAW] = {
+#define FE_XROW(id, name, fn, slip, text) [FE_CREEP_##id] = { fe_creep_##fn, slip, text },
+  FE_CREEP_LAWS(FE_XROW)
+#undef FE_XROW
+};
+
+const char *const fe_creep_law_names[FE_CREEP_NLAW + 1] = {
+#define FE_XNAME(id, name, fn, slip, text) [FE_CREEP_##id] = name,
+  FE_CREEP_LAWS(FE_XNAME)
+#undef FE_XNAME
+  NULL
+};
+
+const char *const fe_fastsim_flex_names[FE_FASTSIM_NFLEX + 1] = {
+#define FE_XNAME(id, name, text) [FE_FASTSIM_##id] = name,
+  FE_FASTSIM_FLEXES(FE_XNAME)
+#undef FE_XNAME
+  NULL
+};
+
+const char *fe_creepLawDoc(int law) {
+  return law >= 0 && law < FE_CREEP_NLAW ? laws[law].doc : "unknown creep law";
+}
 
 static int eval(feCreepLaw law, const feCreepInput *in, const feKalkerCoef *k, feCreepResult *r) {
   r->slip = -1.0;
-  switch (law) {
-  case FE_CREEP_LINEAR: fe_creep_linear(in, k, r); return FE_CREEP_OK;
-  case FE_CREEP_SHE: fe_creep_she(in, k, r); return FE_CREEP_OK;
-  case FE_CREEP_POLACH: fe_creep_polach(in, k, r); return FE_CREEP_OK;
-  case FE_CREEP_FASTSIM: return fe_creep_fastsim(in, k, r);
-  default: return FE_CREEP_ELAW;
-  }
+  return laws[law].fn(in, k, r);
 }
 
 static int bad_input(const feCreepInput *in) {
@@ -50,7 +76,7 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   out->Fx = (1.0 - rev) * f.Fx + rev * bw.Fx;
   out->Fy = (1.0 - rev) * f.Fy + rev * bw.Fy;
   out->Mz = (1.0 - rev) * f.Mz + rev * bw.Mz;
-  out->slip = law == FE_CREEP_FASTSIM ? (1.0 - rev) * f.slip + rev * bw.slip : -1.0;
+  out->slip = laws[law].slip ? (1.0 - rev) * f.slip + rev * bw.slip : -1.0;
   out->Tg = fabs(out->Fx * in->xi) + fabs(out->Fy * in->eta);
   out->Tg_spin = fabs(out->Mz * in->phi);
   double muN = in->mu * in->N;

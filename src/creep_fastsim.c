@@ -1,7 +1,7 @@
 /* creep_fastsim.c - Kalker's FASTSIM (Kalker 1982, VSD 11:1-13) on the Hertz ellipse: elliptic strips
    marched from the leading edge, traction bound mu p with Hertz (elliptic, default) or parabolic
    pressure, three, one or blended flexibilities. Fixed-size stack arrays: no allocation. */
-#include "creep.h"
+#include "creep_law.h"
 
 #include <math.h>
 

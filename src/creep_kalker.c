@@ -1,6 +1,6 @@
 /* creep_kalker.c - Kalker's linear theory: the creep coefficients C11, C22, C23, C33 as functions of
    a/b and nu (Kalker 1990, Table E.3; C33 as given in doc/reference), and the linear creep forces. */
-#include "creep.h"
+#include "creep_law.h"
 
 #include <math.h>
 
@@ -105,9 +105,10 @@ int fe_kalker_coef(double aob, double nu, feKalkerCoef *kc) {
   return FE_CREEP_OK;
 }
 
-void fe_creep_linear(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
+int fe_creep_linear(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
   double c2 = in->a * in->b, c = sqrt(c2), G = in->G;
   out->Fx = -G * c2 * k->C11 * in->xi;
   out->Fy = -G * c2 * (k->C22 * in->eta + c * k->C23 * in->phi);
   out->Mz = G * c2 * c * (k->C23 * in->eta - c * k->C33 * in->phi);
+  return FE_CREEP_OK;
 }

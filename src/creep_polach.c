@@ -1,6 +1,6 @@
 /* creep_polach.c - Polach's creep force method (Polach 1999, VSD Suppl. 33:728-739, with spin; and the
    reduction factors kA, kS of Polach 2005, Wear 258:992-1000), and his falling friction law. */
-#include "creep.h"
+#include "creep_law.h"
 
 #include <math.h>
 
@@ -13,7 +13,7 @@ static double spin_weight(double em) {
   return fabs(em) * (d * d / 2.0 - d * d * d / 3.0 - 1.0 / 6.0) + q * sqrt(q) / 3.0;
 }
 
-void fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
+int fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
   double a = in->a, b = in->b, G = in->G, Q = in->N, mu = in->mu;
   double sx = in->xi, sy = in->eta, phi = in->phi;
   double kA = in->kA > 0.0 ? in->kA : FE_POLACH_KA, kS = in->kS > 0.0 ? in->kS : FE_POLACH_KS;
@@ -22,7 +22,7 @@ void fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResul
   out->Fx = out->Fy = out->Mz = 0.0;
   double syc = fabs(sy + phi * a) > fabs(sy) ? sy + phi * a : sy;   /* spin-corrected lateral */
   double sc = fe_norm2(sx, syc), s = fe_norm2(sx, sy), Qmu = Q * mu;
-  if (sc == 0.0 || !(Qmu > 0.0)) return;
+  if (sc == 0.0 || !(Qmu > 0.0)) return FE_CREEP_OK;
   double F = 0.0;
   if (s > 0.0) {
     double cjj = fe_norm2(k->C11 * sx / s, k->C22 * sy / s);
@@ -36,6 +36,7 @@ void fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResul
   out->Fy = -F * sy / sc + fys;
   double x = Flin / Qmu;
   out->Mz = Mlin * (x < 3.0 ? 1.0 - x / 3.0 + x * x / 27.0 : 1.0 / x);
+  return FE_CREEP_OK;
 }
 
 double fe_polach_friction(double mu0, double A, double B, double w) {
