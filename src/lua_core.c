@@ -12,7 +12,10 @@
 #include "conn.h"
 #include "contact.h"
 #include "equilibrate.h"
+#include "lua_contact.h"
 #include "lua_ferro.h"
+#include "lua_geometry.h"
+#include "lua_profile.h"
 #include "lua_util.h"
 #include "model.h"
 #include "output.h"
@@ -39,85 +42,38 @@ typedef struct {
 } SimHandle;
 
 int luaopen_ferro_core(lua_State *L);
-void fe_lua_contact_register(lua_State *L);
-void fe_lua_track_register(lua_State *L);
-const struct feContact *fe_lua_checkcontact(lua_State *L, int i);
 
-/* ---------- reading the spec ---------- */
-
-static double field_number(lua_State *L, int t, const char *key, double def, const char *where) {
-  lua_getfield(L, t, key);
-  double v = def;
-  if (!lua_isnil(L, -1)) {
-    if (!lua_isnumber(L, -1))
-      luaL_error(L, "%s: field '%s' must be a number, got %s", where, key, luaL_typename(L, -1));
-    v = lua_tonumber(L, -1);
-  }
-  lua_pop(L, 1);
-  return v;
-}
-
-static int field_int(lua_State *L, int t, const char *key, int def, const char *where) {
-  double v = field_number(L, t, key, def, where);
-  if (v != floor(v)) luaL_error(L, "%s: field '%s' must be an integer, got %g", where, key, v);
-  return (int)v;
-}
-
-/* reads up to n numbers of the array t[key] into out (missing entries stay as they are) */
-static void field_vector(lua_State *L, int t, const char *key, double *out, int n, const char *where) {
-  lua_getfield(L, t, key);
-  if (lua_istable(L, -1)) {
-    for (int i = 0; i < n; i++) {
-      if (lua_geti(L, -1, i + 1) != LUA_TNIL) {
-        if (!lua_isnumber(L, -1))
-          luaL_error(L, "%s: field '%s[%d]' must be a number", where, key, i + 1);
-        out[i] = lua_tonumber(L, -1);
-      }
-      lua_pop(L, 1);
-    }
-  } else if (!lua_isnil(L, -1)) {
-    luaL_error(L, "%s: field '%s' must be a table of numbers", where, key);
-  }
-  lua_pop(L, 1);
-}
-
-static const char *field_string(lua_State *L, int t, const char *key, const char *where) {
-  lua_getfield(L, t, key);
-  const char *s = lua_tostring(L, -1);
-  if (!s) luaL_error(L, "%s: field '%s' must be a string", where, key);
-  lua_pop(L, 1);     // the spec table keeps the string alive
-  return s;
-}
+/* ---------- reading the spec (lua_util.h readers) ---------- */
 
 static void read_body(lua_State *L, int t, int i, feBodySpec *b) {
   char where[64];
   snprintf(where, sizeof(where), "body %d", i);
-  b->name = field_string(L, t, "name", where);
+  b->name = fe_lua_string(L, t, "name", NULL, where);
   snprintf(where, sizeof(where), "body %s", b->name);
-  b->level = field_int(L, t, "level", 0, where);
-  b->parent = field_int(L, t, "parent", -1, where);
+  b->level = fe_lua_integer(L, t, "level", 0, where);
+  b->parent = fe_lua_integer(L, t, "parent", -1, where);
   double ijk[3] = { 0, 0, 0 };
-  field_vector(L, t, "ijk", ijk, 3, where);
+  fe_lua_vector(L, t, "ijk", ijk, 3, where);
   for (int k = 0; k < 3; k++) b->ijk[k] = (int)ijk[k];
-  b->mass = field_number(L, t, "mass", 0, where);
-  field_vector(L, t, "inertia", b->inertia, 3, where);
-  field_vector(L, t, "pos", b->pos, 3, where);
-  b->r0 = field_number(L, t, "r0", 0, where);
+  b->mass = fe_lua_number(L, t, "mass", 0, where);
+  fe_lua_vector(L, t, "inertia", b->inertia, 3, where);
+  fe_lua_vector(L, t, "pos", b->pos, 3, where);
+  b->r0 = fe_lua_number(L, t, "r0", 0, where);
 }
 
 static void read_conn(lua_State *L, int t, int i, feConnSpec *c) {
   char where[96];
   snprintf(where, sizeof(where), "connection %d", i + 1);
-  c->name = field_string(L, t, "name", where);
+  c->name = fe_lua_string(L, t, "name", NULL, where);
   snprintf(where, sizeof(where), "connection %s", c->name);
-  const char *type = field_string(L, t, "type", where);
+  const char *type = fe_lua_string(L, t, "type", NULL, where);
   c->type = fe_connKind(type);
   if (c->type < 0) luaL_error(L, "%s: unknown connection type '%s'", where, type);
-  c->a = field_int(L, t, "a", -1, where);
-  c->b = field_int(L, t, "b", -1, where);
-  c->load = field_int(L, t, "load", -1, where);
-  field_vector(L, t, "at", c->at, 3, where);
-  field_vector(L, t, "par", c->par, FE_NPAR, where);
+  c->a = fe_lua_integer(L, t, "a", -1, where);
+  c->b = fe_lua_integer(L, t, "b", -1, where);
+  c->load = fe_lua_integer(L, t, "load", -1, where);
+  fe_lua_vector(L, t, "at", c->at, 3, where);
+  fe_lua_vector(L, t, "par", c->par, FE_NPAR, where);
 }
 
 static void read_option(lua_State *L, int t, feOption *o) {
@@ -125,10 +81,10 @@ static void read_option(lua_State *L, int t, feOption *o) {
   lua_getfield(L, t, "option");
   if (lua_istable(L, -1)) {
     int ot = lua_gettop(L);
-    o->dt = field_number(L, ot, "dt", o->dt, "option");
-    o->gravity = field_number(L, ot, "gravity", o->gravity, "option");
-    o->max_disp = field_number(L, ot, "max_disp", o->max_disp, "option");
-    o->max_angle = field_number(L, ot, "max_angle", o->max_angle, "option");
+    o->dt = fe_lua_number(L, ot, "dt", o->dt, "option");
+    o->gravity = fe_lua_number(L, ot, "gravity", o->gravity, "option");
+    o->max_disp = fe_lua_number(L, ot, "max_disp", o->max_disp, "option");
+    o->max_angle = fe_lua_number(L, ot, "max_angle", o->max_angle, "option");
   }
   lua_pop(L, 1);
 }
@@ -149,7 +105,7 @@ static void read_equilibrium(lua_State *L, int t, feModel *m) {
       if (n != eq[i].count)
         luaL_error(L, "equilibrium: field '%s' has %d values, the model expects %d (%s)", eq[i].key,
                    (int)n, eq[i].count, eq[i].name);
-      field_vector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
+      fe_lua_vector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
     }
   }
   lua_pop(L, 1);
@@ -278,10 +234,10 @@ static int model_equilibrate(lua_State *L) {
   feEquilOption o;
   fe_defaultEquilOption(&o);
   if (lua_istable(L, 2)) {
-    o.tau = field_number(L, 2, "tau", o.tau, "equilibrate");
-    o.tmax = field_number(L, 2, "tmax", o.tmax, "equilibrate");
-    o.dt = field_number(L, 2, "dt", o.dt, "equilibrate");
-    o.residual_tol = field_number(L, 2, "tol", o.residual_tol, "equilibrate");
+    o.tau = fe_lua_number(L, 2, "tau", o.tau, "equilibrate");
+    o.tmax = fe_lua_number(L, 2, "tmax", o.tmax, "equilibrate");
+    o.dt = fe_lua_number(L, 2, "dt", o.dt, "equilibrate");
+    o.residual_tol = fe_lua_number(L, 2, "tol", o.residual_tol, "equilibrate");
   }
   const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
   if (contact && contact->nwheelset != m->nwheelset)
@@ -327,8 +283,8 @@ static SimHandle *check_sim(lua_State *L, int i) {
 static int l_simulation(lua_State *L) {
   feModel *src = &check_model(L, 1)->m;
   luaL_checktype(L, 2, LUA_TTABLE);
-  double dt = field_number(L, 2, "dt", src->opt.dt, "simulation");
-  double speed = field_number(L, 2, "speed", 0, "simulation");
+  double dt = fe_lua_number(L, 2, "dt", src->opt.dt, "simulation");
+  double speed = fe_lua_number(L, 2, "speed", 0, "simulation");
   if (!(dt > 0) || !isfinite(dt)) return luaL_error(L, "simulation: field 'dt' must be > 0, got %g", dt);
   if (!isfinite(speed)) return luaL_error(L, "simulation: field 'speed' must be finite");
   const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
@@ -353,8 +309,8 @@ static int l_simulation(lua_State *L) {
   lua_setiuservalue(L, -2, 3);      // and the track
   if (nspeed) {                     // profile_x, profile_v, profile_by_distance
     double *x = (double *)(void *)(h + 1), *v = x + nspeed;
-    field_vector(L, 2, "profile_x", x, nspeed, "simulation speed profile");
-    field_vector(L, 2, "profile_v", v, nspeed, "simulation speed profile");
+    fe_lua_vector(L, 2, "profile_x", x, nspeed, "simulation speed profile");
+    fe_lua_vector(L, 2, "profile_v", v, nspeed, "simulation speed profile");
     lua_getfield(L, 2, "profile_by_distance");
     h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
     lua_pop(L, 1);
@@ -365,22 +321,22 @@ static int l_simulation(lua_State *L) {
   h->m.track = track && !fe_track_is_straight(track) ? track : NULL;   // no frame terms on straight track
   h->m.irr = irr;
   h->m.speed = nspeed ? &h->speed : NULL;
-  h->m.s_start = field_number(L, 2, "start", 0, "simulation");
+  h->m.s_start = fe_lua_number(L, 2, "start", 0, "simulation");
   lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
   if (!lua_isnil(L, -1)) {
     h->m.track_ends = 1;
-    h->m.track_s0 = field_number(L, 2, "track_s0", 0, "simulation");
-    h->m.track_s1 = field_number(L, 2, "track_s1", 0, "simulation");
+    h->m.track_s0 = fe_lua_number(L, 2, "track_s0", 0, "simulation");
+    h->m.track_s1 = fe_lua_number(L, 2, "track_s1", 0, "simulation");
     if (!(h->m.track_s1 > h->m.track_s0))
       return luaL_error(L, "simulation: the track's range %g to %g m is empty", h->m.track_s0, h->m.track_s1);
   }
   lua_pop(L, 1);
-  h->m.irr_fade_in = field_number(L, 2, "fade_in", 0, "simulation");
+  h->m.irr_fade_in = fe_lua_number(L, 2, "fade_in", 0, "simulation");
   if (!(h->m.irr_fade_in >= 0) || !isfinite(h->m.irr_fade_in))
     return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", h->m.irr_fade_in);
-  h->m.track_refresh = field_number(L, 2, "track_refresh", 0.2, "simulation");
-  h->m.track_gauge = field_number(L, 2, "gauge", 1.435, "simulation");
-  h->m.hold_speed = field_number(L, 2, "hold_speed", 0, "simulation");
+  h->m.track_refresh = fe_lua_number(L, 2, "track_refresh", 0.2, "simulation");
+  h->m.track_gauge = fe_lua_number(L, 2, "gauge", 1.435, "simulation");
+  h->m.hold_speed = fe_lua_number(L, 2, "hold_speed", 0, "simulation");
   if (!(h->m.track_refresh > 0)) return luaL_error(L, "simulation: field 'track_refresh' must be > 0");
   if (fe_makeData(&h->m, &h->d) != FE_OK) {
     fe_freeModel(&h->m);
@@ -616,6 +572,8 @@ int luaopen_ferro_core(lua_State *L) {
     { "clock", l_clock }, { "conn_types", l_conn_types }, { NULL, NULL }
   };
   luaL_newlib(L, funcs);
+  fe_lua_profile_register(L);
+  fe_lua_geometry_register(L);
   fe_lua_contact_register(L);
   fe_lua_track_register(L);
   lua_pushliteral(L, FERRO_VERSION);

@@ -9,6 +9,7 @@
 
 #include "irregularity_psd.h"
 #include "lua_track.h"
+#include "lua_util.h"
 #include "model.h"
 
 typedef struct {
@@ -28,34 +29,6 @@ typedef struct {
 static const char *const chan_names[FE_IRR_NCHAN] = { "align", "level", "cross", "gauge" };
 
 /* ---------------------------------------------------------------- reading the spec */
-
-static double field_num(lua_State *L, int t, const char *key, double def) {
-  double v = def;
-  if (lua_getfield(L, t, key) != LUA_TNIL) {
-    if (!lua_isnumber(L, -1)) luaL_error(L, "track: field '%s' must be a number", key);
-    v = lua_tonumber(L, -1);
-  }
-  lua_pop(L, 1);
-  return v;
-}
-
-static int field_bool(lua_State *L, int t, const char *key) {
-  lua_getfield(L, t, key);
-  int v = lua_toboolean(L, -1);
-  lua_pop(L, 1);
-  return v;
-}
-
-/* index of the string field key in names (NULL-terminated); def if absent */
-static int field_enum(lua_State *L, int t, const char *key, const char *const names[], int def) {
-  lua_getfield(L, t, key);
-  const char *s = lua_tostring(L, -1);
-  lua_pop(L, 1);
-  if (!s) return def;
-  for (int i = 0; names[i]; i++)
-    if (!strcmp(s, names[i])) return i;
-  return luaL_error(L, "track: field '%s' = '%s' unknown", key, s);
-}
 
 /* scratch memory owned by a userdata left on the stack (collected with it) */
 static void *scratch(lua_State *L, size_t bytes) {
@@ -84,11 +57,11 @@ static const feSegSpec *read_segments(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    seg[k].kind = field_enum(L, e, "kind", seg_kinds, -1);
-    seg[k].length = field_num(L, e, "length", NAN);
-    seg[k].radius = field_num(L, e, "radius", 0);
-    seg[k].cant = field_num(L, e, "cant", 0);
-    seg[k].shape = field_enum(L, e, "shape", shapes, FE_SHAPE_CLOTHOID);
+    seg[k].kind = fe_lua_option(L, e, "kind", -1, seg_kinds, "track");
+    seg[k].length = fe_lua_number(L, e, "length", NAN, "track");
+    seg[k].radius = fe_lua_number(L, e, "radius", 0, "track");
+    seg[k].cant = fe_lua_number(L, e, "cant", 0, "track");
+    seg[k].shape = fe_lua_option(L, e, "shape", FE_SHAPE_CLOTHOID, shapes, "track");
     lua_pop(L, 1);
   }
   return seg;
@@ -102,10 +75,10 @@ static const feVertSpec *read_vertical(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    v[k].kind = field_enum(L, e, "kind", vert_kinds, -1);
-    v[k].length = field_num(L, e, "length", 0);
-    v[k].radius = field_num(L, e, "radius", 0);
-    v[k].grade = field_num(L, e, "grade", 0);
+    v[k].kind = fe_lua_option(L, e, "kind", -1, vert_kinds, "track");
+    v[k].length = fe_lua_number(L, e, "length", 0, "track");
+    v[k].radius = fe_lua_number(L, e, "radius", 0, "track");
+    v[k].grade = fe_lua_number(L, e, "grade", 0, "track");
     lua_pop(L, 1);
   }
   return v;
@@ -119,9 +92,9 @@ static const feGaugeSpec *read_gauges(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    g[k].s = field_num(L, e, "s", NAN);
-    g[k].length = field_num(L, e, "length", NAN);
-    g[k].gauge = field_num(L, e, "gauge", NAN);
+    g[k].s = fe_lua_number(L, e, "s", NAN, "track");
+    g[k].length = fe_lua_number(L, e, "length", NAN, "track");
+    g[k].gauge = fe_lua_number(L, e, "gauge", NAN, "track");
     lua_pop(L, 1);
   }
   return g;
@@ -150,11 +123,11 @@ static const double *read_column(lua_State *L, int tab, const char *key, int *n)
 static int build_segments(lua_State *L, TrackHandle *h, int spec, char *err, size_t errlen) {
   feTrackSpec sp;
   memset(&sp, 0, sizeof sp);
-  sp.s0 = field_num(L, spec, "s0", 0);
-  sp.gauge = field_num(L, spec, "gauge", 0);
-  sp.b0 = field_num(L, spec, "b0", 0);
-  sp.psi0 = field_num(L, spec, "psi0", 0);
-  sp.grade0 = field_num(L, spec, "grade0", 0);
+  sp.s0 = fe_lua_number(L, spec, "s0", 0, "track");
+  sp.gauge = fe_lua_number(L, spec, "gauge", 0, "track");
+  sp.b0 = fe_lua_number(L, spec, "b0", 0, "track");
+  sp.psi0 = fe_lua_number(L, spec, "psi0", 0, "track");
+  sp.grade0 = fe_lua_number(L, spec, "grade0", 0, "track");
   sp.seg = read_segments(L, spec, &sp.nseg);
   sp.vert = read_vertical(L, spec, &sp.nvert);
   sp.gch = read_gauges(L, spec, &sp.ngch);
@@ -178,11 +151,11 @@ static int build_table(lua_State *L, TrackHandle *h, int spec, char *err, size_t
   tb.kappav = read_column(L, tab, "kappav", &n);
   tb.gauge = read_column(L, tab, "gauge", &n);
   tb.n = n;
-  tb.smooth = field_bool(L, tab, "smooth");
-  tb.gauge0 = field_num(L, spec, "gauge", 0);
-  tb.b0 = field_num(L, spec, "b0", 0);
-  tb.psi0 = field_num(L, spec, "psi0", 0);
-  tb.grade0 = field_num(L, spec, "grade0", 0);
+  tb.smooth = fe_lua_flag(L, tab, "smooth");
+  tb.gauge0 = fe_lua_number(L, spec, "gauge", 0, "track");
+  tb.b0 = fe_lua_number(L, spec, "b0", 0, "track");
+  tb.psi0 = fe_lua_number(L, spec, "psi0", 0, "track");
+  tb.grade0 = fe_lua_number(L, spec, "grade0", 0, "track");
   h->nrow = n;
   return fe_track_from_table(&h->t, &tb, err, errlen);
 }
@@ -198,13 +171,13 @@ static int build_psd(lua_State *L, TrackHandle *h, int irr, char *err, size_t er
   lua_Integer seed = lua_tointegerx(L, -1, &isint);
   lua_pop(L, 1);
   sy->seed = isint ? (uint64_t)seed : 1;
-  sy->lambda_min = field_num(L, irr, "lambda_min", 0);
-  sy->lambda_max = field_num(L, irr, "lambda_max", 0);
-  sy->s0 = field_num(L, irr, "s0", 0);
-  sy->length = field_num(L, irr, "length", 0);
-  sy->ds = field_num(L, irr, "ds", 0);
-  sy->fade = field_num(L, irr, "fade", 0);
-  sy->cubic = field_bool(L, irr, "cubic");
+  sy->lambda_min = fe_lua_number(L, irr, "lambda_min", 0, "track");
+  sy->lambda_max = fe_lua_number(L, irr, "lambda_max", 0, "track");
+  sy->s0 = fe_lua_number(L, irr, "s0", 0, "track");
+  sy->length = fe_lua_number(L, irr, "length", 0, "track");
+  sy->ds = fe_lua_number(L, irr, "ds", 0, "track");
+  sy->fade = fe_lua_number(L, irr, "fade", 0, "track");
+  sy->cubic = fe_lua_flag(L, irr, "cubic");
   if (lua_getfield(L, irr, "scale") == LUA_TTABLE)
     for (int c = 0; c < FE_IRR_NCHAN; c++) {
       lua_geti(L, -1, c + 1);
@@ -224,9 +197,9 @@ static int build_irr_file(lua_State *L, TrackHandle *h, int irr, char *err, size
   if (!path) return luaL_error(L, "track: irregularities: no file path");
   snprintf(h->irr_path, sizeof h->irr_path, "%s", path);
   lua_pop(L, 1);
-  feIrrOptions o = { field_enum(L, irr, "columns", cols, FE_IRR_COLS_NONE),
-                     field_enum(L, irr, "unit", units, FE_IRR_UNIT_NONE), field_bool(L, irr, "cubic"),
-                     field_num(L, irr, "fade", 0) };
+  feIrrOptions o = { fe_lua_option(L, irr, "columns", FE_IRR_COLS_NONE, cols, "track"),
+                     fe_lua_option(L, irr, "unit", FE_IRR_UNIT_NONE, units, "track"), fe_lua_flag(L, irr, "cubic"),
+                     fe_lua_number(L, irr, "fade", 0, "track") };
   return fe_irr_read(&h->irr, h->irr_path, &o, err, errlen);
 }
 

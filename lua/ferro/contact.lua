@@ -214,15 +214,25 @@ function contact.is_geometry(g) return getmetatable(g) == Geometry end
 
 ---------------------------------------------------------------- set-ups for simulations
 
-local MODELS = { ["multi-hertz"] = true, cone = true }
-local LAWS = { linear = true, she = true, polach = true, fastsim = true }
+-- the registries and defaults of the engine (contact_param.c, creep.c): names are never repeated here
+contact.models, contact.creep_laws, contact.fastsim_flexes = core.contact_models, core.creep_laws, core.fastsim_flexes
+contact.defaults = core.contact_defaults()
+local MODELS, LAWS = util.set(contact.models), util.set(contact.creep_laws)
 
--- options: { model, creep, mu, E, nu, k_serial, c_normal, vmin, jerk_tol, max_substeps }
--- wheelsets: per wheelset a geometry (multi-hertz) or a cone table
+local function check_names(model, creep, where)
+  if model ~= nil and not MODELS[model] then
+    fail("%s: contact model '%s' unknown (expected %s)", where, tostring(model), table.concat(contact.models, ", "))
+  end
+  if creep ~= nil and not LAWS[creep] then
+    fail("%s: creep law '%s' unknown (expected %s)", where, tostring(creep), table.concat(contact.creep_laws, ", "))
+  end
+end
+
+-- options: { model, creep, mu, E, nu, k_serial, c_normal, vmin, jerk_tol, max_substeps } (the engine
+-- checks their ranges, fe_contactCheck); wheelsets: per wheelset a geometry (multi-hertz) or a cone table
 function contact.setup(wheelsets, o, where)
   where = where or "contact"
-  if o.model and not MODELS[o.model] then fail("%s: contact model '%s' unknown (expected multi-hertz or cone)", where, tostring(o.model)) end
-  if o.creep and not LAWS[o.creep] then fail("%s: creep law '%s' unknown (expected linear, she, polach or fastsim)", where, tostring(o.creep)) end
+  check_names(o.model, o.creep, where)
   local ws = {}
   for i, g in ipairs(wheelsets) do ws[i] = contact.is_geometry(g) and g._h or g end
   local spec = { wheelsets = ws }
@@ -263,6 +273,7 @@ local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange",
 -- the set-up of a vehicle on a track for contact = "multi-hertz" | "cone"
 function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   opts = opts or {}
+  check_names(model, creep, where)
   util.check_fields(opts, CONTACT_OPTS, where .. ": contact_options")
   local wheelsets, changes = {}, nil
   local weight = 0
@@ -271,7 +282,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   for _, b in ipairs(v.bodies) do if b.level == 3 then nws = nws + 1 end end
   if nws == 0 then fail("%s: contact = %q but the vehicle has no wheelset", where, model) end
   local load = weight / (2 * nws)
-  local E, nu = opts.E or 2.1e11, opts.nu or 0.28
+  local E, nu = opts.E or contact.defaults.E, opts.nu or contact.defaults.nu
   -- lateral reach of the contact tables [m]: beyond it the lookup holds the last node
   local dy_max = opts.dy_max ~= nil and util.number(opts, "dy_max", where .. ": contact_options", { positive = true }) or nil
   for _, b in ipairs(v.bodies) do
@@ -294,9 +305,9 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
         -- reference ellipse: Hertz between the wheel (radius r0, flat across) and a rail head of
         -- transverse radius 0.3 m (60E1 crown, EN 13674-1) at the mean static wheel load
         local a, bb = core.hertz(0.5 / b.r0, 0.5 / 0.3, E, nu, load)
-        wheelsets[#wheelsets + 1] = { conicity = conicity, b0 = 0.75, k_vertical = opts.k_vertical or 1e9,
-          flange_gap = opts.flange_gap or 0.008, k_flange = opts.k_flange or 40e6,
-          N_ref = load, a_ref = a, b_ref = bb }
+        -- b0, k_vertical, flange_gap, k_flange: nil takes the engine's cone defaults (contact.defaults.cone)
+        wheelsets[#wheelsets + 1] = { conicity = conicity, k_vertical = opts.k_vertical, flange_gap = opts.flange_gap,
+          k_flange = opts.k_flange, N_ref = load, a_ref = a, b_ref = bb }
       end
     end
   end

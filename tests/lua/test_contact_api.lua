@@ -129,4 +129,23 @@ function T.solve_balances_either_wheel(t)
                 "roll", "wheel without roll is refused")
 end
 
+-- the registries come from the engine (contact_param.c, creep_law.h) and every value out of range is
+-- refused by the engine with the field named, what it must be and what it got
+function T.registries_and_engine_checks(t)
+  t.check(table.concat(contact.creep_laws, ",") == "linear,she,polach,fastsim", "creep laws from the engine")
+  t.check(table.concat(contact.models, ",") == "cone,multi-hertz", "contact models from the engine")
+  t.check(table.concat(contact.fastsim_flexes, ",") == "three,one,blend", "FASTSIM variants from the engine")
+  t.check(contact.defaults.E == 2.1e11 and contact.defaults.nu == 0.28 and contact.defaults.creep == "polach",
+          "contact defaults from fe_contactDefaults")
+  t.check(contact.defaults.cone.k_vertical == 1e9 and contact.defaults.cone.b0 == 0.75, "cone defaults")
+  local g = ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 {} }
+  t.check_error(function() return contact.setup({ g }, { nu = 0.5 }) end, "contact: field 'nu' must be >= 0 and < 0.5, got 0.5")
+  t.check_error(function() return contact.setup({ g }, { fastsim_flex = "two" }) end,
+                "field 'fastsim_flex' must be one of three, one, blend, got 'two'")
+  t.check_error(function() return contact.setup({ g }, { creep = "kalker" }) end,
+                "creep law 'kalker' unknown %(expected linear, she, polach, fastsim%)")
+  t.check_error(function() return contact.setup({ {} }, { model = "cone" }) end,
+                "field 'N_ref' of the cone of wheelset 1 must be > 0, got 0")
+end
+
 return T
