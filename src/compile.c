@@ -135,7 +135,6 @@ static void fill_conns(feModel *m, const feConnSpec *conn, int *used) {
     if (s->a) memcpy(ref, pa, sizeof(ref));
     for (int k = 0; k < 3; k++) {
       double point = ref[k] + s->at[k];
-      m->conn_pos[3 * c + k] = s->at[k];
       m->conn_ra[3 * c + k] = s->at[k];
       m->conn_rb[3 * c + k] = point - pb[k];
     }

@@ -194,25 +194,50 @@ static void push_ints(lua_State *L, const int *v, int n) {
   }
 }
 
-/* model:array(name) -> a Lua table copy of a model array (X-macro field view) */
+/* model:array(name) -> a Lua table copy of a model array (X-macro field view), and its rows, cols */
 static int model_array(lua_State *L) {
   ModelHandle *h = check_model(L, 1);
   const char *name = luaL_checkstring(L, 2);
   feModel *m = &h->m;
-  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
-  int nwheelset = m->nwheelset;
-  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
 #define push_int(ptr, n) push_ints(L, ptr, n)
 #define push_double(ptr, n) push_doubles(L, ptr, n)
 #define push_char(ptr, n) lua_pushlstring(L, ptr, (size_t)(n))
-#define X(type, fname, count, comment) \
-  if (!strcmp(name, #fname)) { push_##type(m->fname, count); return 1; }
+#define X(type, fname, rows, cols, comment) \
+  if (!strcmp(name, #fname)) { \
+    push_##type(m->fname, m->rows * (cols)); \
+    lua_pushinteger(L, m->rows); \
+    lua_pushinteger(L, cols); \
+    return 3; \
+  }
   FE_MODEL_ARRAYS(X)
 #undef X
 #undef push_int
 #undef push_double
 #undef push_char
   return luaL_error(L, "model:array: no array named '%s'", name);
+}
+
+/* core.model_fields() -> { { name, type, rows, cols, comment, equilibrium }, ... } in table order:
+   rows names the size (nbody, nconn, ...), cols the elements per row */
+static int l_model_fields(lua_State *L) {
+  lua_newtable(L);
+  int i = 0;
+#define FIELD(type, fname, rows, cols, comment, equil) \
+  lua_createtable(L, 0, 6); \
+  lua_pushliteral(L, #fname); lua_setfield(L, -2, "name"); \
+  lua_pushliteral(L, #type); lua_setfield(L, -2, "type"); \
+  lua_pushliteral(L, #rows); lua_setfield(L, -2, "rows"); \
+  lua_pushinteger(L, cols); lua_setfield(L, -2, "cols"); \
+  lua_pushliteral(L, comment); lua_setfield(L, -2, "comment"); \
+  lua_pushboolean(L, equil); lua_setfield(L, -2, "equilibrium"); \
+  lua_rawseti(L, -2, ++i);
+#define X(type, fname, rows, cols, comment) FIELD(type, fname, rows, cols, comment, 0)
+#define E(type, fname, rows, cols, comment) FIELD(type, fname, rows, cols, comment, 1)
+  FE_MODEL_ARRAYS_MARKED(X, E)
+#undef X
+#undef E
+#undef FIELD
+  return 1;
 }
 
 /* model:info() -> { nbody, ndof, nconn, nstate, dt, gravity } */
@@ -569,7 +594,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_lua_newclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   static const luaL_Reg funcs[] = {
     { "compile", l_compile }, { "simulation", l_simulation }, { "isatty", l_isatty },
-    { "clock", l_clock }, { "conn_types", l_conn_types }, { NULL, NULL }
+    { "clock", l_clock }, { "conn_types", l_conn_types }, { "model_fields", l_model_fields }, { NULL, NULL }
   };
   luaL_newlib(L, funcs);
   fe_lua_profile_register(L);

@@ -7,12 +7,11 @@
 
 #define ALIGNED(n) (((n) + 7u) & ~(size_t)7u)
 
+#define COUNT(m, rows, cols) ((size_t)(m)->rows * (size_t)(cols))   // elements of a table row
+
 static size_t model_bytes(const feModel *m) {
-  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
-  int nwheelset = m->nwheelset;
-  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
   size_t bytes = 0;
-#define X(type, name, count, comment) bytes += ALIGNED(sizeof(type) * (size_t)(count));
+#define X(type, name, rows, cols, comment) bytes += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_MODEL_ARRAYS(X)
 #undef X
   return bytes;
@@ -20,15 +19,13 @@ static size_t model_bytes(const feModel *m) {
 
 int fe_allocModel(feModel *m) {
   m->ndof = FE_NDOF * (m->nbody - 1);
-  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
-  int nwheelset = m->nwheelset;
-  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
+  m->nwheel = 2 * m->nwheelset;
   size_t bytes = model_bytes(m);
   char *p = calloc(1, bytes ? bytes : 8);
   if (!p) return FE_ERROR;
   m->buffer = p;
-#define X(type, name, count, comment) \
-  m->name = (type *)(void *)p; p += ALIGNED(sizeof(type) * (size_t)(count));
+#define X(type, name, rows, cols, comment) \
+  m->name = (type *)(void *)p; p += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_MODEL_ARRAYS(X)
 #undef X
   return FE_OK;
@@ -47,29 +44,24 @@ int fe_copyModel(feModel *dst, const feModel *src) {
 }
 
 void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]) {
-  int nbody = m->nbody, nconn = m->nconn, ndof = m->ndof, nnames = m->nnames;
-  int nwheelset = m->nwheelset, k = 0;
-  (void)nbody; (void)nconn; (void)ndof; (void)nnames; (void)nwheelset;
-#define E(type, fname, count, comment) \
-  f[k++] = (feEquilField){ #fname, strchr(#fname, '_') + 1, m->fname, (count) };
+  int k = 0;
+#define E(type, fname, rows, cols, comment) \
+  f[k++] = (feEquilField){ #fname, strchr(#fname, '_') + 1, m->fname, (int)COUNT(m, rows, cols) };
   FE_MODEL_EQUILIBRIUM(E)
 #undef E
 }
 
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
-  int ndof = m->ndof, nconn = m->nconn, nstate = m->nstate, nwheel = m->nwheel;
-  int nwheelset = m->nwheelset, nbody = m->nbody;
-  (void)ndof; (void)nconn; (void)nstate; (void)nwheel; (void)nwheelset; (void)nbody;
   size_t bytes = 0;
-#define X(type, name, count, comment) bytes += ALIGNED(sizeof(type) * (size_t)(count));
+#define X(type, name, rows, cols, comment) bytes += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_DATA_ARRAYS(X)
 #undef X
   char *p = calloc(1, bytes ? bytes : 8);
   if (!p) return FE_ERROR;
   d->buffer = p;
-#define X(type, name, count, comment) \
-  d->name = (type *)(void *)p; p += ALIGNED(sizeof(type) * (size_t)(count));
+#define X(type, name, rows, cols, comment) \
+  d->name = (type *)(void *)p; p += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_DATA_ARRAYS(X)
 #undef X
   fe_resetData(m, d);

@@ -36,48 +36,49 @@ typedef struct {          // numerical options, fixed for a model
   double max_angle;       // divergence bound on roll and yaw (and pitch except wheelsets) [rad]
 } feOption;
 
-// Model arrays: X(type, name, count, comment). Counts are expressions of the sizes below. Rows
-// E(...) are the equilibrium (fe_equilibrate stores them; saved and loaded with the model as one
-// list, fe_equilibriumFields): FE_MODEL_ARRAYS(X) lists every array, FE_MODEL_EQUILIBRIUM(E) those.
+// Model arrays: X(type, name, rows, cols, comment): name has m->rows x cols elements (rows one of
+// the sizes of feModel below, cols a constant), row-major. Rows E(...) are the equilibrium
+// (fe_equilibrate stores them; saved and loaded with the model as one list, fe_equilibriumFields;
+// fe_resetData starts from them): FE_MODEL_ARRAYS(X) lists every array, FE_MODEL_EQUILIBRIUM(E)
+// those. The same table gives the Lua field views (model:array, core.model_fields).
 #define FE_MODEL_ARRAYS_MARKED(X, E)                                                               \
-  X(int,    body_level,    nbody,          "feBodyLevel")                                          \
-  X(int,    body_parent,   nbody,          "parent body, -1 for carbodies and the track")          \
-  X(int,    body_ijk,      nbody * 3,      "I, J, K numbers (0 where absent)")                     \
-  X(int,    body_dofadr,   nbody,          "first DOF in qpos, -1 for the track")                  \
-  X(int,    body_name,     nbody,          "offset of the name in names")                          \
-  X(double, body_mass,     nbody,          "mass [kg]")                                            \
-  X(double, body_inertia,  nbody * 3,      "principal inertias roll, pitch, yaw [kg m2]")          \
-  X(double, body_pos,      nbody * 3,      "nominal CoG position in the vehicle frame [m]")        \
-  X(double, body_r0,       nbody,          "nominal rolling radius of a wheelset [m], else 0")     \
-  E(double, body_qpos0,    nbody * 6,      "equilibrium displacement (x y z phi chi psi)")         \
-  E(double, wheel_rail0,   nwheelset * 6,  "equilibrium of the rail masses (y z phi per wheel)")   \
-  X(int,    conn_type,     nconn,          "feConnKind")                                           \
-  X(int,    conn_body,     nconn * 2,      "bodies a and b (0 = track)")                           \
-  X(int,    conn_load,     nconn,          "connection whose force loads this one, -1 none")       \
-  X(int,    conn_order,    nconn,          "evaluation order (loading connections first)")         \
-  X(int,    conn_stateadr, nconn,          "first internal state in conn_state")                   \
-  X(int,    conn_name,     nconn,          "offset of the name in names")                          \
-  X(double, conn_pos,      nconn * 3,      "attachment point from body a's reference [m]")         \
-  X(double, conn_ra,       nconn * 3,      "attachment point from body a's CoG [m]")               \
-  X(double, conn_rb,       nconn * 3,      "attachment point from body b's CoG [m]")               \
-  X(double, conn_par,      nconn * FE_NPAR, "type parameters (see conn.h)")                        \
-  E(double, conn_d0,       nconn * 6,      "relative displacement at equilibrium")                 \
-  E(double, conn_f0,       nconn * 6,      "force and moment on b at equilibrium [N, N m]")        \
-  X(double, dof_kdiag,     ndof,           "diagonal stiffness of the linear connections")         \
-  X(int,    wheelset_body, nwheelset,      "body of each wheelset")                                \
-  X(int,    conn_geosrc,   nconn,          "connection whose track geometric terms this one shares") \
-  X(double, conn_rho,      nconn * 2,      "point: lateral position, height above rail [m]")       \
-  X(double, conn_pitch,    nconn * 2,      "weight of each end body's pitch DOF: 0 on a wheelset")  \
-  X(double, dof_mass,      ndof,           "mass or inertia of each DOF [kg, kg m2]")              \
-  X(double, dof_invmass,   ndof,           "1 / dof_mass")                                         \
-  X(char,   names,         nnames,         "names, NUL-separated")
+  X(int,   body_level,    nbody,    1,       "feBodyLevel")                                                \
+  X(int,   body_parent,   nbody,    1,       "parent body, -1 for carbodies and the track")                \
+  X(int,   body_ijk,      nbody,    3,       "I, J, K numbers (0 where absent)")                           \
+  X(int,   body_dofadr,   nbody,    1,       "first DOF in qpos, -1 for the track")                        \
+  X(int,   body_name,     nbody,    1,       "offset of the name in names")                                \
+  X(double, body_mass,     nbody,    1,       "mass [kg]")                                                 \
+  X(double, body_inertia,  nbody,    3,       "principal inertias roll, pitch, yaw [kg m2]")               \
+  X(double, body_pos,      nbody,    3,       "nominal CoG position in the vehicle frame [m]")             \
+  X(double, body_r0,       nbody,    1,       "nominal rolling radius of a wheelset [m], else 0")          \
+  E(double, body_qpos0,    nbody,    6,       "equilibrium displacement (x y z phi chi psi)")              \
+  E(double, wheel_rail0,   nwheel,   3,       "equilibrium of the rail masses (y z phi per wheel)")        \
+  X(int,   conn_type,     nconn,    1,       "feConnKind")                                                 \
+  X(int,   conn_body,     nconn,    2,       "bodies a and b (0 = track)")                                 \
+  X(int,   conn_load,     nconn,    1,       "connection whose force loads this one, -1 none")             \
+  X(int,   conn_order,    nconn,    1,       "evaluation order (loading connections first)")               \
+  X(int,   conn_stateadr, nconn,    1,       "first internal state in conn_state")                         \
+  X(int,   conn_name,     nconn,    1,       "offset of the name in names")                                \
+  X(double, conn_ra,       nconn,    3,       "attachment point from body a's CoG [m]")                    \
+  X(double, conn_rb,       nconn,    3,       "attachment point from body b's CoG [m]")                    \
+  X(double, conn_par,      nconn,    FE_NPAR, "type parameters (see conn.h)")                              \
+  E(double, conn_d0,       nconn,    6,       "relative displacement at equilibrium")                      \
+  E(double, conn_f0,       nconn,    6,       "force and moment on b at equilibrium [N, N m]")             \
+  X(double, dof_kdiag,     ndof,     1,       "diagonal stiffness of the linear connections")              \
+  X(int,   wheelset_body, nwheelset, 1,       "body of each wheelset")                                     \
+  X(int,   conn_geosrc,   nconn,    1,       "connection whose track geometric terms this one shares")     \
+  X(double, conn_rho,      nconn,    2,       "point: lateral position, height above rail [m]")            \
+  X(double, conn_pitch,    nconn,    2,       "weight of each end body's pitch DOF: 0 on a wheelset")      \
+  X(double, dof_mass,      ndof,     1,       "mass or inertia of each DOF [kg, kg m2]")                   \
+  X(double, dof_invmass,   ndof,     1,       "1 / dof_mass")                                              \
+  X(char,  names,         nnames,   1,       "names, NUL-separated")
 
-#define FE_XSKIP(type, name, count, comment)
+#define FE_XSKIP(type, name, rows, cols, comment)
 #define FE_MODEL_ARRAYS(X) FE_MODEL_ARRAYS_MARKED(X, X)
 #define FE_MODEL_EQUILIBRIUM(E) FE_MODEL_ARRAYS_MARKED(FE_XSKIP, E)
 
 enum {                    // the equilibrium arrays, in table order
-#define FE_XENUM(type, name, count, comment) FE_EQUIL_##name,
+#define FE_XENUM(type, name, rows, cols, comment) FE_EQUIL_##name,
   FE_MODEL_EQUILIBRIUM(FE_XENUM)
 #undef FE_XENUM
   FE_NEQUIL
@@ -104,46 +105,46 @@ typedef struct feModel {
   double track_gauge;     // the gauge of the contact geometry tables [m]
   double hold_speed;      // > 0: each carbody is held at the running speed by a longitudinal
                           //    critically damped spring of this natural frequency [Hz] (traction)
-#define X(type, name, count, comment) type *name;
+#define X(type, name, rows, cols, comment) type *name;
   FE_MODEL_ARRAYS(X)
 #undef X
   void *buffer;           // all arrays are carved from this one allocation
 } feModel;
 
-// State arrays: X(type, name, count, comment)
+// State arrays: X(type, name, rows, cols, comment), rows a size of the model (m->rows x cols)
 #define FE_DATA_ARRAYS(X)                                                                          \
-  X(double, qpos,       ndof,       "displacements relative to the track frame")                   \
-  X(double, qvel,       ndof,       "velocities")                                                  \
-  X(double, qacc,       ndof,       "accelerations")                                               \
-  X(double, qfrc,       ndof,       "generalised forces [N, N m]")                                 \
-  X(double, conn_d,     nconn * 6,  "relative displacement b - a at the point (3) and rotation")   \
-  X(double, conn_v,     nconn * 6,  "relative velocity")                                           \
-  X(double, conn_f,     nconn * 6,  "force and moment on body b [N, N m]")                         \
-  X(double, conn_state, nstate,     "internal states of the connections")                          \
-  X(double, conn_snext, nstate,     "their next values: written by the forces, committed by fe_step") \
-  X(double, dof_cdamp,  ndof,       "critical damping used during equilibration [N s/m]")         \
-  X(double, wheel_out,  nwheel * FE_NWOUT, "contact outputs per wheel (contact.h FE_W_*)")         \
-  X(double, wheel_N,    nwheel,     "normal force of the previous step, for the jerk test [N]")    \
-  X(double, wheel_Nnext, nwheel,    "normal force of this step: wheel_N once fe_step commits [N]")  \
-  X(double, ws_cfrc,    nwheelset * 6, "contact force and moment on each wheelset")                \
-  X(int,    ws_nsub,    nwheelset,  "contact sub-steps planned for this step, 0: none")           \
-  X(double, ws_sub,     nwheelset * 12, "state of a sub-stepped wheelset at the end of the step") \
-  X(double, ws_cdamp,   nwheelset * 36, "creep damping matrix of each wheelset (6 x 6, row-major)") \
-  X(double, ws_kcont,   nwheelset * 36, "normal contact stiffness matrix of each wheelset (6 x 6)") \
-  X(double, ws_rail,    nwheelset * 8, "rails at each wheelset this step: offsets (2 x 2), rates")  \
-  X(double, rail_state, nwheel * 6, "co-running rail masses: y z phi and their rates per wheel")  \
-  X(double, rail_frc,   nwheel * 3, "contact reaction on each rail mass (y, z, roll)")           \
-  X(double, rail_kwr,   nwheelset * 36, "contact stiffness coupling wheelset and rail DOFs (6 x 6)") \
-  X(double, rail_krr,   nwheelset * 36, "contact stiffness between the rail DOFs (6 x 6)")        \
-  X(double, rail_sub,   nwheel * 6, "state of the rails of a sub-stepped wheelset at the end")   \
-  X(int,    ws_implicit, nwheelset, "1: the creep damping is integrated implicitly this step")   \
-  X(double, body_frame, nbody * FE_NFRAME, "track frame at each body (track_frame.h FE_F_*)")       \
-  X(double, body_frame0, nbody * FE_NFRAME, "the same at the last exact evaluation")               \
-  X(double, conn_geo,   nconn * FE_NGEO, "track geometric terms of each connection (FE_G_*)")      \
-  X(double, conn_geo0,  nconn * FE_NGEO, "the same at the last exact evaluation")                  \
-  X(int,    body_cursor, nbody * 4, "track lookup hints per body")                               \
-  X(int,    conn_cursor, nconn * 4, "track lookup hints per connection")                         \
-  X(int,    irr_hint,   nwheelset,  "irregularity lookup hints per wheelset")
+  X(double, qpos,          ndof,     1,       "displacements relative to the track frame")                 \
+  X(double, qvel,          ndof,     1,       "velocities")                                                \
+  X(double, qacc,          ndof,     1,       "accelerations")                                             \
+  X(double, qfrc,          ndof,     1,       "generalised forces [N, N m]")                               \
+  X(double, conn_d,        nconn,    6,       "relative displacement b - a at the point (3) and rotation") \
+  X(double, conn_v,        nconn,    6,       "relative velocity")                                         \
+  X(double, conn_f,        nconn,    6,       "force and moment on body b [N, N m]")                       \
+  X(double, conn_state,    nstate,   1,       "internal states of the connections")                        \
+  X(double, conn_snext,    nstate,   1,       "their next values: written by the forces, committed by fe_step") \
+  X(double, dof_cdamp,     ndof,     1,       "critical damping used during equilibration [N s/m]")        \
+  X(double, wheel_out,     nwheel,   FE_NWOUT, "contact outputs per wheel (contact.h FE_W_*)")             \
+  X(double, wheel_N,       nwheel,   1,       "normal force of the previous step, for the jerk test [N]")  \
+  X(double, wheel_Nnext,   nwheel,   1,       "normal force of this step: wheel_N once fe_step commits [N]") \
+  X(double, ws_cfrc,       nwheelset, 6,       "contact force and moment on each wheelset")                \
+  X(int,   ws_nsub,       nwheelset, 1,       "contact sub-steps planned for this step, 0: none")          \
+  X(double, ws_sub,        nwheelset, 12,      "state of a sub-stepped wheelset at the end of the step")   \
+  X(double, ws_cdamp,      nwheelset, 36,      "creep damping matrix of each wheelset (6 x 6, row-major)") \
+  X(double, ws_kcont,      nwheelset, 36,      "normal contact stiffness matrix of each wheelset (6 x 6)") \
+  X(double, ws_rail,       nwheelset, 8,       "rails at each wheelset this step: offsets (2 x 2), rates") \
+  X(double, rail_state,    nwheel,   6,       "co-running rail masses: y z phi and their rates per wheel") \
+  X(double, rail_frc,      nwheel,   3,       "contact reaction on each rail mass (y, z, roll)")           \
+  X(double, rail_kwr,      nwheelset, 36,      "contact stiffness coupling wheelset and rail DOFs (6 x 6)") \
+  X(double, rail_krr,      nwheelset, 36,      "contact stiffness between the rail DOFs (6 x 6)")          \
+  X(double, rail_sub,      nwheel,   6,       "state of the rails of a sub-stepped wheelset at the end")   \
+  X(int,   ws_implicit,   nwheelset, 1,       "1: the creep damping is integrated implicitly this step")   \
+  X(double, body_frame,    nbody,    FE_NFRAME, "track frame at each body (track_frame.h FE_F_*)")         \
+  X(double, body_frame0,   nbody,    FE_NFRAME, "the same at the last exact evaluation")                   \
+  X(double, conn_geo,      nconn,    FE_NGEO, "track geometric terms of each connection (FE_G_*)")         \
+  X(double, conn_geo0,     nconn,    FE_NGEO, "the same at the last exact evaluation")                     \
+  X(int,   body_cursor,   nbody,    4,       "track lookup hints per body")                                \
+  X(int,   conn_cursor,   nconn,    4,       "track lookup hints per connection")                          \
+  X(int,   irr_hint,      nwheelset, 1,       "irregularity lookup hints per wheelset")
 
 typedef struct feData {
   double time;            // simulated time [s]
@@ -160,7 +161,7 @@ typedef struct feData {
   double min_substep;     // smallest contact sub-step used [s], 0 if none
   int conn_diverged;      // 1 + connection that reported a numerical divergence, 0 none
   char message[FE_ERRLEN];  // diagnosis of the last failure
-#define X(type, name, count, comment) type *name;
+#define X(type, name, rows, cols, comment) type *name;
   FE_DATA_ARRAYS(X)
 #undef X
   void *buffer;
