@@ -1,4 +1,4 @@
-/* The registry of connection types (see conn.h): one row per type, in feConnKind order, and the
+/* The registry of connection types (see conn.h): the table made from FE_CONN_TYPES, and the
    small facilities the force functions share: the load taken from another connection, tables,
    and the divergence report. */
 #include <math.h>
@@ -6,23 +6,11 @@
 
 #include "conn.h"
 
-#define ROW(kind, name, nstate, in_eq, fn) \
-  [kind] = { name, nstate, in_eq, fe_conn_##fn##_force, fe_conn_##fn##_stiffness }
-
 const feConnType fe_conn_types[FE_CONN_NTYPE] = {
-  ROW(FE_CONN_SPRING,         "spring",              0,              1, spring),
-  ROW(FE_CONN_ROTSPRING,      "rotational_spring",   0,              1, spring),
-  ROW(FE_CONN_FRICTION,       "friction",            FE_FRIC_NSTATE, 0, friction),
-  ROW(FE_CONN_FRICTION_ROT,   "friction_rotational", FE_FRIC_NSTATE, 0, friction_rot),
-  ROW(FE_CONN_FRICTION_PLANE, "friction_plane",      FE_FPL_NSTATE,  0, friction_plane),
-  ROW(FE_CONN_BUMPSTOP,       "bumpstop",            0,              0, bumpstop),
-  ROW(FE_CONN_TABLE_SPRING,   "table_spring",        0,              1, table_spring),
-  ROW(FE_CONN_TABLE_DAMPER,   "table_damper",        0,              1, table_damper),
-  ROW(FE_CONN_DAMPER,         "damper",              FE_DAMP_NSTATE, 1, damper),
-  ROW(FE_CONN_ROD,            "rod",                 0,              1, rod),
-  ROW(FE_CONN_ANTIROLL,       "antiroll",            0,              1, antiroll),
-  ROW(FE_CONN_AIRSPRING,      "airspring",           FE_AIR_NSTATE,  1, airspring),
-  ROW(FE_CONN_COUPLER,        "coupler",             0,              0, coupler),
+#define ROW(id, name, fn, nstate, in_eq, doc) \
+  [FE_CONN_##id] = { name, nstate, in_eq, fe_conn_##fn##_force, fe_conn_##fn##_stiffness, fe_conn_##fn##_par, doc },
+  FE_CONN_TYPES(ROW)
+#undef ROW
 };
 
 int fe_connKind(const char *name) {

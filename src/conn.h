@@ -6,20 +6,45 @@
 
 #include "model.h"
 
+/* The registry of connection types, one row each: X(kind suffix, name in Lua, function suffix, internal
+   states, in_equilibrium, meaning). It makes feConnKind (FE_CONN_<kind>), the prototypes of the force
+   and stiffness functions fe_conn_<fn>_force / _stiffness and of the parameter layout by name
+   fe_conn_<fn>_par (all in a conn_<family>.c file), and conn.c's table fe_conn_types. A new type is a
+   row here with its layout enum below, its conn_<family>.c functions and its Lua constructor
+   (doc/connections.md, "How to add a connection type"). in_equilibrium 1: carries static load
+   (linear family); 0: a non-linear element defined around the equilibrium. */
+#define FE_CONN_TYPES(X)                                                                                 \
+  X(SPRING,         "spring",              spring,         0,              1,                            \
+    "3-axis linear spring-damper at a point, with rotational terms")                                     \
+  X(ROTSPRING,      "rotational_spring",   spring,         0,              1,                            \
+    "rotational spring-damper (the spring layout, translations zero)")                                   \
+  X(FRICTION,       "friction",            friction,       FE_FRIC_NSTATE, 0,                            \
+    "regulated 1-DOF dry friction along a line, optional free play")                                     \
+  X(FRICTION_ROT,   "friction_rotational", friction_rot,   FE_FRIC_NSTATE, 0,                            \
+    "regulated rotational dry friction about an axis (centre bowl)")                                     \
+  X(FRICTION_PLANE, "friction_plane",      friction_plane, FE_FPL_NSTATE,  0,                            \
+    "regulated dry friction in a plane, circular Coulomb limit")                                         \
+  X(BUMPSTOP,       "bumpstop",            bumpstop,       0,              0,                            \
+    "bump stop with free play, linear or tabulated, along a line")                                       \
+  X(TABLE_SPRING,   "table_spring",        table_spring,   0,              1,                            \
+    "tabulated non-linear spring along a line (carries load)")                                           \
+  X(TABLE_DAMPER,   "table_damper",        table_damper,   0,              1,                            \
+    "tabulated non-linear damper along a line")                                                          \
+  X(DAMPER,         "damper",              damper,         FE_DAMP_NSTATE, 1,                            \
+    "viscous damper along a line with series stiffness, bilinear")                                       \
+  X(ROD,            "rod",                 rod,            0,              1,                            \
+    "traction rod / link: axial stiffness and damping along the rod")                                    \
+  X(ANTIROLL,       "antiroll",            antiroll,       0,              1,                            \
+    "anti-roll bar: roll moment from torsion bar and two vertical links")                                \
+  X(AIRSPRING,      "airspring",           airspring,      FE_AIR_NSTATE,  1,                            \
+    "air spring: bellows + reservoir through an orifice, shear terms")                                   \
+  X(COUPLER,        "coupler",             coupler,        0,              0,                            \
+    "inter-vehicle draw gear and buffers with free play")
+
 typedef enum {
-  FE_CONN_SPRING = 0,       // 3-axis linear spring-damper at a point, with rotational terms
-  FE_CONN_ROTSPRING,        // rotational spring-damper (FE_SPRING layout, translations zero)
-  FE_CONN_FRICTION,         // regulated 1-DOF dry friction along a line, optional free play
-  FE_CONN_FRICTION_ROT,     // regulated rotational dry friction about an axis (centre bowl)
-  FE_CONN_FRICTION_PLANE,   // regulated dry friction in a plane, circular Coulomb limit
-  FE_CONN_BUMPSTOP,         // bump stop with free play, linear or tabulated, along a line
-  FE_CONN_TABLE_SPRING,     // tabulated non-linear spring along a line (carries load)
-  FE_CONN_TABLE_DAMPER,     // tabulated non-linear damper along a line
-  FE_CONN_DAMPER,           // viscous damper along a line with series stiffness, bilinear
-  FE_CONN_ROD,              // traction rod / link: axial stiffness and damping along the rod
-  FE_CONN_ANTIROLL,         // anti-roll bar: roll moment from torsion bar and two vertical links
-  FE_CONN_AIRSPRING,        // air spring: bellows + reservoir through an orifice, shear terms
-  FE_CONN_COUPLER,          // inter-vehicle draw gear and buffers with free play
+#define FE_XENUM(id, name, fn, nstate, in_eq, doc) FE_CONN_##id,
+  FE_CONN_TYPES(FE_XENUM)
+#undef FE_XENUM
   FE_CONN_NTYPE
 } feConnKind;
 
@@ -57,9 +82,9 @@ enum {
   FE_FRIC_LOADC = 7,      // component of the loading connection's force (see above)
   FE_FRIC_GAP = 8,        // free play on each side, in series [m or rad]
   FE_FRIC_RADIUS = 9,     // effective friction radius [m] (rotational; 1 for translational)
-  FE_FRIC_CS = 10,        // damping parallel to ks, in the stick branch [N s/m or N m s/rad]
-  FE_FRIC_NSTATE = 3
+  FE_FRIC_CS = 10         // damping parallel to ks, in the stick branch [N s/m or N m s/rad]
 };
+#define FE_FRIC_NSTATE 3
 
 // parameter layout of FE_CONN_FRICTION_PLANE: friction in the plane of t1, t2 (normal n), one
 // circular limit mu N, isotropic serial stiffness; radial return of the trial force.
@@ -73,9 +98,9 @@ enum {
   FE_FPL_F0 = 11,         // constant normal load [N]
   FE_FPL_GAIN = 12,       // gain on the load of the loading connection [-]
   FE_FPL_LOADC = 13,      // component of the loading connection's force
-  FE_FPL_CS = 14,         // damping parallel to ks in the stick branch [N s/m]
-  FE_FPL_NSTATE = 5
+  FE_FPL_CS = 14          // damping parallel to ks in the stick branch [N s/m]
 };
+#define FE_FPL_NSTATE 5
 
 // parameter layout of FE_CONN_BUMPSTOP (non-linear: e = n . (disp - disp0)). The force grows
 // with |e| along the table of points (x = deflection from the centre [m], F [N]), linear between
@@ -111,9 +136,9 @@ enum {
   FE_DAMP_C = 3,          // damping coefficient [N s/m]
   FE_DAMP_KS = 4,         // series stiffness [N/m], 0: none
   FE_DAMP_FB = 5,         // blow-off force [N], 0: linear
-  FE_DAMP_C2 = 6,         // damping after blow-off [N s/m]
-  FE_DAMP_NSTATE = 1
+  FE_DAMP_C2 = 6          // damping after blow-off [N s/m]
 };
+#define FE_DAMP_NSTATE 1
 
 // parameter layout of FE_CONN_ROD: a link whose line passes through the attachment point; its
 // axial extension is exact in small displacements whatever point of the line is used.
@@ -146,9 +171,9 @@ enum {
   FE_AIR_KX = 3,          // longitudinal shear stiffness [N/m]
   FE_AIR_KY = 4,          // lateral shear stiffness [N/m]
   FE_AIR_CY = 5,          // lateral damping [N s/m]
-  FE_AIR_KR = 6,          // bending / torsion stiffness roll pitch yaw [N m/rad] (3)
-  FE_AIR_NSTATE = 1
+  FE_AIR_KR = 6           // bending / torsion stiffness roll pitch yaw [N m/rad] (3)
 };
+#define FE_AIR_NSTATE 1
 
 // parameter layout of FE_CONN_COUPLER (non-linear: e = n . (disp - disp0), n from a to b):
 // e > gap_draw: tension kd (e - gd); e < -gap_buf: compression kb (e + gb); damping c when
@@ -178,6 +203,11 @@ typedef struct {
   int damping;            // 0 during equilibration: viscous terms off
 } feConnCtx;
 
+typedef struct {          // one named entry of a parameter layout (the Lua constructors pack by name)
+  const char *name;       // its name in the packed Lua table
+  int offset, count;      // first element in conn_par's row, number of elements
+} feConnPar;
+
 typedef struct {
   const char *name;       // type name, as in the Lua constructor
   int nstate;             // internal states per connection
@@ -187,6 +217,8 @@ typedef struct {
   void (*force)(const feConnCtx *c, double f[6]);
   // diagonal stiffness of the element per relative DOF (for critical damping in equilibration)
   void (*stiffness)(const double *par, double k[6]);
+  const feConnPar *par;   // parameter layout by name, ended by a NULL name
+  const char *doc;        // one line on the element
 } feConnType;
 
 extern const feConnType fe_conn_types[FE_CONN_NTYPE];
@@ -207,21 +239,11 @@ double fe_tableEval(const double *tab, int n, double x);
 // a connection reports a numerical divergence (fe_checkState names it)
 void fe_connDiverged(const feConnCtx *c);
 
-#define FE_CONN_DECL(name) \
-  void fe_conn_##name##_force(const feConnCtx *c, double f[6]); \
-  void fe_conn_##name##_stiffness(const double *par, double k[6]);
-FE_CONN_DECL(spring)
-FE_CONN_DECL(friction)
-FE_CONN_DECL(friction_rot)
-FE_CONN_DECL(friction_plane)
-FE_CONN_DECL(bumpstop)
-FE_CONN_DECL(table_spring)
-FE_CONN_DECL(table_damper)
-FE_CONN_DECL(damper)
-FE_CONN_DECL(rod)
-FE_CONN_DECL(antiroll)
-FE_CONN_DECL(airspring)
-FE_CONN_DECL(coupler)
+#define FE_CONN_DECL(id, name, fn, nstate, in_eq, doc) \
+  void fe_conn_##fn##_force(const feConnCtx *c, double f[6]); \
+  void fe_conn_##fn##_stiffness(const double *par, double k[6]); \
+  extern const feConnPar fe_conn_##fn##_par[];
+FE_CONN_TYPES(FE_CONN_DECL)
 #undef FE_CONN_DECL
 
 #endif

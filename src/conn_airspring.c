@@ -2,8 +2,15 @@
    parallel with the reservoir stiffness k2 in series with the orifice damping c), plus linear
    shear and bending terms. It carries the static load through k1 (linear family). */
 #include <math.h>
+#include <stddef.h>
 
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_airspring_par[] = {
+  { "k1", FE_AIR_K1, 1 }, { "k2", FE_AIR_K2, 1 }, { "c", FE_AIR_C, 1 }, { "kx", FE_AIR_KX, 1 },
+  { "ky", FE_AIR_KY, 1 }, { "cy", FE_AIR_CY, 1 }, { "kr", FE_AIR_KR, 3 }, { NULL, 0, 0 }
+};
 
 void fe_conn_airspring_force(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *d = c->disp, *v = c->vel;

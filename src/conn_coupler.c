@@ -1,7 +1,16 @@
 /* Inter-vehicle coupler: draw gear with slack in tension, buffers with a gap in compression
    (free play around the equilibrium, non-linear family), linear transverse stiffness and damping
    around the equilibrium. */
+#include <stddef.h>
+
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_coupler_par[] = {
+  { "dir", FE_CPL_DIR, 3 }, { "slack", FE_CPL_GD, 1 }, { "k_draw", FE_CPL_KD, 1 },
+  { "buffer_gap", FE_CPL_GB, 1 }, { "k_buffer", FE_CPL_KB, 1 }, { "c", FE_CPL_C, 1 },
+  { "k_transverse", FE_CPL_KT, 1 }, { "c_transverse", FE_CPL_CT, 1 }, { NULL, 0, 0 }
+};
 
 void fe_conn_coupler_force(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_CPL_DIR;

@@ -2,8 +2,15 @@
    rubber end mounts) and an optional bilinear blow-off law. The damper deflection is a state,
    integrated exactly over the step for a deflection that varies linearly within it. */
 #include <math.h>
+#include <stddef.h>
 
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_damper_par[] = {
+  { "dir", FE_DAMP_DIR, 3 }, { "c", FE_DAMP_C, 1 }, { "ks", FE_DAMP_KS, 1 },
+  { "blowoff", FE_DAMP_FB, 1 }, { "c2", FE_DAMP_C2, 1 }, { NULL, 0, 0 }
+};
 
 /* bilinear damper force at rate v */
 static double damper_law(double v, double c1, double fb, double c2) {

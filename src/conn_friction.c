@@ -4,7 +4,28 @@
 #include <math.h>
 #include <string.h>
 
+#include <stddef.h>
+
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_friction_par[] = {
+  { "dir", FE_FRIC_DIR, 3 }, { "ks", FE_FRIC_KS, 1 }, { "mu", FE_FRIC_MU, 1 }, { "F0", FE_FRIC_F0, 1 },
+  { "gain", FE_FRIC_GAIN, 1 }, { "load", FE_FRIC_LOADC, 1 }, { "gap", FE_FRIC_GAP, 1 },
+  { "radius", FE_FRIC_RADIUS, 1 }, { "cs", FE_FRIC_CS, 1 }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_friction_rot_par[] = {
+  { "axis", FE_FRIC_DIR, 3 }, { "ks", FE_FRIC_KS, 1 }, { "mu", FE_FRIC_MU, 1 },
+  { "F0", FE_FRIC_F0, 1 }, { "gain", FE_FRIC_GAIN, 1 }, { "load", FE_FRIC_LOADC, 1 },
+  { "gap", FE_FRIC_GAP, 1 }, { "radius", FE_FRIC_RADIUS, 1 }, { "cs", FE_FRIC_CS, 1 }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_friction_plane_par[] = {
+  { "normal", FE_FPL_N, 3 }, { "t1", FE_FPL_T1, 3 }, { "t2", FE_FPL_T2, 3 }, { "ks", FE_FPL_KS, 1 },
+  { "mu", FE_FPL_MU, 1 }, { "F0", FE_FPL_F0, 1 }, { "gain", FE_FPL_GAIN, 1 },
+  { "load", FE_FPL_LOADC, 1 }, { "cs", FE_FPL_CS, 1 }, { NULL, 0, 0 }
+};
 
 #define CHATTER_LIMIT 12.0   // alternating slips (net of stick steps) that count as divergence
 

@@ -1,7 +1,24 @@
 /* Linear connections: the 3-axis spring-damper at a point with rotational stiffness and damping
    (bushing, also the rotational spring), the traction rod and the anti-roll bar. Forces are on
    body b, from the relative displacement b - a at the attachment point. */
+#include <stddef.h>
+
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_spring_par[] = {
+  { "k", FE_SPRING_K, 3 }, { "c", FE_SPRING_C, 3 }, { "kr", FE_SPRING_KR, 3 },
+  { "cr", FE_SPRING_CR, 3 }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_rod_par[] = {
+  { "dir", FE_ROD_DIR, 3 }, { "k", FE_ROD_K, 1 }, { "c", FE_ROD_C, 1 }, { "length", FE_ROD_LEN, 1 }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_antiroll_par[] = {
+  { "k_roll", FE_ARB_K, 1 }, { "c", FE_ARB_C, 1 }, { "torsion", FE_ARB_KT, 1 },
+  { "arm", FE_ARB_ARM, 1 }, { "span", FE_ARB_SPAN, 1 }, { "k_link", FE_ARB_KLINK, 1 }, { NULL, 0, 0 }
+};
 
 void fe_conn_spring_force(const feConnCtx *c, double f[6]) {
   const double *k = c->par + FE_SPRING_K, *cv = c->par + FE_SPRING_C;

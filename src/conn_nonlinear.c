@@ -2,8 +2,25 @@
    defined around the equilibrium) and the tabulated spring and damper (force against deflection
    or rate, interpolated; the spring carries static load). */
 #include <math.h>
+#include <stddef.h>
 
 #include "conn.h"
+
+/* the parameter layout by name (conn.h FE_CONN_TYPES) */
+const feConnPar fe_conn_bumpstop_par[] = {
+  { "dir", FE_BUMP_DIR, 3 }, { "sides", FE_BUMP_SIDES, 1 }, { "ntab", FE_BUMP_NTAB, 1 },
+  { "c", FE_BUMP_C, 1 }, { "table", FE_BUMP_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_table_spring_par[] = {
+  { "dir", FE_TAB_DIR, 3 }, { "symmetric", FE_TAB_SYM, 1 }, { "ntab", FE_TAB_NTAB, 1 },
+  { "c", FE_TAB_C, 1 }, { "table", FE_TAB_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
+};
+
+const feConnPar fe_conn_table_damper_par[] = {
+  { "dir", FE_TAB_DIR, 3 }, { "symmetric", FE_TAB_SYM, 1 }, { "ntab", FE_TAB_NTAB, 1 },
+  { "table", FE_TAB_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
+};
 
 static void along(const double *n, double t, double f[6]) {
   f[0] = -t * n[0]; f[1] = -t * n[1]; f[2] = -t * n[2];

@@ -565,14 +565,26 @@ static int l_clock(lua_State *L) {
   return 1;
 }
 
-/* core.conn_types() -> { name = { nstate, in_equilibrium } } */
+/* core.conn_types() -> { name = { kind, nstate, in_equilibrium, doc, par = { name = { offset, count } } } }:
+   the registry of conn.h, kind its feConnKind + 1 (the order of the list), offsets from 0 */
 static int l_conn_types(lua_State *L) {
   lua_newtable(L);
   for (int i = 0; i < FE_CONN_NTYPE; i++) {
-    lua_createtable(L, 0, 2);
-    lua_pushinteger(L, fe_conn_types[i].nstate); lua_setfield(L, -2, "nstate");
-    lua_pushboolean(L, fe_conn_types[i].in_equilibrium); lua_setfield(L, -2, "in_equilibrium");
-    lua_setfield(L, -2, fe_conn_types[i].name);
+    const feConnType *t = &fe_conn_types[i];
+    lua_createtable(L, 0, 5);
+    lua_pushinteger(L, i + 1); lua_setfield(L, -2, "kind");
+    lua_pushinteger(L, t->nstate); lua_setfield(L, -2, "nstate");
+    lua_pushboolean(L, t->in_equilibrium); lua_setfield(L, -2, "in_equilibrium");
+    lua_pushstring(L, t->doc); lua_setfield(L, -2, "doc");
+    lua_newtable(L);
+    for (const feConnPar *p = t->par; p->name; p++) {
+      lua_createtable(L, 0, 2);
+      lua_pushinteger(L, p->offset); lua_setfield(L, -2, "offset");
+      lua_pushinteger(L, p->count); lua_setfield(L, -2, "count");
+      lua_setfield(L, -2, p->name);
+    }
+    lua_setfield(L, -2, "par");
+    lua_setfield(L, -2, t->name);
   }
   return 1;
 }

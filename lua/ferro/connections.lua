@@ -1,9 +1,12 @@
--- Connection types on the Lua side: each type declares its constructor fields, how they pack into
--- the C parameter array (conn.h layouts) and how they mirror. ferro.spring{...} and friends
+-- Connection types on the Lua side: each type declares its constructor fields, the values it packs
+-- into the C parameter array by the names of its layout (conn.h FE_CONN_TYPES, core.conn_types) and
+-- how they mirror. ferro.spring{...} and friends
 -- return a prototype; v:connect(a, b, proto, opts) turns it into connections of the vehicle.
+local core = require "ferro.core"
 local util = require "ferro.util"
 
-local connections = { types = {} }
+-- the engine's registry: kind, nstate, in_equilibrium, doc and the parameter layout by name per type
+local connections = { types = {}, registry = core.conn_types() }
 
 local Proto = {}
 Proto.__index = Proto
@@ -14,9 +17,11 @@ function Proto:__tostring()
                        util.fmtvec(self.at))
 end
 
--- def = { fields = { ... }, read = function(t, where) -> params, pack = function(params) -> par,
+-- def = { fields = { ... }, read = function(t, where) -> params,
+--         pack = function(params) -> { layout name = number or list of numbers },
 --         mirror = function(params, axis) -> params (optional: default unchanged) }
 function connections.define(kind, def)
+  if not connections.registry[kind] then error("connection type '" .. kind .. "' is not in the engine's registry") end
   connections.types[kind] = def
   local allowed = util.set(def.fields)
   allowed.at, allowed.name = true, true
@@ -38,9 +43,21 @@ function connections.define(kind, def)
   end
 end
 
+-- the conn_par row of a connection: each named value at its offset in the type's layout, zeros elsewhere
 function connections.pack(kind, params)
-  local par = connections.types[kind].pack(params)
-  for i = 1, 24 do par[i] = par[i] or 0 end
+  local layout = connections.registry[kind].par
+  local par = {}
+  for i = 1, core.npar do par[i] = 0 end
+  for name, v in pairs(connections.types[kind].pack(params)) do
+    local f = layout[name]
+    if not f then error(string.format("%s: the layout has no parameter '%s'", kind, name)) end
+    if type(v) == "table" then
+      if #v > f.count then error(string.format("%s: parameter '%s' holds %d values, at most %d", kind, name, #v, f.count)) end
+      for i = 1, #v do par[f.offset + i] = v[i] end
+    else
+      par[f.offset + 1] = v
+    end
+  end
   return par
 end
 
@@ -60,13 +77,7 @@ connections.spring = connections.define("spring", {
     return { k = util.vector(t, "k", 3, where, o), c = util.vector(t, "c", 3, where, o),
              kr = util.vector(t, "kr", 3, where, o), cr = util.vector(t, "cr", 3, where, o) }
   end,
-  pack = function(p)
-    local par = {}
-    for i = 1, 3 do
-      par[i], par[3 + i], par[6 + i], par[9 + i] = p.k[i], p.c[i], p.kr[i], p.cr[i]
-    end
-    return par
-  end,
+  pack = function(p) return { k = p.k, c = p.c, kr = p.kr, cr = p.cr } end,
   describe = function(p)
     return "k = " .. util.fmtvec(p.k) .. " c = " .. util.fmtvec(p.c) ..
       ((p.kr[1] + p.kr[2] + p.kr[3] > 0) and (" kr = " .. util.fmtvec(p.kr)) or "") ..
@@ -166,8 +177,11 @@ local function read_table(t, key, where, nmax)
   return out
 end
 
-local function pack_table(par, offset, tab)
-  for i, pt in ipairs(tab) do par[offset + 2 * i - 1], par[offset + 2 * i] = pt[1], pt[2] end
+-- { {x, y}, ... } as x0, y0, x1, y1, ...
+local function flat_table(tab)
+  local flat = {}
+  for i, pt in ipairs(tab) do flat[2 * i - 1], flat[2 * i] = pt[1], pt[2] end
+  return flat
 end
 
 local function fmt(x) return string.format("%.6g", x) end
@@ -181,11 +195,7 @@ connections.rotational_spring = connections.define("rotational_spring", {
     local o = { scalar = true, nonneg = true, default = { 0, 0, 0 } }
     return { kr = util.vector(t, "kr", 3, where, o), cr = util.vector(t, "cr", 3, where, o) }
   end,
-  pack = function(p)
-    local par = {}
-    for i = 1, 3 do par[6 + i], par[9 + i] = p.kr[i], p.cr[i] end
-    return par
-  end,
+  pack = function(p) return { kr = p.kr, cr = p.cr } end,
   describe = function(p) return "kr = " .. util.fmtvec(p.kr) .. " cr = " .. util.fmtvec(p.cr) end,
 })
 
@@ -205,7 +215,8 @@ connections.friction = connections.define("friction", {
     return p
   end,
   pack = function(p)
-    return { p.dir[1], p.dir[2], p.dir[3], p.ks, p.mu, p.F0, p.gain, LOAD_COMPONENTS[p.load], p.gap, 1, p.cs }
+    return { dir = p.dir, ks = p.ks, mu = p.mu, F0 = p.F0, gain = p.gain, load = LOAD_COMPONENTS[p.load], gap = p.gap,
+             radius = 1, cs = p.cs }
   end,
   mirror = function(p, axis)
     local c = copy(p)
@@ -233,8 +244,8 @@ connections.friction_rotational = connections.define("friction_rotational", {
     return p
   end,
   pack = function(p)
-    return { p.axis[1], p.axis[2], p.axis[3], p.ks, p.mu, p.F0, p.gain, LOAD_COMPONENTS[p.load], p.gap,
-             p.radius, p.cs }
+    return { axis = p.axis, ks = p.ks, mu = p.mu, F0 = p.F0, gain = p.gain, load = LOAD_COMPONENTS[p.load], gap = p.gap,
+             radius = p.radius, cs = p.cs }
   end,
   mirror = function(p, axis)
     local c = copy(p)
@@ -276,8 +287,8 @@ connections.friction_plane = connections.define("friction_plane", {
   pack = function(p)
     local n = p.normal
     local t1, t2 = plane_basis(n)
-    return { n[1], n[2], n[3], t1[1], t1[2], t1[3], t2[1], t2[2], t2[3], p.ks, p.mu, p.F0, p.gain,
-             LOAD_COMPONENTS[p.load], p.cs }
+    return { normal = n, t1 = t1, t2 = t2, ks = p.ks, mu = p.mu, F0 = p.F0, gain = p.gain,
+             load = LOAD_COMPONENTS[p.load], cs = p.cs }
   end,
   mirror = function(p, axis)
     local c = copy(p)
@@ -321,11 +332,8 @@ connections.bumpstop = connections.define("bumpstop", {
     return p
   end,
   pack = function(p)
-    local par = { p.dir[1], p.dir[2], p.dir[3], SIDES[p.sides] }
     local tab = p.k and { { p.gap, 0 }, { p.gap + 1, p.k } } or { { p.gap, 0 }, table.unpack(p.table) }
-    par[5], par[6] = #tab, p.c
-    pack_table(par, 6, tab)
-    return par
+    return { dir = p.dir, sides = SIDES[p.sides], ntab = #tab, c = p.c, table = flat_table(tab) }
   end,
   mirror = dir_mirror("dir"),
   describe = function(p)
@@ -348,9 +356,7 @@ local function read_tabulated(t, where, what)
 end
 
 local function pack_tabulated(p, c)
-  local par = { p.dir[1], p.dir[2], p.dir[3], p.symmetric and 1 or 0, #p.table, c or 0 }
-  pack_table(par, 6, p.table)
-  return par
+  return { dir = p.dir, symmetric = p.symmetric and 1 or 0, ntab = #p.table, c = c, table = flat_table(p.table) }
 end
 
 -- tabulated non-linear spring along dir (FE_CONN_TABLE_SPRING), carries the static load:
@@ -371,7 +377,7 @@ connections.table_spring = connections.define("table_spring", {
 connections.table_damper = connections.define("table_damper", {
   fields = { "dir", "table", "symmetric" },
   read = function(t, where) return read_tabulated(t, where, "v") end,
-  pack = function(p) return pack_tabulated(p, 0) end,
+  pack = function(p) return pack_tabulated(p, nil) end,
   mirror = dir_mirror("dir"),
   describe = function(p) return string.format("dir = %s %d-point table", util.fmtvec(p.dir), #p.table) end,
 })
@@ -390,7 +396,7 @@ connections.damper = connections.define("damper", {
     p.c2 = p.blowoff > 0 and util.number(t, "c2", where, { nonneg = true, hint = "damping after blow-off, N s/m" }) or 0
     return p
   end,
-  pack = function(p) return { p.dir[1], p.dir[2], p.dir[3], p.c, p.ks, p.blowoff, p.c2 } end,
+  pack = function(p) return { dir = p.dir, c = p.c, ks = p.ks, blowoff = p.blowoff, c2 = p.c2 } end,
   mirror = dir_mirror("dir"),
   describe = function(p)
     return string.format("dir = %s c = %s%s%s", util.fmtvec(p.dir), fmt(p.c), p.ks > 0 and (" ks = " .. fmt(p.ks)) or "",
@@ -418,7 +424,7 @@ connections.rod = connections.define("rod", {
     end
     return p
   end,
-  pack = function(p) return { p.dir[1], p.dir[2], p.dir[3], p.k, p.c, p.length } end,
+  pack = function(p) return { dir = p.dir, k = p.k, c = p.c, length = p.length } end,
   mirror = dir_mirror("dir"),
   describe = function(p) return string.format("dir = %s k = %s c = %s", util.fmtvec(p.dir), fmt(p.k), fmt(p.c)) end,
 })
@@ -446,7 +452,9 @@ connections.antiroll = connections.define("antiroll", {
     end
     return p
   end,
-  pack = function(p) return { p.k_roll, p.c, p.torsion, p.arm, p.span, p.k_link } end,
+  pack = function(p)
+    return { k_roll = p.k_roll, c = p.c, torsion = p.torsion, arm = p.arm, span = p.span, k_link = p.k_link }
+  end,
   describe = function(p) return string.format("k_roll = %s c = %s", fmt(p.k_roll), fmt(p.c)) end,
 })
 
@@ -462,7 +470,7 @@ connections.airspring = connections.define("airspring", {
     if p.k2 > 0 and p.c == 0 then util.fail("%s: a reservoir (k2) needs its orifice damping 'c' (N s/m)", where) end
     return p
   end,
-  pack = function(p) return { p.k1, p.k2, p.c, p.kx, p.ky, p.cy, p.kr[1], p.kr[2], p.kr[3] } end,
+  pack = function(p) return { k1 = p.k1, k2 = p.k2, c = p.c, kx = p.kx, ky = p.ky, cy = p.cy, kr = p.kr } end,
   describe = function(p)
     return string.format("k1 = %s k2 = %s c = %s ky = %s", fmt(p.k1), fmt(p.k2), fmt(p.c), fmt(p.ky))
   end,
@@ -482,8 +490,8 @@ connections.coupler = connections.define("coupler", {
              c_transverse = nonneg(t, "c_transverse", where, 0) }
   end,
   pack = function(p)
-    return { p.dir[1], p.dir[2], p.dir[3], p.slack, p.k_draw, p.buffer_gap, p.k_buffer, p.c, p.k_transverse,
-             p.c_transverse }
+    return { dir = p.dir, slack = p.slack, k_draw = p.k_draw, buffer_gap = p.buffer_gap, k_buffer = p.k_buffer, c = p.c,
+             k_transverse = p.k_transverse, c_transverse = p.c_transverse }
   end,
   mirror = dir_mirror("dir"),
   describe = function(p)

@@ -20,9 +20,8 @@ ferro.track_from_spec = track.from_spec
 for _, kind in ipairs { "straight", "transition", "curve", "vertical", "gauge", "irregularities" } do
   ferro[kind] = track[kind]
 end
-for _, kind in ipairs { "rotational_spring", "friction", "friction_rotational", "friction_plane", "bumpstop",
-                        "table_spring", "table_damper", "damper", "rod", "antiroll", "airspring", "coupler" } do
-  ferro[kind] = connections[kind]
+for kind in pairs(connections.registry) do   -- every type of the engine's registry (conn.h)
+  ferro[kind] = connections[kind] or error("connection type '" .. kind .. "' has no Lua constructor")
 end
 ferro.util = util
 ferro.pretty = require "ferro.pretty"
