@@ -5,12 +5,11 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "lua_core.h"
 #include "lua_ferro.h"
 
 typedef struct { const char *name; const char *src; size_t len; } feLuaSource;
 extern const feLuaSource fe_lua_sources[];
-
-int luaopen_ferro_core(lua_State *L);
 
 /* package.preload loader for an embedded source; upvalue 1 is its index */
 static int load_embedded(lua_State *L) {

@@ -1,0 +1,299 @@
+/* Lua binding of simulations ("ferro.Sim", see lua_sim.h). The simulation keeps its model, contact
+   set-up and track alive through user values. Argument checking and conversion only: the time loop
+   is run.c's. */
+#include <lauxlib.h>
+#include <lua.h>
+#include <math.h>
+#include <string.h>
+
+#include "contact.h"
+#include "equilibrate.h"
+#include "lua_contact.h"
+#include "lua_model.h"
+#include "lua_sim.h"
+#include "lua_track.h"
+#include "lua_util.h"
+#include "model.h"
+#include "output.h"
+#include "run.h"
+#include "speed.h"
+#include "step.h"
+
+#define SIM_MT "ferro.Sim"
+
+typedef struct {
+  feModel m;              // the vehicle model with this simulation's options
+  feData d;
+  feRecorder rec;
+  feSpeed speed;          // speed profile (x, v carved after the handle), if any
+  feRunStats total;       // all runs since the simulation was made or reset
+  int valid;
+} SimHandle;
+
+static SimHandle *check_sim(lua_State *L, int i) {
+  SimHandle *h = luaL_checkudata(L, i, SIM_MT);
+  if (!h->valid) luaL_error(L, "the simulation was closed");
+  return h;
+}
+
+/* core.simulation(model, { dt, speed }) -> sim handle (keeps the model as its user value) */
+static int l_simulation(lua_State *L) {
+  feModel *src = fe_lua_checkmodel(L, 1);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  double dt = fe_lua_number(L, 2, "dt", src->opt.dt, "simulation");
+  double speed = fe_lua_number(L, 2, "speed", 0, "simulation");
+  if (!(dt > 0) || !isfinite(dt)) return luaL_error(L, "simulation: field 'dt' must be > 0, got %g", dt);
+  if (!isfinite(speed)) return luaL_error(L, "simulation: field 'speed' must be finite");
+  const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
+  if (contact && contact->nwheelset != src->nwheelset)
+    return luaL_error(L, "simulation: the contact set-up has %d wheelsets, the model %d",
+                      contact->nwheelset, src->nwheelset);
+  const feTrack *track = lua_isnoneornil(L, 4) ? NULL : fe_lua_checktrack(L, 4);
+  const feIrregularity *irr = lua_isnoneornil(L, 4) ? NULL : fe_lua_trackirr(L, 4);
+  int nspeed = 0;
+  lua_getfield(L, 2, "profile_v");
+  if (lua_istable(L, -1)) nspeed = (int)luaL_len(L, -1);
+  lua_pop(L, 1);
+  size_t extra = sizeof(double) * 2 * (size_t)nspeed;
+  SimHandle *h = lua_newuserdatauv(L, sizeof(SimHandle) + extra, 3);
+  memset(h, 0, sizeof(*h) + extra);
+  luaL_setmetatable(L, SIM_MT);
+  lua_pushvalue(L, 1);
+  lua_setiuservalue(L, -2, 1);
+  lua_pushvalue(L, 3);
+  lua_setiuservalue(L, -2, 2);      // keeps the contact set-up alive
+  lua_pushvalue(L, 4);
+  lua_setiuservalue(L, -2, 3);      // and the track
+  if (nspeed) {                     // profile_x, profile_v, profile_by_distance
+    double *x = (double *)(void *)(h + 1), *v = x + nspeed;
+    fe_lua_vector(L, 2, "profile_x", x, nspeed, "simulation speed profile");
+    fe_lua_vector(L, 2, "profile_v", v, nspeed, "simulation speed profile");
+    lua_getfield(L, 2, "profile_by_distance");
+    h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
+    lua_pop(L, 1);
+  }
+  if (fe_copyModel(&h->m, src) != FE_OK) return luaL_error(L, "simulation: out of memory");
+  h->m.opt.dt = dt;
+  h->m.contact = contact;
+  h->m.track = track && !fe_track_is_straight(track) ? track : NULL;   // no frame terms on straight track
+  h->m.irr = irr;
+  h->m.speed = nspeed ? &h->speed : NULL;
+  h->m.s_start = fe_lua_number(L, 2, "start", 0, "simulation");
+  lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
+  if (!lua_isnil(L, -1)) {
+    h->m.track_ends = 1;
+    h->m.track_s0 = fe_lua_number(L, 2, "track_s0", 0, "simulation");
+    h->m.track_s1 = fe_lua_number(L, 2, "track_s1", 0, "simulation");
+    if (!(h->m.track_s1 > h->m.track_s0))
+      return luaL_error(L, "simulation: the track's range %g to %g m is empty", h->m.track_s0, h->m.track_s1);
+  }
+  lua_pop(L, 1);
+  h->m.irr_fade_in = fe_lua_number(L, 2, "fade_in", 0, "simulation");
+  if (!(h->m.irr_fade_in >= 0) || !isfinite(h->m.irr_fade_in))
+    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", h->m.irr_fade_in);
+  h->m.track_refresh = fe_lua_number(L, 2, "track_refresh", 0.2, "simulation");
+  h->m.track_gauge = fe_lua_number(L, 2, "gauge", 1.435, "simulation");
+  h->m.hold_speed = fe_lua_number(L, 2, "hold_speed", 0, "simulation");
+  if (!(h->m.track_refresh > 0)) return luaL_error(L, "simulation: field 'track_refresh' must be > 0");
+  if (fe_makeData(&h->m, &h->d) != FE_OK) {
+    fe_freeModel(&h->m);
+    return luaL_error(L, "simulation: out of memory");
+  }
+  h->d.speed = nspeed ? h->speed.v[0] : speed;
+  h->valid = 1;
+  return 1;
+}
+
+static int sim_free(lua_State *L) {
+  SimHandle *h = luaL_checkudata(L, 1, SIM_MT);
+  if (h->valid) {
+    fe_recorderClose(&h->rec);
+    fe_freeData(&h->d);
+    fe_freeModel(&h->m);
+  }
+  h->valid = 0;
+  return 0;
+}
+
+static int sim_tostring(lua_State *L) {
+  SimHandle *h = luaL_checkudata(L, 1, SIM_MT);
+  if (!h->valid) lua_pushliteral(L, "ferro.Sim (closed)");
+  else lua_pushfstring(L, "ferro.Sim (t = %f s, s = %f m, %d steps)", h->d.time,
+                       h->m.s_start + h->d.dist, (int)h->d.nstep);
+  return 1;
+}
+
+static feChannel check_channel(lua_State *L, SimHandle *h, const char *name, const char **unit) {
+  feChannel ch;
+  const char *u;
+  if (fe_channelParse(&h->m, name, &ch, &u) != FE_OK)
+    luaL_error(L, "unknown channel '%s' (expected <body>.<x|y|z|phi|chi|psi>, with a 'd' prefix "
+               "for velocities, <connection>.<Fx|Fy|Fz|Mx|My|Mz>, or <wheelset>.<L|R>.<N|Q|Y|YQ|...> "
+               "with a wheel-rail contact)", name);
+  if (unit) *unit = u;
+  return ch;
+}
+
+/* sim:set(name, value): a position or velocity channel */
+static int sim_set(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  const char *name = luaL_checkstring(L, 2);
+  double v = luaL_checknumber(L, 3);
+  if (!isfinite(v)) return luaL_error(L, "set: value of '%s' is not finite", name);
+  feChannel ch = check_channel(L, h, name, NULL);
+  if (ch.kind == FE_CH_QPOS) h->d.qpos[ch.index] = v;
+  else if (ch.kind == FE_CH_QVEL) h->d.qvel[ch.index] = v;
+  else return luaL_error(L, "set: '%s' is not a position or a velocity", name);
+  return 0;
+}
+
+/* sim:get(name) -> value of any channel at the current state */
+static int sim_get(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  feChannel ch = check_channel(L, h, luaL_checkstring(L, 2), NULL);
+  if (ch.kind == FE_CH_CONNF || ch.kind == FE_CH_CONND || ch.kind == FE_CH_QACC ||
+      ch.kind == FE_CH_WHEEL || ch.kind == FE_CH_FELT) {
+    feData *d = &h->d;
+    if (d->nstep == 0) fe_forward(&h->m, d);  // forces of the initial state
+  }
+  lua_pushnumber(L, fe_channelValue(&h->m, &h->d, ch));
+  return 1;
+}
+
+/* sim:unit(name) -> SI unit of a channel */
+static int sim_unit(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  const char *unit;
+  check_channel(L, h, luaL_checkstring(L, 2), &unit);
+  lua_pushstring(L, unit);
+  return 1;
+}
+
+/* sim:record(path, {channel names}, by_distance, interval, step) -> interval used, steps a row:
+   the interval on the grid of step (seconds or metres a step; nil: as asked, fe_recorderGrid) */
+static int sim_record(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  const char *path = luaL_checkstring(L, 2);
+  luaL_checktype(L, 3, LUA_TTABLE);
+  int by_distance = lua_toboolean(L, 4);
+  long long nsteps;
+  double interval = fe_recorderGrid(luaL_checknumber(L, 5), luaL_optnumber(L, 6, 0), &nsteps);
+  int n = (int)luaL_len(L, 3);
+  feChannel *ch = lua_newuserdatauv(L, sizeof(feChannel) * (size_t)(n + 1), 0);
+  const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
+  const char **units = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
+  for (int i = 0; i < n; i++) {
+    lua_geti(L, 3, i + 1);
+    names[i] = lua_tostring(L, -1);
+    if (!names[i]) return luaL_error(L, "record: channel %d is not a string", i + 1);
+    ch[i] = check_channel(L, h, names[i], &units[i]);
+    lua_pop(L, 1);      // the table keeps the string
+  }
+  fe_recorderClose(&h->rec);
+  char err[FE_ERRLEN];
+  if (fe_recorderOpen(&h->rec, path, ch, names, units, n, by_distance, interval, err,
+                      sizeof(err)) != FE_OK)
+    return luaL_error(L, "%s", err);
+  lua_pushnumber(L, interval);
+  lua_pushinteger(L, (lua_Integer)nsteps);
+  return 2;
+}
+
+static int sim_close_record(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  fe_recorderClose(&h->rec);
+  return 0;
+}
+
+static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
+  lua_createtable(L, 0, 9);
+  lua_pushinteger(L, (lua_Integer)st->steps); lua_setfield(L, -2, "steps");
+  lua_pushnumber(L, st->wall); lua_setfield(L, -2, "wall");
+  lua_pushnumber(L, st->simulated); lua_setfield(L, -2, "simulated");
+  lua_pushnumber(L, st->realtime_ratio); lua_setfield(L, -2, "realtime_ratio");
+  lua_pushnumber(L, st->wall > 0 ? (double)st->steps / st->wall : 0);
+  lua_setfield(L, -2, "steps_per_second");
+  lua_pushnumber(L, h->d.min_substep); lua_setfield(L, -2, "min_substep");
+  lua_pushinteger(L, (lua_Integer)h->rec.rows); lua_setfield(L, -2, "rows");
+}
+
+/* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
+   "interrupted", "diverged", "off_track"), msg. dist_end is a distance run (|d->dist|) */
+static int sim_run(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL),
+                    lua_toboolean(L, 4) };
+  if (!isfinite(o.time_end) && !isfinite(o.dist_end))
+    return luaL_error(L, "run: give a time or a distance");
+  if (isfinite(o.dist_end) && h->d.speed == 0 && !isfinite(o.time_end))
+    return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
+  feRunStats st;
+  int status = fe_run(&h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
+  feRunStats *tot = &h->total;
+  tot->steps += st.steps;
+  tot->wall += st.wall;
+  tot->simulated += st.simulated;
+  tot->realtime_ratio = tot->wall > 0 ? tot->simulated / tot->wall : HUGE_VAL;
+  push_stats(L, h, tot);
+  push_stats(L, h, &st);
+  lua_setfield(L, -2, "last");
+  lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" :
+                    status == FE_OFF_TRACK ? "off_track" : "diverged");
+  lua_pushstring(L, h->d.message);
+  return 3;
+}
+
+/* sim:settle(tmax) -> report: the vehicle settled where it stands (fe_settle) */
+static int sim_settle(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  feEquilReport r;
+  char err[FE_ERRLEN];
+  if (fe_settle(&h->m, &h->d, luaL_optnumber(L, 2, 30), &r, err, sizeof(err)) != FE_OK)
+    return luaL_error(L, "%s", err);
+  lua_createtable(L, 0, 4);
+  lua_pushinteger(L, (lua_Integer)r.steps); lua_setfield(L, -2, "iterations");
+  lua_pushnumber(L, r.time); lua_setfield(L, -2, "time");
+  lua_pushnumber(L, r.kinetic); lua_setfield(L, -2, "kinetic");
+  lua_pushboolean(L, r.converged); lua_setfield(L, -2, "converged");
+  return 1;
+}
+
+/* sim:clock() -> time, position of the vehicle's reference on the track, steps, distance run, speed */
+static int sim_clock(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  lua_pushnumber(L, h->d.time);
+  lua_pushnumber(L, h->m.s_start + h->d.dist);
+  lua_pushinteger(L, (lua_Integer)h->d.nstep);
+  lua_pushnumber(L, h->d.dist);
+  double accel;
+  lua_pushnumber(L, h->m.speed ? fe_speedAt(h->m.speed, h->d.time, h->d.dist, &accel) : h->d.speed);
+  return 5;
+}
+
+static int sim_set_speed(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  double v = luaL_checknumber(L, 2);
+  if (!isfinite(v)) return luaL_error(L, "speed must be finite");
+  h->d.speed = v;
+  return 0;
+}
+
+static int sim_reset(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  double speed = h->d.speed;
+  fe_resetData(&h->m, &h->d);
+  h->d.speed = speed;
+  memset(&h->total, 0, sizeof(h->total));
+  return 0;
+}
+
+void fe_lua_sim_register(lua_State *L) {
+  static const luaL_Reg sim_methods[] = {
+    { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
+    { "close_record", sim_close_record }, { "run", sim_run }, { "clock", sim_clock },
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_free }, { NULL, NULL }
+  };
+  fe_lua_newclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
+  lua_pushcfunction(L, l_simulation);
+  lua_setfield(L, -2, "simulation");
+}

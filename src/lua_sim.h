@@ -1,0 +1,11 @@
+/* Lua binding of simulations ("ferro.Sim"): a handle owning an feData, a recorder and a copy of the
+   model with the simulation's options (contact, track, speed, ...); set, get, record, run, settle. */
+#ifndef FERRO_LUA_SIM_H
+#define FERRO_LUA_SIM_H
+
+#include <lua.h>
+
+// adds core.simulation to the table on top of the stack
+void fe_lua_sim_register(lua_State *L);
+
+#endif
