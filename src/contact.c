@@ -1,6 +1,7 @@
 /* The wheel-rail contact stage of the step (see contact.h): pose, zones, normal force through a
-   serial stiffness, creepages and creep forces, forces on the wheelset, and contact sub-steps for
-   the wheelsets whose contact is too stiff or too jerky for the main step. No allocation. */
+   serial stiffness, creepages and creep forces, forces on the wheelset, the Jacobians the implicit
+   update needs and the sub-steps each wheelset's contact calls for (step_wheelset.c integrates them).
+   No allocation. */
 #include <math.h>
 #include <string.h>
 
@@ -91,8 +92,9 @@ static double series_approach(double K, double ks, double dn) {
 typedef struct {          // what limits the step of a wheelset on its contacts
   double kn;              // normal stiffness, sum over zones [N/m]
   double C[36];           // creep damping matrix of the wheelset's DOFs, d(-Q)/dv of the linear
-                          // creep forces: it grows as 1/V at low speed (row-major, 6 x 6)
-  double K[36];           // normal contact stiffness matrix d(-Q)/dq (with C, at low speed)
+                          // creep forces: it grows as 1/V at low speed (row-major, 6 x 6); formed
+                          // for the patches below implicit_speed or beyond c_limit, else 0
+  double K[36];           // normal contact stiffness matrix d(-Q)/dq (formed with C)
   double Kwr[36];         // with rail masses: coupling of the wheelset DOFs (rows) to the six rail
   double Krr[36];         //   DOFs (y z phi left, y z phi right), and between the rail DOFs
   double kn_side[2];      // normal stiffness of each wheel's zones [N/m]
@@ -337,14 +339,14 @@ void fe_contactWheel(const feContact *c, int w, int side, const feWheelsetKin *k
    reactions on the rail masses rf (2 x 3), outputs, and what limits its step */
 static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const double *q, const double *v,
                                   const double *rs, double force[6], double rf[6]) {
-  const feContact *c = m->contact;
+  const feContact *c = d->run.contact;
   int b = m->wheelset_body[w];
   feWheelsetKin k = { .q = q, .v = v, .V = d->speed, .r0 = m->body_r0[b],
-                      .s = m->s_start + d->dist + m->body_pos[3 * b],
+                      .s = d->run.s_start + d->dist + m->body_pos[3 * b],
                       // creep damping of one zone that makes c dt / m exceed 0.5 on the wheelset's
                       // translation: beyond it the step integrates the wheelset implicitly
-                      .c_limit = 0.5 * m->body_mass[b] / m->opt.dt };
-  if (m->track) {
+                      .c_limit = 0.5 * m->body_mass[b] / d->run.dt };
+  if (d->run.track) {
     k.frame_roll = d->speed * d->body_frame[FE_NFRAME * b + FE_F_DPHI];
     k.frame_yaw = d->speed * d->body_frame[FE_NFRAME * b + FE_F_KAPPA];
   }
@@ -379,13 +381,6 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
   return st;
 }
 
-/* support forces on the rail masses at state rs (2 x 6) added to rf (2 x 3) */
-static void rail_support(const feRailSupport *rail, const double *rs, double *rf) {
-  for (int side = 0; side < 2; side++)
-    for (int j = 0; j < 3; j++)
-      rf[3 * side + j] -= rail->k[j] * rs[6 * side + j] + rail->c[j] * rs[6 * side + 3 + j];
-}
-
 /* omega of the stiffest rail mode under a wheel: support and contact together */
 static double rail_omega(const feRailSupport *rail, const Stiffness *st) {
   double w2 = 0;
@@ -398,53 +393,30 @@ static double rail_omega(const feRailSupport *rail, const Stiffness *st) {
 }
 
 /* the creep damping needs an implicit treatment when c dt / m exceeds 0.1 on some DOF */
-static int stiff_damping(const feModel *m, int adr, const double C[36], double dt) {
+int fe_contactStiffDamping(const feModel *m, int adr, const double C[36], double dt) {
   for (int j = 0; j < 6; j++)
     if (C[7 * j] * dt * m->dof_invmass[adr + j] > 0.1) return 1;
   return 0;
 }
 
-/* linearly implicit Euler for a wheelset: solves (M + h C + h^2 K) dv = h (f - h K v) for the six
-   velocity increments (Gauss with partial pivoting; M diagonal) */
-static void implicit_increment(const double *mass, const double C[36], const double K[36],
-                               const double f[6], const double v[6], double h, double dv[6]) {
-  double A[6][7];
-  for (int i = 0; i < 6; i++) {
-    double kv = 0;
-    for (int j = 0; j < 6; j++) {
-      A[i][j] = h * C[6 * i + j] + h * h * K[6 * i + j] + (i == j ? mass[i] : 0);
-      kv += K[6 * i + j] * v[j];
-    }
-    A[i][6] = h * (f[i] - h * kv);
-  }
-  for (int col = 0; col < 6; col++) {
-    int piv = col;
-    for (int i = col + 1; i < 6; i++) if (fabs(A[i][col]) > fabs(A[piv][col])) piv = i;
-    if (piv != col) for (int j = 0; j < 7; j++) { double t = A[col][j]; A[col][j] = A[piv][j]; A[piv][j] = t; }
-    for (int i = col + 1; i < 6; i++) {
-      double r = A[i][col] / A[col][col];
-      for (int j = col; j < 7; j++) A[i][j] -= r * A[col][j];
-    }
-  }
-  for (int i = 5; i >= 0; i--) {
-    double s = A[i][6];
-    for (int j = i + 1; j < 6; j++) s -= A[i][j] * dv[j];
-    dv[i] = s / A[i][i];
-  }
+void fe_contactWheelset(const feModel *m, feData *d, int w, const double *q, const double *v,
+                        const double *rs, double force[6], double rf[6], double C[36]) {
+  Stiffness st = wheelset_contact(m, d, w, q, v, rs, force, rf);
+  if (C) memcpy(C, st.C, sizeof(st.C));
 }
 
 void fe_contactForces(const feModel *m, feData *d) {
-  if (!m->contact) return;
+  if (!d->run.contact) return;
   for (int w = 0; w < m->nwheelset; w++) {
     int adr = m->body_dofadr[m->wheelset_body[w]];
     double *f = d->ws_cfrc + 6 * w;
-    if (m->track || m->irr) {    // the rails at the wheelset, once a step (sub-steps reuse them)
+    if (d->run.track || d->run.irr) {    // the rails at the wheelset, once a step (sub-steps reuse them)
       double rail[2][2], rate[2][2];
       fe_trackRails(m, d, w, rail, rate);
       memcpy(d->ws_rail + 8 * w, rail, sizeof(rail));
       memcpy(d->ws_rail + 8 * w + 4, rate, sizeof(rate));
     }
-    const double *rs = m->contact->rail.on ? d->rail_state + 12 * w : NULL;
+    const double *rs = d->run.contact->rail.on ? d->rail_state + 12 * w : NULL;
     Stiffness st = wheelset_contact(m, d, w, d->qpos + adr, d->qvel + adr, rs, f, d->rail_frc + 6 * w);
     for (int j = 0; j < 6; j++) d->qfrc[adr + j] += f[j];
     memcpy(d->ws_cdamp + 36 * w, st.C, sizeof(st.C));
@@ -453,170 +425,22 @@ void fe_contactForces(const feModel *m, feData *d) {
       memcpy(d->rail_kwr + 36 * w, st.Kwr, sizeof(st.Kwr));
       memcpy(d->rail_krr + 36 * w, st.Krr, sizeof(st.Krr));
     }
-    d->ws_implicit[w] = stiff_damping(m, adr, st.C, m->opt.dt);
+    d->ws_implicit[w] = fe_contactStiffDamping(m, adr, st.C, d->run.dt);
     // sub-steps: the contact stiffness (omega dt <= 0.5) or the jump of the normal forces since
-    // the last step (the creep damping is integrated implicitly: fe_contactVelocity)
-    double dt = m->opt.dt, wdt = sqrt(st.kn / m->dof_mass[adr + 2]) * dt, jump = 0;
-    if (rs) wdt = fmax(wdt, rail_omega(&m->contact->rail, &st) * dt);
+    // the last step
+    double dt = d->run.dt, wdt = sqrt(st.kn / m->dof_mass[adr + 2]) * dt, jump = 0;
+    if (rs) wdt = fmax(wdt, rail_omega(&d->run.contact->rail, &st) * dt);
     for (int side = 0; side < 2; side++) {
       int wi = 2 * w + side;
       jump = fmax(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
       d->wheel_Nnext[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];   // wheel_N once fe_step commits
     }
-    int n = (int)ceil(fmax(wdt / 0.5, jump / m->contact->jerk_tol));
+    int n = (int)ceil(fmax(wdt / 0.5, jump / d->run.contact->jerk_tol));
     if (d->equilibrating || d->nstep == 0) n = (int)ceil(wdt / 0.5);
-    // at low speed the creep damping and the normal contact stiffness are integrated implicitly
-    // (fe_contactVelocity): no sub-steps
+    // a wheelset whose creep damping is stiff for the step (c dt / m > 0.1) is integrated linearly
+    // implicitly with its creep damping and normal contact stiffness (step_wheelset.c): no sub-steps
     if (d->ws_implicit[w]) n = 1;
-    n = n > m->contact->max_substeps ? m->contact->max_substeps : n;
+    n = n > d->run.contact->max_substeps ? d->run.contact->max_substeps : n;
     d->ws_nsub[w] = n > 1 ? n : 0;
-  }
-}
-
-/* integrates wheelset w over one step in ws_nsub[w] sub-steps: its other forces held at their
-   values of the step, the contact recomputed at every sub-step; the result in q_out, v_out (and its
-   rail masses, which move with it, in d->rail_sub) */
-void fe_contactSubstep(const feModel *m, feData *d, int w, double q_out[6], double v_out[6]) {
-  int adr = m->body_dofadr[m->wheelset_body[w]], n = d->ws_nsub[w];
-  const feRailSupport *rail = &m->contact->rail;
-  double h = m->opt.dt / n, other[6], f[6], rf[6];
-  const double *cf = d->ws_cfrc + 6 * w;
-  double *rs = rail->on ? d->rail_sub + 12 * w : NULL;
-  for (int j = 0; j < 6; j++) {
-    other[j] = d->qfrc[adr + j] - cf[j];
-    q_out[j] = d->qpos[adr + j];
-    v_out[j] = d->qvel[adr + j];
-    f[j] = cf[j];
-    rf[j] = rail->on ? d->rail_frc[6 * w + j] : 0;
-  }
-  if (rs) memcpy(rs, d->rail_state + 12 * w, 12 * sizeof(double));
-  double C[36], tot[6], dv[6];
-  memcpy(C, d->ws_cdamp + 36 * w, sizeof(C));
-  int implicit = d->ws_implicit[w] || stiff_damping(m, adr, C, h);
-  for (int s = 0; s < n; s++) {
-    if (s) {
-      Stiffness st = wheelset_contact(m, d, w, q_out, v_out, rs, f, rf);
-      memcpy(C, st.C, sizeof(C));
-      implicit = implicit || stiff_damping(m, adr, C, h);
-    }
-    for (int j = 0; j < 6; j++) tot[j] = other[j] + f[j];
-    if (implicit) implicit_increment(m->dof_mass + adr, C, d->ws_kcont + 36 * w, tot, v_out, h, dv);
-    else for (int j = 0; j < 6; j++) dv[j] = tot[j] * m->dof_invmass[adr + j] * h;
-    for (int j = 0; j < 6; j++) {
-      v_out[j] += dv[j];
-      q_out[j] += v_out[j] * h;
-    }
-    if (rs) {                              // the rails, explicitly with the same sub-step
-      rail_support(rail, rs, rf);
-      for (int side = 0; side < 2; side++)
-        for (int j = 0; j < 3; j++) {
-          double *r = rs + 6 * side;
-          r[3 + j] += rf[3 * side + j] / rail->m[j] * h;
-          r[j] += r[3 + j] * h;
-        }
-    }
-  }
-  if (d->min_substep == 0 || h < d->min_substep) d->min_substep = h;
-}
-
-/* Gauss elimination with partial pivoting of an n x n system (n <= 12) in A (row length n + 1) */
-static void solve_dense(int n, double A[][13], double *x) {
-  for (int col = 0; col < n; col++) {
-    int piv = col;
-    for (int i = col + 1; i < n; i++) if (fabs(A[i][col]) > fabs(A[piv][col])) piv = i;
-    if (piv != col) for (int j = 0; j <= n; j++) { double t = A[col][j]; A[col][j] = A[piv][j]; A[piv][j] = t; }
-    for (int i = col + 1; i < n; i++) {
-      double r = A[i][col] / A[col][col];
-      for (int j = col; j <= n; j++) A[i][j] -= r * A[col][j];
-    }
-  }
-  for (int i = n - 1; i >= 0; i--) {
-    double s = A[i][n];
-    for (int j = i + 1; j < n; j++) s -= A[i][j] * x[j];
-    x[i] = s / A[i][i];
-  }
-}
-
-/* the implicit step of a wheelset with its two rail masses: 12 DOFs, contact stiffness coupling
-   wheelset and rails, creep damping on the wheelset, support springs and dampers on the rails */
-static void implicit_with_rails(const feModel *m, feData *d, int w, int adr, const double v0[6],
-                                double dt, double dv[6]) {
-  const feRailSupport *rail = &m->contact->rail;
-  const double *C = d->ws_cdamp + 36 * w, *K = d->ws_kcont + 36 * w;
-  const double *Kwr = d->rail_kwr + 36 * w, *Krr = d->rail_krr + 36 * w, *rs = d->rail_state + 12 * w;
-  double A[12][13], v[12], f[12], x[12];
-  memset(A, 0, sizeof(A));
-  for (int j = 0; j < 6; j++) { v[j] = v0[j]; f[j] = d->qfrc[adr + j]; }
-  double rf[6];
-  memcpy(rf, d->rail_frc + 6 * w, sizeof(rf));
-  rail_support(rail, rs, rf);
-  for (int side = 0; side < 2; side++)
-    for (int j = 0; j < 3; j++) {
-      v[6 + 3 * side + j] = rs[6 * side + 3 + j];
-      f[6 + 3 * side + j] = rf[3 * side + j];
-    }
-  double Cm[12][12], Km[12][12], M[12];
-  memset(Cm, 0, sizeof(Cm));
-  memset(Km, 0, sizeof(Km));
-  for (int a = 0; a < 6; a++) {
-    M[a] = m->dof_mass[adr + a];
-    M[6 + a] = rail->m[a % 3];
-    for (int b = 0; b < 6; b++) {
-      Cm[a][b] = C[6 * a + b];
-      Km[a][b] = K[6 * a + b];
-      Km[a][6 + b] = Km[6 + b][a] = Kwr[6 * a + b];
-      Km[6 + a][6 + b] = Krr[6 * a + b];
-    }
-    Cm[6 + a][6 + a] += rail->c[a % 3];
-    Km[6 + a][6 + a] += rail->k[a % 3];
-  }
-  for (int a = 0; a < 12; a++) {
-    double kv = 0;
-    for (int b = 0; b < 12; b++) {
-      A[a][b] = dt * Cm[a][b] + dt * dt * Km[a][b] + (a == b ? M[a] : 0);
-      kv += Km[a][b] * v[b];
-    }
-    A[a][12] = dt * (f[a] - dt * kv);
-  }
-  solve_dense(12, A, x);
-  for (int j = 0; j < 6; j++) dv[j] = x[j];
-  double *r = d->rail_state + 12 * w;
-  for (int side = 0; side < 2; side++)
-    for (int j = 0; j < 3; j++) r[6 * side + 3 + j] += x[6 + 3 * side + j];
-}
-
-/* the velocity update of the wheelsets whose creep damping C is stiff for the step, linearly
-   implicit: (M + dt C) dv = dt Q (a W-method with the linear creep Jacobian; exact for a pure
-   decay, and stable however large C / M grows at low speed) */
-void fe_contactVelocity(const feModel *m, feData *d, double dt) {
-  for (int w = 0; w < m->nwheelset; w++) {
-    if (d->ws_nsub[w] || !d->ws_implicit[w]) continue;   // sub-stepped, or explicit is fine
-    int adr = m->body_dofadr[m->wheelset_body[w]];
-    double dv[6], v0[6];   // the explicit update already ran: start from the velocity before it
-    for (int j = 0; j < 6; j++) v0[j] = d->qvel[adr + j] - d->qacc[adr + j] * dt;
-    if (m->contact->rail.on) implicit_with_rails(m, d, w, adr, v0, dt, dv);
-    else implicit_increment(m->dof_mass + adr, d->ws_cdamp + 36 * w, d->ws_kcont + 36 * w, d->qfrc + adr,
-                            v0, dt, dv);
-    for (int j = 0; j < 6; j++) d->qvel[adr + j] = v0[j] + dv[j];
-  }
-}
-
-/* the rail masses over the step: those of a sub-stepped wheelset from its sub-steps, those of an
-   implicit one from their implicit velocities, the others explicitly (Euler-Cromer) */
-void fe_contactRails(const feModel *m, feData *d, double dt) {
-  const feRailSupport *rail = &m->contact->rail;
-  if (!rail->on) return;
-  for (int w = 0; w < m->nwheelset; w++) {
-    double *rs = d->rail_state + 12 * w;
-    if (d->ws_nsub[w]) { memcpy(rs, d->rail_sub + 12 * w, 12 * sizeof(double)); continue; }
-    double rf[6];
-    memcpy(rf, d->rail_frc + 6 * w, sizeof(rf));
-    rail_support(rail, rs, rf);
-    for (int side = 0; side < 2; side++)
-      for (int j = 0; j < 3; j++) {
-        double *r = rs + 6 * side;
-        if (!d->ws_implicit[w]) r[3 + j] += rf[3 * side + j] / rail->m[j] * dt;
-        r[j] += r[3 + j] * dt;
-      }
   }
 }

@@ -81,7 +81,9 @@ typedef struct feContact {
   int max_substeps;       // largest number of contact sub-steps in one step
   int fastsim_flex;       // feFastsimFlex: FASTSIM's flexibilities (three, one, blended)
   int fastsim_n;          // FASTSIM grid: strips and elements per strip (0: creep.h default)
-  double implicit_speed;  // below this speed the creep damping is formed for the implicit update [m/s]
+  double implicit_speed;  // below this running speed the creep damping Jacobian is formed for every
+                          // patch, so the step can choose the implicit update [m/s] (5; option
+                          // implicit_speed); above it only for patches whose damping exceeds c_limit
   int explicit_only;      // 1: never the implicit update (for tests of the explicit path)
   feRailSupport rail;     // rail masses (rail.on = 0: rigid rails)
   int nwheelset;
@@ -132,18 +134,21 @@ void fe_contactPrepare(feContact *c);
 void fe_contactWheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r);
 
 // stage of the step: contact forces of every wheelset into d->ws_cfrc and qfrc, outputs in
-// wheel_out, and the contact sub-steps each wheelset needs in ws_nsub (0: none): when the contact
-// stiffness gives omega·dt > 0.5 or a normal force jumped by more than jerk_tol since the last step
+// wheel_out, the Jacobians of the implicit update (ws_cdamp, ws_kcont, rail_kwr, rail_krr), and the
+// path of each wheelset's integration (step_wheelset.h): implicit (ws_implicit) when its creep
+// damping is stiff for the step, else the contact sub-steps it needs in ws_nsub (0: none) when the
+// contact stiffness gives omega·dt > 0.5 or a normal force jumped by more than jerk_tol since the
+// last step
 void fe_contactForces(const feModel *m, feData *d);
 
-// corrects the explicit velocity update of the wheelsets for their implicit creep damping
-void fe_contactVelocity(const feModel *m, feData *d, double dt);
+// contact of wheelset w at (q, v) on rail masses at rs (2 x 6, NULL: rigid rails), with this step's
+// rails (ws_rail, from fe_contactForces): force and moment on the wheelset, reactions on the rail
+// masses rf (2 x 3), outputs in wheel_out, and its creep damping matrix C (6 x 6) if C is not NULL
+void fe_contactWheelset(const feModel *m, feData *d, int w, const double *q, const double *v,
+                        const double *rs, double force[6], double rf[6], double C[36]);
 
-// advances the co-running rail masses over the step (after the wheelsets' update)
-void fe_contactRails(const feModel *m, feData *d, double dt);
-
-// integrates wheelset w over the step in ws_nsub[w] sub-steps (after fe_forward); q_out, v_out
-void fe_contactSubstep(const feModel *m, feData *d, int w, double q_out[6], double v_out[6]);
-
+// 1 when the creep damping C (6 x 6) of the wheelset at DOF adr is stiff for a step h: c h / m > 0.1
+// on some DOF (the step then integrates it linearly implicitly)
+int fe_contactStiffDamping(const feModel *m, int adr, const double C[36], double h);
 
 #endif

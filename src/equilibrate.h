@@ -11,7 +11,10 @@ typedef struct {
   double tmax;            // give up after this simulated time [s]
   double dt;              // time step; 0: chosen from the stiffest DOF
   double residual_tol;    // force residual / total weight that counts as equilibrium
-  double kinetic_tol;     // kinetic energy / (total weight x 1 m) that counts as at rest
+  double kinetic_tol;     // at rest: kinetic energy below kinetic_tol x total weight x 1 m [-] (both
+                          //   tested every 16 steps once gravity is full; fe_settle has its own test)
+  const struct feContact *contact;  // the wheelsets stand on their rails through it; NULL: on their
+                                    //   connections only (borrowed for the call)
 } feEquilOption;
 
 typedef struct {
@@ -19,13 +22,15 @@ typedef struct {
   double time;            // simulated time [s]
   double dt;              // step used [s]
   double residual;        // largest generalised force imbalance / total weight
-  double kinetic;         // kinetic energy at the end [J]
+  double kinetic;         // kinetic energy at the end [J] (fe_settle: without the wheelsets' spin)
   int converged;
 } feEquilReport;
 
 void fe_defaultEquilOption(feEquilOption *o);
 
-// Finds the equilibrium and stores body_qpos0, conn_d0, conn_f0 in the model.
+// Finds the equilibrium and stores it in the model (the FE_MODEL_EQUILIBRIUM arrays: body_qpos0,
+// wheel_rail0, conn_d0, conn_f0): the last stage of making a model, before any simulation uses it.
+// Runs its own feData, with the step chosen from the stiffest DOF (o->dt: 0) and o->contact.
 int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *err, size_t errlen);
 
 // Settles a running simulation where it stands: the vehicle held at its place on the track (the
@@ -34,7 +39,7 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
 // wheelsets' spin is below 1/2 M (1e-4 m/s)^2 (an rms velocity of 0.1 mm/s, M the vehicle's mass)
 // and the spin torques balance to 1e-5 N m per kg of the vehicle (the spin perturbation settles to
 // the rolling radius the wheelset runs on: it is kept). Other velocities are zeroed at the end;
-// time is left as it was. FE_ERROR (err says so, with the kinetic energy) when tmax passes first;
+// time is left as it was, and so is d->run (the settling steps use their own dt). FE_ERROR (err says so, with the kinetic energy) when tmax passes first;
 // the state reached is kept. r->kinetic: that kinetic energy [J].
 int fe_settle(const feModel *m, feData *d, double tmax, feEquilReport *r, char *err, size_t errlen);
 

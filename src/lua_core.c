@@ -1,6 +1,6 @@
 /* ferro.core: the thin C binding between the Lua DSL and the engine. Model handles
-   ("ferro.Model") come from a plain-table spec; simulation handles ("ferro.Sim") own an feData,
-   a recorder and a copy of the model with the simulation's options. No numerics here. */
+   ("ferro.Model") come from a plain-table spec; simulation handles ("ferro.Sim") own an feData (with
+   the run's options, feRun) and a recorder, and use their model as it is. No numerics here. */
 #include <lauxlib.h>
 #include <lua.h>
 #include <math.h>
@@ -26,12 +26,14 @@
 
 typedef struct {
   feModel m;
-  int valid;
+  int valid;              // 0 once freed (its arrays go with the last simulation that uses it)
+  int nsim;               // open simulations using the model: it is not changed while any is
 } ModelHandle;
 
 typedef struct {
-  feModel m;              // the vehicle model with this simulation's options
-  feData d;
+  ModelHandle *model;     // the model's handle (kept alive as user value 1)
+  const feModel *m;       // its model, shared, never changed
+  feData d;               // the state, with the simulation's options in d.run
   feRecorder rec;
   feSpeed speed;          // speed profile (x, v carved after the handle), if any
   feRunStats total;       // all runs since the simulation was made or reset
@@ -207,10 +209,11 @@ static ModelHandle *check_model(lua_State *L, int i) {
   return h;
 }
 
+/* model:free(), __gc, __close: the arrays now, or with the last simulation using them */
 static int model_free(lua_State *L) {
   ModelHandle *h = luaL_checkudata(L, 1, MODEL_MT);
-  if (h->valid) fe_freeModel(&h->m);
   h->valid = 0;
+  if (h->nsim == 0) fe_freeModel(&h->m);
   return 0;
 }
 
@@ -287,11 +290,13 @@ static int model_equilibrate(lua_State *L) {
   if (contact && contact->nwheelset != m->nwheelset)
     return luaL_error(L, "equilibrate: the contact set-up has %d wheelsets, the model %d",
                       contact->nwheelset, m->nwheelset);
+  if (check_model(L, 1)->nsim > 0)
+    return luaL_error(L, "equilibrate: %d simulation(s) use this model, which is fixed while they do: "
+                      "close them, or compile the model again", check_model(L, 1)->nsim);
   feEquilReport r;
   char err[FE_ERRLEN];
-  m->contact = contact;
+  o.contact = contact;
   int st = fe_equilibrate(m, &o, &r, err, sizeof(err));
-  m->contact = NULL;
   if (st != FE_OK) return luaL_error(L, "%s", err);
   lua_createtable(L, 0, 6);
   lua_pushinteger(L, (lua_Integer)r.steps); lua_setfield(L, -2, "iterations");
@@ -323,9 +328,12 @@ static SimHandle *check_sim(lua_State *L, int i) {
   return h;
 }
 
-/* core.simulation(model, { dt, speed }) -> sim handle (keeps the model as its user value) */
+/* core.simulation(model, { dt, speed, ... }, contact, track) -> sim handle (keeps the model, the
+   contact set-up and the track as its user values; the model is used as it is, never copied). The
+   fields are read and checked first: an error leaves an empty handle that owns nothing */
 static int l_simulation(lua_State *L) {
-  feModel *src = &check_model(L, 1)->m;
+  ModelHandle *mh = check_model(L, 1);
+  const feModel *src = &mh->m;
   luaL_checktype(L, 2, LUA_TTABLE);
   double dt = field_number(L, 2, "dt", src->opt.dt, "simulation");
   double speed = field_number(L, 2, "speed", 0, "simulation");
@@ -337,6 +345,29 @@ static int l_simulation(lua_State *L) {
                       contact->nwheelset, src->nwheelset);
   const feTrack *track = lua_isnoneornil(L, 4) ? NULL : fe_lua_checktrack(L, 4);
   const feIrregularity *irr = lua_isnoneornil(L, 4) ? NULL : fe_lua_trackirr(L, 4);
+  feRun run;
+  fe_defaultRun(src, &run);
+  run.dt = dt;
+  run.contact = contact;
+  run.track = track && !fe_track_is_straight(track) ? track : NULL;   // no frame terms on straight track
+  run.irr = irr;
+  run.s_start = field_number(L, 2, "start", 0, "simulation");
+  lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
+  if (!lua_isnil(L, -1)) {
+    run.track_ends = 1;
+    run.track_s0 = field_number(L, 2, "track_s0", 0, "simulation");
+    run.track_s1 = field_number(L, 2, "track_s1", 0, "simulation");
+    if (!(run.track_s1 > run.track_s0))
+      return luaL_error(L, "simulation: the track's range %g to %g m is empty", run.track_s0, run.track_s1);
+  }
+  lua_pop(L, 1);
+  run.irr_fade_in = field_number(L, 2, "fade_in", 0, "simulation");
+  if (!(run.irr_fade_in >= 0) || !isfinite(run.irr_fade_in))
+    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", run.irr_fade_in);
+  run.track_refresh = field_number(L, 2, "track_refresh", 0.2, "simulation");
+  run.track_gauge = field_number(L, 2, "gauge", 1.435, "simulation");
+  run.hold_speed = field_number(L, 2, "hold_speed", 0, "simulation");
+  if (!(run.track_refresh > 0)) return luaL_error(L, "simulation: field 'track_refresh' must be > 0");
   int nspeed = 0;
   lua_getfield(L, 2, "profile_v");
   if (lua_istable(L, -1)) nspeed = (int)luaL_len(L, -1);
@@ -358,35 +389,14 @@ static int l_simulation(lua_State *L) {
     lua_getfield(L, 2, "profile_by_distance");
     h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
     lua_pop(L, 1);
+    run.speed = &h->speed;
   }
-  if (fe_copyModel(&h->m, src) != FE_OK) return luaL_error(L, "simulation: out of memory");
-  h->m.opt.dt = dt;
-  h->m.contact = contact;
-  h->m.track = track && !fe_track_is_straight(track) ? track : NULL;   // no frame terms on straight track
-  h->m.irr = irr;
-  h->m.speed = nspeed ? &h->speed : NULL;
-  h->m.s_start = field_number(L, 2, "start", 0, "simulation");
-  lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
-  if (!lua_isnil(L, -1)) {
-    h->m.track_ends = 1;
-    h->m.track_s0 = field_number(L, 2, "track_s0", 0, "simulation");
-    h->m.track_s1 = field_number(L, 2, "track_s1", 0, "simulation");
-    if (!(h->m.track_s1 > h->m.track_s0))
-      return luaL_error(L, "simulation: the track's range %g to %g m is empty", h->m.track_s0, h->m.track_s1);
-  }
-  lua_pop(L, 1);
-  h->m.irr_fade_in = field_number(L, 2, "fade_in", 0, "simulation");
-  if (!(h->m.irr_fade_in >= 0) || !isfinite(h->m.irr_fade_in))
-    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", h->m.irr_fade_in);
-  h->m.track_refresh = field_number(L, 2, "track_refresh", 0.2, "simulation");
-  h->m.track_gauge = field_number(L, 2, "gauge", 1.435, "simulation");
-  h->m.hold_speed = field_number(L, 2, "hold_speed", 0, "simulation");
-  if (!(h->m.track_refresh > 0)) return luaL_error(L, "simulation: field 'track_refresh' must be > 0");
-  if (fe_makeData(&h->m, &h->d) != FE_OK) {
-    fe_freeModel(&h->m);
-    return luaL_error(L, "simulation: out of memory");
-  }
+  if (fe_makeData(src, &h->d) != FE_OK) return luaL_error(L, "simulation: out of memory");
+  h->d.run = run;
   h->d.speed = nspeed ? h->speed.v[0] : speed;
+  h->model = mh;
+  h->m = src;
+  mh->nsim++;
   h->valid = 1;
   return 1;
 }
@@ -396,7 +406,7 @@ static int sim_free(lua_State *L) {
   if (h->valid) {
     fe_recorderClose(&h->rec);
     fe_freeData(&h->d);
-    fe_freeModel(&h->m);
+    if (--h->model->nsim == 0 && !h->model->valid) fe_freeModel(&h->model->m);   // freed meanwhile
   }
   h->valid = 0;
   return 0;
@@ -406,14 +416,14 @@ static int sim_tostring(lua_State *L) {
   SimHandle *h = luaL_checkudata(L, 1, SIM_MT);
   if (!h->valid) lua_pushliteral(L, "ferro.Sim (closed)");
   else lua_pushfstring(L, "ferro.Sim (t = %f s, s = %f m, %d steps)", h->d.time,
-                       h->m.s_start + h->d.dist, (int)h->d.nstep);
+                       h->d.run.s_start + h->d.dist, (int)h->d.nstep);
   return 1;
 }
 
 static feChannel check_channel(lua_State *L, SimHandle *h, const char *name, const char **unit) {
   feChannel ch;
   const char *u;
-  if (fe_channelParse(&h->m, name, &ch, &u) != FE_OK)
+  if (fe_channelParse(h->m, &h->d, name, &ch, &u) != FE_OK)
     luaL_error(L, "unknown channel '%s' (expected <body>.<x|y|z|phi|chi|psi>, with a 'd' prefix "
                "for velocities, <connection>.<Fx|Fy|Fz|Mx|My|Mz>, or <wheelset>.<L|R>.<N|Q|Y|YQ|...> "
                "with a wheel-rail contact)", name);
@@ -441,9 +451,9 @@ static int sim_get(lua_State *L) {
   if (ch.kind == FE_CH_CONNF || ch.kind == FE_CH_CONND || ch.kind == FE_CH_QACC ||
       ch.kind == FE_CH_WHEEL || ch.kind == FE_CH_FELT) {
     feData *d = &h->d;
-    if (d->nstep == 0) fe_forward(&h->m, d);  // forces of the initial state
+    if (d->nstep == 0) fe_forward(h->m, d);  // forces of the initial state
   }
-  lua_pushnumber(L, fe_channelValue(&h->m, &h->d, ch));
+  lua_pushnumber(L, fe_channelValue(h->m, &h->d, ch));
   return 1;
 }
 
@@ -515,7 +525,7 @@ static int sim_run(lua_State *L) {
   if (isfinite(o.dist_end) && h->d.speed == 0 && !isfinite(o.time_end))
     return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
   feRunStats st;
-  int status = fe_run(&h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
+  int status = fe_run(h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
   feRunStats *tot = &h->total;
   tot->steps += st.steps;
   tot->wall += st.wall;
@@ -535,7 +545,7 @@ static int sim_settle(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   feEquilReport r;
   char err[FE_ERRLEN];
-  if (fe_settle(&h->m, &h->d, luaL_optnumber(L, 2, 30), &r, err, sizeof(err)) != FE_OK)
+  if (fe_settle(h->m, &h->d, luaL_optnumber(L, 2, 30), &r, err, sizeof(err)) != FE_OK)
     return luaL_error(L, "%s", err);
   lua_createtable(L, 0, 4);
   lua_pushinteger(L, (lua_Integer)r.steps); lua_setfield(L, -2, "iterations");
@@ -549,11 +559,11 @@ static int sim_settle(lua_State *L) {
 static int sim_clock(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   lua_pushnumber(L, h->d.time);
-  lua_pushnumber(L, h->m.s_start + h->d.dist);
+  lua_pushnumber(L, h->d.run.s_start + h->d.dist);
   lua_pushinteger(L, (lua_Integer)h->d.nstep);
   lua_pushnumber(L, h->d.dist);
   double accel;
-  lua_pushnumber(L, h->m.speed ? fe_speedAt(h->m.speed, h->d.time, h->d.dist, &accel) : h->d.speed);
+  lua_pushnumber(L, h->d.run.speed ? fe_speedAt(h->d.run.speed, h->d.time, h->d.dist, &accel) : h->d.speed);
   return 5;
 }
 
@@ -568,7 +578,7 @@ static int sim_set_speed(lua_State *L) {
 static int sim_reset(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   double speed = h->d.speed;
-  fe_resetData(&h->m, &h->d);
+  fe_resetData(h->m, &h->d);
   h->d.speed = speed;
   memset(&h->total, 0, sizeof(h->total));
   return 0;

@@ -56,8 +56,16 @@ void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]) {
 #undef E
 }
 
+void fe_defaultRun(const feModel *m, feRun *r) {
+  memset(r, 0, sizeof(*r));
+  r->dt = m->opt.dt;
+  r->track_refresh = 0.2;
+  r->track_gauge = 1.435;
+}
+
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
+  fe_defaultRun(m, &d->run);
   int ndof = m->ndof, nconn = m->nconn, nstate = m->nstate, nwheel = m->nwheel;
   int nwheelset = m->nwheelset, nbody = m->nbody;
   (void)ndof; (void)nconn; (void)nstate; (void)nwheel; (void)nwheelset; (void)nbody;

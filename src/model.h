@@ -1,5 +1,6 @@
-/* The compiled vehicle model (feModel, static: flat arrays by body and connection, built once)
-   and the simulation state (feData, what the integrator advances). MuJoCo's mjModel/mjData shape:
+/* The compiled vehicle model (feModel, immutable once compiled and equilibrated: flat arrays by body
+   and connection), a run's options and borrowed inputs (feRun: step, contact, track, ...) and the
+   simulation state that holds them (feData, what the integrator advances). MuJoCo's mjModel/mjData shape:
    every array is listed once in an X-macro table that drives allocation, copying and the Lua views,
    and marks the arrays that make the equilibrium (E rows), which drive saving and loading it. */
 #ifndef FERRO_MODEL_H
@@ -30,7 +31,7 @@ typedef enum {            // status codes of engine functions
 } feStatus;
 
 typedef struct {          // numerical options, fixed for a model
-  double dt;              // time step [s]
+  double dt;              // default time step of a run [s] (a run steps with its own feRun.dt)
   double gravity;         // gravitational acceleration [m/s2]
   double max_disp;        // divergence bound on translations relative to the track [m]
   double max_angle;       // divergence bound on roll and yaw (and pitch except wheelsets) [rad]
@@ -91,19 +92,7 @@ typedef struct feModel {
   int nnames;             // bytes in names
   int nwheelset;          // wheelsets (bodies of level FE_WHEELSET)
   int nwheel;             // 2 * nwheelset
-  feOption opt;
-  const struct feContact *contact;  // wheel-rail contact (contact.h), NULL: none; set by a simulation
-  const struct feTrack *track;      // track geometry (track.h), NULL: straight level; set by a simulation
-  const struct feIrregularity *irr; // rail irregularities (irregularity.h), NULL: none
-  const struct feSpeed *speed;      // speed profile (speed.h), NULL: constant d->speed
-  double s_start;         // abscissa of the vehicle's reference (x = 0) at distance 0 [m]
-  int track_ends;         // 1: the run stops at the ends of the described track, track_s0 and track_s1
-  double track_s0, track_s1;  // described range of the track [m] (with track_ends)
-  double irr_fade_in;     // irregularities rise from 0 over the first this many metres run [m] (0: none)
-  double track_refresh;   // exact track frames every this many metres, Taylor steps between [m]
-  double track_gauge;     // the gauge of the contact geometry tables [m]
-  double hold_speed;      // > 0: each carbody is held at the running speed by a longitudinal
-                          //    critically damped spring of this natural frequency [Hz] (traction)
+  feOption opt;           // the compiled options (opt.dt: the default step of a run, feRun)
 #define X(type, name, count, comment) type *name;
   FE_MODEL_ARRAYS(X)
 #undef X
@@ -127,7 +116,6 @@ typedef struct feModel {
   X(double, wheel_Nnext, nwheel,    "normal force of this step: wheel_N once fe_step commits [N]")  \
   X(double, ws_cfrc,    nwheelset * 6, "contact force and moment on each wheelset")                \
   X(int,    ws_nsub,    nwheelset,  "contact sub-steps planned for this step, 0: none")           \
-  X(double, ws_sub,     nwheelset * 12, "state of a sub-stepped wheelset at the end of the step") \
   X(double, ws_cdamp,   nwheelset * 36, "creep damping matrix of each wheelset (6 x 6, row-major)") \
   X(double, ws_kcont,   nwheelset * 36, "normal contact stiffness matrix of each wheelset (6 x 6)") \
   X(double, ws_rail,    nwheelset * 8, "rails at each wheelset this step: offsets (2 x 2), rates")  \
@@ -135,7 +123,6 @@ typedef struct feModel {
   X(double, rail_frc,   nwheel * 3, "contact reaction on each rail mass (y, z, roll)")           \
   X(double, rail_kwr,   nwheelset * 36, "contact stiffness coupling wheelset and rail DOFs (6 x 6)") \
   X(double, rail_krr,   nwheelset * 36, "contact stiffness between the rail DOFs (6 x 6)")        \
-  X(double, rail_sub,   nwheel * 6, "state of the rails of a sub-stepped wheelset at the end")   \
   X(int,    ws_implicit, nwheelset, "1: the creep damping is integrated implicitly this step")   \
   X(double, body_frame, nbody * FE_NFRAME, "track frame at each body (track_frame.h FE_F_*)")       \
   X(double, body_frame0, nbody * FE_NFRAME, "the same at the last exact evaluation")               \
@@ -144,6 +131,25 @@ typedef struct feModel {
   X(int,    body_cursor, nbody * 4, "track lookup hints per body")                               \
   X(int,    conn_cursor, nconn * 4, "track lookup hints per connection")                         \
   X(int,    irr_hint,   nwheelset,  "irregularity lookup hints per wheelset")
+
+/* One run's options and borrowed inputs, beside the immutable model: the simulation (or the
+   equilibration) sets them in its feData before the first step; the engine reads them, never writes
+   them. The pointers are borrowed: their owner keeps them alive while the run lives. */
+typedef struct feRun {
+  double dt;              // time step [s] (fe_makeData: the model's opt.dt)
+  const struct feContact *contact;  // wheel-rail contact (contact.h), NULL: none
+  const struct feTrack *track;      // track geometry (track.h), NULL: straight level
+  const struct feIrregularity *irr; // rail irregularities (irregularity.h), NULL: none
+  const struct feSpeed *speed;      // speed profile (speed.h), NULL: constant d->speed
+  double s_start;         // abscissa of the vehicle's reference (x = 0) at distance 0 [m]
+  int track_ends;         // 1: the run stops at the ends of the described track, track_s0 and track_s1
+  double track_s0, track_s1;  // described range of the track [m] (with track_ends)
+  double irr_fade_in;     // irregularities rise from 0 over the first this many metres run [m] (0: none)
+  double track_refresh;   // exact track frames every this many metres, Taylor steps between [m]
+  double track_gauge;     // the gauge of the contact geometry tables [m]
+  double hold_speed;      // > 0: each carbody is held at the running speed by a longitudinal
+                          //    critically damped spring of this natural frequency [Hz] (traction)
+} feRun;
 
 typedef struct feData {
   double time;            // simulated time [s]
@@ -160,6 +166,7 @@ typedef struct feData {
   double min_substep;     // smallest contact sub-step used [s], 0 if none
   int conn_diverged;      // 1 + connection that reported a numerical divergence, 0 none
   char message[FE_ERRLEN];  // diagnosis of the last failure
+  feRun run;              // the run's options and inputs (set before the first step; kept by fe_resetData)
 #define X(type, name, count, comment) type *name;
   FE_DATA_ARRAYS(X)
 #undef X
@@ -169,7 +176,7 @@ typedef struct feData {
 // sizes for the model: fill nbody, nconn, nstate, nnames, then call fe_allocModel
 int fe_allocModel(feModel *m);
 void fe_freeModel(feModel *m);
-int fe_copyModel(feModel *dst, const feModel *src);
+int fe_copyModel(feModel *dst, const feModel *src);   // a deep copy (its own arrays)
 
 typedef struct {          // one array of the equilibrium
   const char *name;       // field name (body_qpos0)
@@ -181,7 +188,11 @@ typedef struct {          // one array of the equilibrium
 // the equilibrium arrays of a model (FE_NEQUIL of them, FE_MODEL_EQUILIBRIUM order)
 void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]);
 
-// state: allocate for a model and set to the equilibrium at rest
+// the run options of a model's default run: its opt.dt, no contact, straight level track, no
+// irregularities, constant speed, track frames refreshed every 0.2 m at the standard gauge
+void fe_defaultRun(const feModel *m, feRun *r);
+
+// state: allocate for a model, set to the equilibrium at rest, d->run to fe_defaultRun
 int fe_makeData(const feModel *m, feData *d);
 void fe_freeData(feData *d);
 void fe_resetData(const feModel *m, feData *d);

@@ -54,11 +54,11 @@ static int parse_body_channel(const feModel *m, int body, const char *q, feChann
 }
 
 /* "<wheelset>.<L|R>" and an output name of contact.h */
-static int parse_wheel_channel(const feModel *m, const char *prefix, const char *q, feChannel *ch,
-                               const char **unit) {
+static int parse_wheel_channel(const feModel *m, const feData *d, const char *prefix, const char *q,
+                               feChannel *ch, const char **unit) {
   char body[128];
   const char *side;
-  if (!m->contact || !split_last(prefix, body, sizeof(body), &side)) return FE_ERROR;
+  if (!d->run.contact || !split_last(prefix, body, sizeof(body), &side)) return FE_ERROR;
   if (strcmp(side, "L") && strcmp(side, "R")) return FE_ERROR;
   int b = fe_name2body(m, body), w = -1;
   for (int i = 0; i < m->nwheelset; i++) if (m->wheelset_body[i] == b) w = i;
@@ -72,7 +72,7 @@ static int parse_wheel_channel(const feModel *m, const char *prefix, const char 
   return FE_ERROR;
 }
 
-int fe_channelParse(const feModel *m, const char *name, feChannel *ch, const char **unit) {
+int fe_channelParse(const feModel *m, const feData *d, const char *name, feChannel *ch, const char **unit) {
   char prefix[128];
   const char *q;
   int j;
@@ -80,7 +80,7 @@ int fe_channelParse(const feModel *m, const char *name, feChannel *ch, const cha
   if (!strcmp(name, "s")) { *ch = (feChannel){ FE_CH_DIST, 0 }; *unit = "m"; return FE_OK; }
   if (!split_last(name, prefix, sizeof(prefix), &q)) return FE_ERROR;
   if (parse_body_channel(m, fe_name2body(m, prefix), q, ch, unit) == FE_OK) return FE_OK;
-  if (parse_wheel_channel(m, prefix, q, ch, unit) == FE_OK) return FE_OK;
+  if (parse_wheel_channel(m, d, prefix, q, ch, unit) == FE_OK) return FE_OK;
   int c = fe_name2conn(m, prefix);
   if (c < 0) return FE_ERROR;
   if ((j = find_in(force_names, q)) >= 0) {
@@ -95,7 +95,7 @@ int fe_channelParse(const feModel *m, const char *name, feChannel *ch, const cha
 /* acceleration felt by body i along track-frame axis k: relative + frame acceleration - gravity */
 static double felt_acceleration(const feModel *m, const feData *d, int i, int k) {
   double rel = d->qacc[m->body_dofadr[i] + k], g = m->opt.gravity;
-  if (!m->track) return rel + (k == 2 ? g : 0) + (k == 0 ? d->accel : 0);
+  if (!d->run.track) return rel + (k == 2 ? g : 0) + (k == 0 ? d->accel : 0);
   const double *f = d->body_frame + FE_NFRAME * i;
   double V2 = d->speed * d->speed, sp = sin(f[FE_F_PHI]), cp = cos(f[FE_F_PHI]);
   if (k == 0) return rel + d->accel + g * f[FE_F_GRADE];
@@ -106,7 +106,7 @@ static double felt_acceleration(const feModel *m, const feData *d, int i, int k)
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
   switch (ch.kind) {
     case FE_CH_TIME: return d->time;
-    case FE_CH_DIST: return m->s_start + d->dist;   // position on the track
+    case FE_CH_DIST: return d->run.s_start + d->dist;   // position on the track
     case FE_CH_QPOS: return d->qpos[ch.index];
     case FE_CH_QVEL: return d->qvel[ch.index];
     case FE_CH_QACC: return d->qacc[ch.index];

@@ -32,8 +32,8 @@ typedef struct {
 // parse "time", "s", "<body>.<dof>", "<body>.d<dof>", "<body>.dd<dof>", "<conn>.<Fx|Fy|Fz|Mx|My|Mz>",
 // "<conn>.<dx|...>" (conn displacement), "<body>.<ax|ay|az>" (acceleration felt in the track frame:
 // relative acceleration + frame acceleration - gravity), "<wheelset>.<L|R>.<N|Q|Y|YQ|...>" (contact.h, with a
-// wheel-rail contact); unit receives the SI unit. FE_ERROR if unknown.
-int fe_channelParse(const feModel *m, const char *name, feChannel *ch, const char **unit);
+// wheel-rail contact in d->run); unit receives the SI unit. FE_ERROR if unknown.
+int fe_channelParse(const feModel *m, const feData *d, const char *name, feChannel *ch, const char **unit);
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch);
 
 // the sampling interval that falls on the step grid: the nearest whole number of steps (at least

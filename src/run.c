@@ -22,11 +22,11 @@ static double run_fraction(const feData *d, const feRunOption *o, double t0, dou
   return fmin(fmax(f, 0), 1);
 }
 
-static void show_progress(const feModel *m, const feData *d, double frac, double sim, double wall) {
+static void show_progress(const feData *d, double frac, double sim, double wall) {
   double ratio = wall > 0 ? sim / wall : 0;
   double left = frac > 0 ? wall * (1 - frac) / frac : 0;
   fprintf(stderr, "\r%5.1f%%  t = %.3f s  s = %.1f m  %.0fx real time  %.0f s left   ",
-          100 * frac, d->time, m->s_start + d->dist, ratio, left);
+          100 * frac, d->time, d->run.s_start + d->dist, ratio, left);
   fflush(stderr);
 }
 
@@ -42,20 +42,20 @@ static void vehicle_ends(const feModel *m, int *lead, int *trail) {
 /* FE_OFF_TRACK when the vehicle runs forward with its leading body past the end of the described
    track, or backward with its trailing body before its start; the message says where */
 static int on_track(const feModel *m, feData *d, int lead, int trail) {
-  if (!m->track_ends || m->nbody < 2) return FE_OK;
-  double s = m->s_start + d->dist, s_lead = s + m->body_pos[3 * lead], s_trail = s + m->body_pos[3 * trail];
-  int past_end = d->speed > 0 && s_lead > m->track_s1, past_start = d->speed < 0 && s_trail < m->track_s0;
+  if (!d->run.track_ends || m->nbody < 2) return FE_OK;
+  double s = d->run.s_start + d->dist, s_lead = s + m->body_pos[3 * lead], s_trail = s + m->body_pos[3 * trail];
+  int past_end = d->speed > 0 && s_lead > d->run.track_s1, past_start = d->speed < 0 && s_trail < d->run.track_s0;
   if (!past_end && !past_start) return FE_OK;
   snprintf(d->message, sizeof(d->message), "ran past the %s of the track (s = %.6g to %.6g m, %.6g m long) "
            "at t = %.6g s: leading body %s at s = %.6g m, trailing body %s at s = %.6g m",
-           past_end ? "end" : "start", m->track_s0, m->track_s1, m->track_s1 - m->track_s0, d->time,
+           past_end ? "end" : "start", d->run.track_s0, d->run.track_s1, d->run.track_s1 - d->run.track_s0, d->time,
            fe_bodyName(m, lead), s_lead, fe_bodyName(m, trail), s_trail);
   return FE_OFF_TRACK;
 }
 
 /* end reached, within half a step (so 40 s at dt = 2.5e-4 s is exactly 160000 steps) */
-static int done(const feModel *m, const feData *d, const feRunOption *o) {
-  double half = 0.5 * m->opt.dt;
+static int done(const feData *d, const feRunOption *o) {
+  double half = 0.5 * d->run.dt;
   return d->time >= o->time_end - half || fabs(d->dist) >= o->dist_end - half * fabs(d->speed);
 }
 
@@ -72,7 +72,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     rec->origin = rec->by_distance ? d->dist : d->time;
     fe_recorderSample(rec, m, d);
   }
-  while (status == FE_OK && !done(m, d, o)) {
+  while (status == FE_OK && !done(d, o)) {
     status = fe_step(m, d);
     if (status == FE_OK) status = on_track(m, d, lead, trail);   // no row off the track
     if (status != FE_OK) break;
@@ -84,7 +84,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     if (o->progress && (d->nstep & 1023) == 0) {
       double now = fe_wallclock();
       if (now - last_draw > 0.25) {
-        show_progress(m, d, run_fraction(d, o, t0, s0), d->time - t0, now - wall0);
+        show_progress(d, run_fraction(d, o, t0, s0), d->time - t0, now - wall0);
         last_draw = now;
         drawn = 1;
       }

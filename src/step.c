@@ -1,5 +1,7 @@
-/* The step pipeline of step.h. Connections see the relative motion of their two ends in small
-   angles; forces go back as generalised forces on both bodies. No allocation, no Lua. */
+/* The step pipeline of step.h: the forward stages, then the integration (the wheelset stage of
+   step_wheelset.c, the explicit update of the other DOFs, the commit). Connections see the relative
+   motion of their two ends in small angles; forces go back as generalised forces on both bodies.
+   No allocation, no Lua. */
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -7,18 +9,13 @@
 #include "conn.h"
 #include "contact.h"
 #include "speed.h"
+#include "step_wheelset.h"
 #include "track_frame.h"
 #include "step.h"
 
 const char *const fe_dof_names[FE_NDOF] = { "x", "y", "z", "phi", "chi", "psi" };
 
 static const double zero6[6] = { 0, 0, 0, 0, 0, 0 };
-
-void fe_pointDisp(const double q[6], const double r[3], double u[3]) {
-  u[0] = q[0] + q[4] * r[2] - q[5] * r[1];
-  u[1] = q[1] + q[5] * r[0] - q[3] * r[2];
-  u[2] = q[2] + q[3] * r[1] - q[4] * r[0];
-}
 
 static const double *body_q(const feModel *m, const double *q, int body) {
   return body ? q + m->body_dofadr[body] : zero6;
@@ -63,7 +60,7 @@ static inline void apply_force(double *restrict q, const double *restrict r,
 /* kinematics and force of every connection in one pass, forces added to qfrc. The arrays are
    held in locals so that the compiler keeps them in registers across the stores */
 void fe_connForces(const feModel *m, feData *d) {
-  feConnCtx ctx = { .m = m, .d = d, .dt = m->opt.dt, .damping = !d->equilibrating };
+  feConnCtx ctx = { .m = m, .d = d, .dt = d->run.dt, .damping = !d->equilibrating };
   const int *order = m->conn_order, *cbody = m->conn_body, *dofadr = m->body_dofadr;
   const int *ctype = m->conn_type, *sadr = m->conn_stateadr;
   const double *RA = m->conn_ra, *RB = m->conn_rb, *PAR = m->conn_par, *D0 = m->conn_d0;
@@ -72,6 +69,7 @@ void fe_connForces(const feModel *m, feData *d) {
   double *qfrc = d->qfrc, *CD = d->conn_d, *CV = d->conn_v, *CF = d->conn_f, *CS = d->conn_state;
   double *CN = d->conn_snext;
   double sink[6];
+  const struct feTrack *track = d->run.track;
   int equilibrating = d->equilibrating, n = m->nconn;
   for (int k = 0; k < n; k++) {
     int c = order[k], a = cbody[2 * c], b = cbody[2 * c + 1];
@@ -83,7 +81,7 @@ void fe_connForces(const feModel *m, feData *d) {
     double pa = PITCH[2 * c], pb = PITCH[2 * c + 1];
     relative_motion(qa, qb, ra, rb, pa, pb, disp);
     relative_motion(va, vb, ra, rb, pa, pb, vel);
-    if (m->track) fe_trackConnection(m, d, c, disp, vel);
+    if (track) fe_trackConnection(m, d, c, disp, vel);
     if (equilibrating && !type->in_equilibrium) {
       memset(f, 0, 6 * sizeof(double));   // non-linear elements are defined around equilibrium
       for (int j = 0; j < type->nstate; j++) CN[sadr[c] + j] = CS[sadr[c] + j];   // states kept
@@ -108,7 +106,7 @@ static void wheelset_gyroscopics(const feModel *m, feData *d, int body) {
   int adr = m->body_dofadr[body];
   double spin = d->speed / m->body_r0[body] + d->qvel[adr + 4];
   double h = m->body_inertia[3 * body + 1] * spin, roll = d->qvel[adr + 3], yaw = d->qvel[adr + 5];
-  if (m->track) {
+  if (d->run.track) {
     const double *f = d->body_frame + FE_NFRAME * body;
     roll += d->speed * f[FE_F_DPHI];
     yaw += d->speed * f[FE_F_KAPPA];
@@ -119,8 +117,8 @@ static void wheelset_gyroscopics(const feModel *m, feData *d, int body) {
 
 void fe_bodyForces(const feModel *m, feData *d) {
   double g = m->opt.gravity * d->gscale;
-  if (m->track) fe_trackBodyLoads(m, d, g);
-  double w = 2 * M_PI * m->hold_speed;     // traction holding each carbody at the running speed
+  if (d->run.track) fe_trackBodyLoads(m, d, g);
+  double w = 2 * M_PI * d->run.hold_speed;     // traction holding each carbody at the running speed
   for (int i = 1; i < m->nbody; i++) {
     d->qfrc[m->body_dofadr[i] + 2] -= m->body_mass[i] * g;
     if (w > 0 && m->body_level[i] == FE_CARBODY && !d->equilibrating) {
@@ -135,7 +133,7 @@ void fe_bodyForces(const feModel *m, feData *d) {
 
 void fe_forward(const feModel *m, feData *d) {
   memset(d->qfrc, 0, sizeof(double) * (size_t)m->ndof);
-  if (m->speed) d->speed = fe_speedAt(m->speed, d->time, d->dist, &d->accel);
+  if (d->run.speed) d->speed = fe_speedAt(d->run.speed, d->time, d->dist, &d->accel);
   fe_trackFrames(m, d);
   fe_connForces(m, d);
   fe_contactForces(m, d);
@@ -146,7 +144,7 @@ void fe_forward(const feModel *m, feData *d) {
 static int diverged(const feModel *m, feData *d, int body, int dof, double value, const char *why) {
   snprintf(d->message, sizeof(d->message),
            "diverged: body %s DOF %s %s (value %.4g) at t = %.6g s, s = %.6g m",
-           fe_bodyName(m, body), fe_dof_names[dof], why, value, d->time, m->s_start + d->dist);
+           fe_bodyName(m, body), fe_dof_names[dof], why, value, d->time, d->run.s_start + d->dist);
   return FE_DIVERGED;
 }
 
@@ -154,7 +152,7 @@ int fe_checkState(const feModel *m, feData *d) {
   if (d->conn_diverged) {
     snprintf(d->message, sizeof(d->message), "diverged: connection %s switches between opposite "
              "slip limits at every step (dt = %g s is too large for its serial stiffness) at "
-             "t = %.6g s, s = %.6g m", fe_connName(m, d->conn_diverged - 1), m->opt.dt, d->time, m->s_start + d->dist);
+             "t = %.6g s, s = %.6g m", fe_connName(m, d->conn_diverged - 1), d->run.dt, d->time, d->run.s_start + d->dist);
     return FE_DIVERGED;
   }
   for (int i = 1; i < m->nbody; i++) {
@@ -173,27 +171,33 @@ int fe_checkState(const feModel *m, feData *d) {
 
 void fe_commitStates(const feModel *m, feData *d) {
   memcpy(d->conn_state, d->conn_snext, sizeof(double) * (size_t)m->nstate);
-  if (m->contact) memcpy(d->wheel_N, d->wheel_Nnext, sizeof(double) * (size_t)m->nwheel);
+  if (d->run.contact) memcpy(d->wheel_N, d->wheel_Nnext, sizeof(double) * (size_t)m->nwheel);
 }
 
-/* one step: fe_forward derives the forces (and changes no state), then the integration advances
-   positions, velocities, rail masses and internal states; the state is checked for divergence
-   every 8 steps (fe_checkState) */
+/* Euler-Cromer over the DOFs [j0, j1): velocity first, then position with it */
+static void euler_cromer(feData *d, int j0, int j1, double dt) {
+  double *qpos = d->qpos, *qvel = d->qvel;
+  const double *qacc = d->qacc;
+  for (int j = j0; j < j1; j++) qvel[j] += qacc[j] * dt;
+  for (int j = j0; j < j1; j++) qpos[j] += qvel[j] * dt;
+}
+
+/* one step: fe_forward derives the forces (and changes no state); the wheelset stage integrates the
+   wheelsets whose contact needs sub-steps or the implicit update, and the rail masses; every other
+   DOF advances explicitly (the wheelsets' DOFs lie in body order); the internal states are
+   committed, and the state is checked for divergence every 8 steps (fe_checkState) */
 int fe_step(const feModel *m, feData *d) {
-  double dt = m->opt.dt;
+  double dt = d->run.dt;
   fe_forward(m, d);
-  for (int w = 0; w < m->nwheelset; w++)  // wheelsets whose contact needs sub-steps
-    if (d->ws_nsub[w]) fe_contactSubstep(m, d, w, d->ws_sub + 12 * w, d->ws_sub + 12 * w + 6);
-  for (int j = 0; j < m->ndof; j++) d->qvel[j] += d->qacc[j] * dt;   // Euler-Cromer: velocity first,
-  if (m->contact) fe_contactVelocity(m, d, dt);                       // (creep damping implicit)
-  for (int j = 0; j < m->ndof; j++) d->qpos[j] += d->qvel[j] * dt;   // then position with it
+  fe_wheelsetStep(m, d);
+  int j0 = 0;
   for (int w = 0; w < m->nwheelset; w++) {
-    if (!d->ws_nsub[w]) continue;
+    if (!fe_wheelsetOwnPath(d, w)) continue;
     int adr = m->body_dofadr[m->wheelset_body[w]];
-    memcpy(d->qpos + adr, d->ws_sub + 12 * w, 6 * sizeof(double));
-    memcpy(d->qvel + adr, d->ws_sub + 12 * w + 6, 6 * sizeof(double));
+    euler_cromer(d, j0, adr, dt);
+    j0 = adr + FE_NDOF;
   }
-  if (m->contact) fe_contactRails(m, d, dt);         // co-running rail masses, if any
+  euler_cromer(d, j0, m->ndof, dt);
   fe_commitStates(m, d);
   d->time += dt;
   if (!d->frozen) d->dist += d->speed * dt;

@@ -1,5 +1,7 @@
-/* The time step: a short pipeline of named stages (kinematics of the connections, connection
-   forces, body forces, accelerations) followed by the explicit Euler-Cromer update. */
+/* The time step: the forward stages (speed profile, track frames, connection kinematics and forces,
+   wheel-rail contact, body forces, accelerations), then the integration: the wheelset stage
+   (step_wheelset.h: contact sub-steps, the linearly implicit update, the rail masses), the explicit
+   Euler-Cromer update of every other DOF, and the commit of the internal states. */
 #ifndef FERRO_STEP_H
 #define FERRO_STEP_H
 
@@ -20,8 +22,5 @@ int fe_step(const feModel *m, feData *d);             // one step (forward, inte
 void fe_commitStates(const feModel *m, feData *d);
 int fe_checkState(const feModel *m, feData *d);       // divergence test of qpos, qvel
 double fe_kineticEnergy(const feModel *m, const feData *d);
-
-// displacement of a point r of a body whose six DOFs are q (small angles)
-void fe_pointDisp(const double q[6], const double r[3], double u[3]);
 
 #endif

@@ -11,13 +11,13 @@
 
 /* abscissa of body i's CoG on the track */
 static double body_s(const feModel *m, const feData *d, int i) {
-  return m->s_start + d->dist + m->body_pos[3 * i];
+  return d->run.s_start + d->dist + m->body_pos[3 * i];
 }
 
 static void exact_frames(const feModel *m, feData *d) {
   for (int i = 1; i < m->nbody; i++) {
     feTrackPoint p;
-    fe_track_at(m->track, body_s(m, d, i), (feTrackCursor *)(void *)(d->body_cursor + 4 * i), &p);
+    fe_track_at(d->run.track, body_s(m, d, i), (feTrackCursor *)(void *)(d->body_cursor + 4 * i), &p);
     double *f = d->body_frame0 + FE_NFRAME * i;
     f[FE_F_KAPPA] = p.kappa;
     f[FE_F_DKAPPA] = p.dkappa;
@@ -32,9 +32,9 @@ static void exact_frames(const feModel *m, feData *d) {
   for (int c = 0; c < m->nconn; c++) {
     if (m->conn_geosrc[c] != c || m->conn_body[2 * c] == 0) continue;   // shared, or to the track
     int a = m->conn_body[2 * c];
-    double s_c = m->s_start + d->dist + m->body_pos[3 * a] + m->conn_ra[3 * c];
+    double s_c = d->run.s_start + d->dist + m->body_pos[3 * a] + m->conn_ra[3 * c];
     feTrackRel r;
-    fe_track_geometric(m->track, s_c, m->conn_ra[3 * c], m->conn_rb[3 * c],
+    fe_track_geometric(d->run.track, s_c, m->conn_ra[3 * c], m->conn_rb[3 * c],
                        (feTrackCursor *)(void *)(d->conn_cursor + 4 * c), &r);
     double *g = d->conn_geo0 + FE_NGEO * c;
     g[FE_G_Y] = r.y; g[FE_G_Z] = r.z; g[FE_G_PSI] = r.psi; g[FE_G_GRADE] = r.grade; g[FE_G_PHI] = r.phi;
@@ -72,8 +72,8 @@ static void taylor_step(const feModel *m, feData *d, double ds) {
 }
 
 void fe_trackFrames(const feModel *m, feData *d) {
-  if (!m->track) return;
-  if (!d->frame_valid || fabs(d->dist - d->frame_s) >= m->track_refresh) exact_frames(m, d);
+  if (!d->run.track) return;
+  if (!d->frame_valid || fabs(d->dist - d->frame_s) >= d->run.track_refresh) exact_frames(m, d);
   taylor_step(m, d, d->dist - d->frame_s);
 }
 
@@ -107,8 +107,8 @@ void fe_trackBodyLoads(const feModel *m, feData *d, double g) {
 
 /* fade-in factor of the irregularities after |dist| metres run, f = smoothstep5(|dist| / L), and its
    derivative along the direction of running (so that the rate is V (f r' + df r)) */
-static void fade_in(const feModel *m, const feData *d, double *f, double *df) {
-  double L = m->irr_fade_in, u = L > 0 ? fabs(d->dist) / L : 1;
+static void fade_in(const feData *d, double *f, double *df) {
+  double L = d->run.irr_fade_in, u = L > 0 ? fabs(d->dist) / L : 1;
   *f = 1;
   *df = 0;
   if (u >= 1) return;
@@ -120,17 +120,17 @@ void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], 
   int b = m->wheelset_body[w];
   memset(rail, 0, 4 * sizeof(double));
   memset(rate, 0, 4 * sizeof(double));
-  if (m->track) {                       // gauge wider than the contact geometry's: rails move out
+  if (d->run.track) {                       // gauge wider than the contact geometry's: rails move out
     const double *f = d->body_frame + FE_NFRAME * b;
-    double half = 0.5 * (f[FE_F_GAUGE] - m->track_gauge);
+    double half = 0.5 * (f[FE_F_GAUGE] - d->run.track_gauge);
     rail[0][0] += half;
     rail[1][0] -= half;
   }
-  if (m->irr) {
+  if (d->run.irr) {
     feIrrPoint p;
-    fe_irr_at(m->irr, body_s(m, d, b), (int *)&d->irr_hint[w], &p);
+    fe_irr_at(d->run.irr, body_s(m, d, b), (int *)&d->irr_hint[w], &p);
     double V = d->speed, f, df;
-    fade_in(m, d, &f, &df);
+    fade_in(d, &f, &df);
     rail[0][0] += f * p.yl; rail[0][1] += f * p.zl;
     rail[1][0] += f * p.yr; rail[1][1] += f * p.zr;
     rate[0][0] = V * (f * p.dyl + df * p.yl); rate[0][1] = V * (f * p.dzl + df * p.zl);

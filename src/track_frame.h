@@ -44,7 +44,7 @@ static inline void fe_trackConnection(const feModel *m, const feData *d, int c, 
 
 // rail positions at wheelset w (lateral, vertical per side, and their rates d/dt) from the gauge
 // and the irregularities, relative to the nominal rails of the track frame. The irregularities are
-// multiplied by smoothstep5(|d->dist| / m->irr_fade_in): they rise from 0 over the first metres run,
+// multiplied by smoothstep5(|d->dist| / d->run.irr_fade_in): they rise from 0 over the first metres run,
 // so a vehicle equilibrated on smooth rails starts at its static loads wherever it starts
 void fe_trackRails(const feModel *m, const feData *d, int w, double rail[2][2], double rate[2][2]);
 

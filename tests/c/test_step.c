@@ -290,10 +290,10 @@ static void test_forward_observes_contact(void) {
   c.nwheelset = 1;
   c.cone = &cone;
   fe_contactPrepare(&c);
-  m.contact = &c;
   feData d1, d2;
   fe_makeData(&m, &d1);
   fe_makeData(&m, &d2);
+  d1.run.contact = d2.run.contact = &c;
   for (feData *d = &d1; d; d = d == &d1 ? &d2 : NULL) {
     d->speed = 10;
     d->qpos[2] = 1e-4;                           // 0.1 mm above the rails

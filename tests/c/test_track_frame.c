@@ -47,10 +47,10 @@ static void test_fade_in(void) {
   feModel m; feData d; feIrregularity irr;
   CHECK(one_wheelset(&m) == FE_OK);
   CHECK(sine_irregularities(&irr) == FE_OK);
-  m.irr = &irr;
-  m.s_start = 120;
-  m.irr_fade_in = 40;
   fe_makeData(&m, &d);
+  d.run.irr = &irr;
+  d.run.s_start = 120;
+  d.run.irr_fade_in = 40;
   d.speed = 20;
   double rail[2][2], rate[2][2];
   feIrrPoint p;
@@ -74,12 +74,11 @@ static void test_fade_in(void) {
     for (int side = 0; side < 2; side++)
       for (int c = 0; c < 2; c++) NEAR(rate[side][c], (up[side][c] - dn[side][c]) / (2 * h), 1e-6);
   }
-  m.irr_fade_in = 0;                                   // no fade-in: the irregularities at once
+  d.run.irr_fade_in = 0;                                 // no fade-in: the irregularities at once
   rails_at(&m, &d, 0, rail, rate);
   fe_irr_at(&irr, 120, NULL, &p);
   CHECK(rail[0][0] == p.yl && rail[1][1] == p.zr && rate[0][1] == d.speed * p.dzl);
   fe_freeData(&d);
-  m.irr = NULL;
   fe_freeModel(&m);
   fe_irr_free(&irr);
 }
