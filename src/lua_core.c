@@ -337,7 +337,7 @@ static int l_simulation(lua_State *L) {
   luaL_checktype(L, 2, LUA_TTABLE);
   double dt = field_number(L, 2, "dt", src->opt.dt, "simulation");
   double speed = field_number(L, 2, "speed", 0, "simulation");
-  if (!(dt > 0) || !isfinite(dt)) return luaL_error(L, "simulation: field 'dt' must be > 0, got %g", dt);
+  if (!(dt > 0) || !isfinite(dt)) return luaL_error(L, "simulation: field 'dt' must be > 0, got %f", dt);
   if (!isfinite(speed)) return luaL_error(L, "simulation: field 'speed' must be finite");
   const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
   if (contact && contact->nwheelset != src->nwheelset)
@@ -358,12 +358,12 @@ static int l_simulation(lua_State *L) {
     run.track_s0 = field_number(L, 2, "track_s0", 0, "simulation");
     run.track_s1 = field_number(L, 2, "track_s1", 0, "simulation");
     if (!(run.track_s1 > run.track_s0))
-      return luaL_error(L, "simulation: the track's range %g to %g m is empty", run.track_s0, run.track_s1);
+      return luaL_error(L, "simulation: the track's range %f to %f m is empty", run.track_s0, run.track_s1);
   }
   lua_pop(L, 1);
   run.irr_fade_in = field_number(L, 2, "fade_in", 0, "simulation");
   if (!(run.irr_fade_in >= 0) || !isfinite(run.irr_fade_in))
-    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %g", run.irr_fade_in);
+    return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %f", run.irr_fade_in);
   run.track_refresh = field_number(L, 2, "track_refresh", 0.2, "simulation");
   run.track_gauge = field_number(L, 2, "gauge", 1.435, "simulation");
   run.hold_speed = field_number(L, 2, "hold_speed", 0, "simulation");

@@ -162,4 +162,42 @@ function T.observing_a_run_does_not_change_it(t)
           end), base), "and so is a run after 50 sim:get calls")
 end
 
+-- a simulation uses its model as it is, never a copy: an argument error of core.simulation leaves
+-- nothing behind (under `make asan` LeakSanitizer fails the run on any leak: a copy made before the
+-- checks leaked 888 bytes a call), and the model serves the next simulation unchanged
+function T.simulation_argument_errors_leave_nothing(t)
+  local v = oscillator(1e6)
+  local m = v:model()
+  local named = 0
+  for _ = 1, 500 do
+    local ok, err = pcall(ferro.core.simulation, m, { dt = 1e-4, fade_in = -1 })
+    if not ok and tostring(err):find("field 'fade_in' must be a length >= 0", 1, true) then named = named + 1 end
+    ok, err = pcall(ferro.core.simulation, m, { dt = 1e-4, track_s0 = 10, track_s1 = 5 })
+    if not ok and tostring(err):find("range 10.0 to 5.0 m is empty", 1, true) then named = named + 1 end
+  end
+  t.equal(named, 1000, "each of the 1000 bad calls fails, naming its field")
+  local sim = ferro.simulation { vehicle = v, dt = 1e-4 }   -- the same compiled model
+  sim:set { ["1.z"] = 0.01 }
+  local period = 2 * math.pi * math.sqrt(1000 / 1e6)
+  sim:run { time = period }
+  t.near(sim:get "1.z", 0.01, 2e-5, "one period later the mass is back at 10 mm (T = 2 pi sqrt(m/k))")
+  sim:close()
+end
+
+-- the model is fixed while a simulation uses it: model:equilibrate refuses, model:free waits for the
+-- simulation to close (it keeps running on the same arrays)
+function T.model_fixed_while_simulations_use_it(t)
+  local v = oscillator(1e6)
+  local m = v:model()
+  local h = ferro.core.simulation(m, { dt = 1e-4 })
+  t.check_error(function() m:equilibrate() end, "1 simulation(s) use this model", "equilibrate refused", true)
+  m:free()
+  t.check_error(function() m:info() end, "the model was freed")
+  h:set("1.z", 0.01)
+  local period = 2 * math.pi * math.sqrt(1000 / 1e6)
+  h:run(period / 2)
+  t.near(h:get "1.z", -0.01, 2e-5, "the simulation runs on: half a period later the mass is at -10 mm")
+  h:close()
+end
+
 return T
