@@ -375,6 +375,9 @@ static int l_contact_setup(lua_State *L) {
   c->jerk_tol = opt_number(L, 1, "jerk_tol", c->jerk_tol);
   c->max_substeps = (int)opt_number(L, 1, "max_substeps", c->max_substeps);
   c->fastsim_n = (int)opt_number(L, 1, "fastsim_grid", 0);
+  c->implicit_speed = opt_number(L, 1, "implicit_speed", c->implicit_speed);
+  if (!(c->implicit_speed >= 0) || !isfinite(c->implicit_speed))
+    return luaL_error(L, "contact: implicit_speed must be a speed >= 0 [m/s], got %f", c->implicit_speed);
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);

@@ -255,7 +255,7 @@ function contact.wheelset_geometry(ws, track, dy_max)
 end
 
 local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max_substeps", "E", "nu",
-                                "fastsim_flex", "fastsim_grid", "implicit", "dy_max",
+                                "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max",
                                 "conicity", "flange_gap", "k_flange", "k_vertical" }
 -- options that build the wheelsets' geometries or cones, not the set-up itself
 local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical" }

@@ -65,6 +65,19 @@ function T.simulation_sets_the_reach_of_its_contact_tables(t)
   end
 end
 
+-- contact_options.implicit_speed: a speed >= 0 is taken, anything else refused naming the field
+function T.implicit_speed_is_an_option(t)
+  local track = ferro.track { rail = ferro.profile.uic60 { incline = 1 / 40 } }
+  local v = cone_wheelset(0.025)
+  local ok, err = pcall(ferro.simulation, { vehicle = v, track = track, contact = "cone", contact_options = { implicit_speed = 0 } })
+  t.check(ok, "implicit_speed = 0 is taken: " .. tostring(err))
+  for _, bad in ipairs { -1, 0 / 0, 1 / 0 } do
+    t.check_error(function()
+      return ferro.simulation { vehicle = v, track = track, contact = "cone", contact_options = { implicit_speed = bad } }
+    end, "implicit_speed must be a speed >= 0", "implicit_speed = " .. tostring(bad) .. " is refused, naming the field")
+  end
+end
+
 -- A-2.2 (S1002 on 60E1 1:40) left wheel against CONTACT, as in test_contact_benchmark.lua
 local function a22()
   local M = dofile("scripts/validate_a22.lua")
