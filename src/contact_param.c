@@ -60,6 +60,8 @@ static int check_scalars(const feContact *c, char *err, size_t errlen) {
       need(is_nonneg(c->c_normal), c->c_normal, err, errlen, "c_normal", "a finite damping >= 0 [N s/m]") ||
       need(is_positive(c->vmin), c->vmin, err, errlen, "vmin", "a finite speed > 0 [m/s]") ||
       need(is_positive(c->jerk_tol), c->jerk_tol, err, errlen, "jerk_tol", "a finite force > 0 [N]") ||
+      need(is_nonneg(c->implicit_speed), c->implicit_speed, err, errlen, "implicit_speed",
+           "a finite speed >= 0 [m/s]") ||
       need(c->max_substeps >= 1 && c->max_substeps <= 4096, c->max_substeps, err, errlen, "max_substeps",
            "an integer from 1 to 4096") ||
       need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what))

@@ -58,6 +58,7 @@ static int l_contact_setup(lua_State *L) {
   c->jerk_tol = fe_lua_number(L, 1, "jerk_tol", c->jerk_tol, where);
   c->max_substeps = fe_lua_integer(L, 1, "max_substeps", c->max_substeps, where);
   c->fastsim_n = fe_lua_integer(L, 1, "fastsim_grid", c->fastsim_n, where);
+  c->implicit_speed = fe_lua_number(L, 1, "implicit_speed", c->implicit_speed, where);
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);

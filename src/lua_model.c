@@ -17,7 +17,8 @@
 
 typedef struct {
   feModel m;
-  int valid;
+  int valid;              // 0 once freed (its arrays go with the last simulation that uses it)
+  int nsim;               // open simulations using the model: it is not changed while any is
 } ModelHandle;
 
 /* ---------- reading the spec (lua_util.h readers) ---------- */
@@ -140,11 +141,20 @@ static ModelHandle *check_model(lua_State *L, int i) {
   return h;
 }
 
+/* model:free(), __gc, __close: the arrays now, or with the last simulation using them */
 static int model_free(lua_State *L) {
   ModelHandle *h = luaL_checkudata(L, 1, MODEL_MT);
-  if (h->valid) fe_freeModel(&h->m);
+  if (h->valid && h->nsim == 0) fe_freeModel(&h->m);
   h->valid = 0;
   return 0;
+}
+
+void *fe_lua_modelhandle(lua_State *L, int i) { return check_model(L, i); }
+
+void fe_lua_modeluse(void *handle, int delta) {
+  ModelHandle *h = handle;
+  h->nsim += delta;
+  if (h->nsim == 0 && !h->valid) fe_freeModel(&h->m);   // freed meanwhile
 }
 
 static int model_tostring(lua_State *L) {
@@ -245,11 +255,13 @@ static int model_equilibrate(lua_State *L) {
   if (contact && contact->nwheelset != m->nwheelset)
     return luaL_error(L, "equilibrate: the contact set-up has %d wheelsets, the model %d",
                       contact->nwheelset, m->nwheelset);
+  if (check_model(L, 1)->nsim > 0)
+    return luaL_error(L, "equilibrate: %d simulation(s) use this model, which is fixed while they do: "
+                      "close them, or compile the model again", check_model(L, 1)->nsim);
   feEquilReport r;
   char err[FE_ERRLEN];
-  m->contact = contact;
+  o.contact = contact;
   int st = fe_equilibrate(m, &o, &r, err, sizeof(err));
-  m->contact = NULL;
   if (st != FE_OK) return luaL_error(L, "%s", err);
   lua_createtable(L, 0, 6);
   lua_pushinteger(L, (lua_Integer)r.steps); lua_setfield(L, -2, "iterations");

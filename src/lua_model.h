@@ -14,4 +14,9 @@ void fe_lua_model_register(lua_State *L);
 // the model of the "ferro.Model" handle at index i (a Lua error if it is not one or was freed)
 feModel *fe_lua_checkmodel(lua_State *L, int i);
 
+// a simulation starts (+1) or stops (-1) using the model of handle h (the pointer that
+// fe_lua_modelhandle gives): the model is fixed while any does, and its arrays go with the last one
+void *fe_lua_modelhandle(lua_State *L, int i);
+void fe_lua_modeluse(void *h, int delta);
+
 #endif

@@ -51,8 +51,16 @@ void fe_equilibriumFields(feModel *m, feEquilField f[FE_NEQUIL]) {
 #undef E
 }
 
+void fe_defaultRun(const feModel *m, feRun *r) {
+  memset(r, 0, sizeof(*r));
+  r->dt = m->opt.dt;
+  r->track_refresh = 0.2;
+  r->track_gauge = 1.435;
+}
+
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
+  fe_defaultRun(m, &d->run);
   size_t bytes = 0;
 #define X(type, name, rows, cols, comment) bytes += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_DATA_ARRAYS(X)

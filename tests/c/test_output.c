@@ -39,24 +39,27 @@ static const char *tmp_path(const char *name) {
 
 static void test_channel_names(void) {
   feModel m;
+  feData d;
   feChannel ch;
   const char *unit = NULL;
   if (!CHECK(one_mass(&m, 1e-3) == FE_OK)) return;
-  CHECK(fe_channelParse(&m, "time", &ch, &unit) == FE_OK && ch.kind == FE_CH_TIME && !strcmp(unit, "s"));
-  CHECK(fe_channelParse(&m, "s", &ch, &unit) == FE_OK && ch.kind == FE_CH_DIST && !strcmp(unit, "m"));
-  CHECK(fe_channelParse(&m, "1.z", &ch, &unit) == FE_OK && ch.kind == FE_CH_QPOS && ch.index == 2 && !strcmp(unit, "m"));
-  CHECK(fe_channelParse(&m, "1.dphi", &ch, &unit) == FE_OK && ch.kind == FE_CH_QVEL && ch.index == 3 &&
+  if (!CHECK(fe_makeData(&m, &d) == FE_OK)) return;
+  CHECK(fe_channelParse(&m, &d, "time", &ch, &unit) == FE_OK && ch.kind == FE_CH_TIME && !strcmp(unit, "s"));
+  CHECK(fe_channelParse(&m, &d, "s", &ch, &unit) == FE_OK && ch.kind == FE_CH_DIST && !strcmp(unit, "m"));
+  CHECK(fe_channelParse(&m, &d, "1.z", &ch, &unit) == FE_OK && ch.kind == FE_CH_QPOS && ch.index == 2 && !strcmp(unit, "m"));
+  CHECK(fe_channelParse(&m, &d, "1.dphi", &ch, &unit) == FE_OK && ch.kind == FE_CH_QVEL && ch.index == 3 &&
         !strcmp(unit, "rad/s"));
-  CHECK(fe_channelParse(&m, "1.ddz", &ch, &unit) == FE_OK && ch.kind == FE_CH_QACC && !strcmp(unit, "m/s2"));
-  CHECK(fe_channelParse(&m, "1.az", &ch, &unit) == FE_OK && ch.kind == FE_CH_FELT && ch.index == 3 * 1 + 2);
-  CHECK(fe_channelParse(&m, "s.Fz", &ch, &unit) == FE_OK && ch.kind == FE_CH_CONNF && ch.index == 2 && !strcmp(unit, "N"));
-  CHECK(fe_channelParse(&m, "s.Mx", &ch, &unit) == FE_OK && ch.index == 3 && !strcmp(unit, "N m"));
-  CHECK(fe_channelParse(&m, "s.dz", &ch, &unit) == FE_OK && ch.kind == FE_CH_CONND && !strcmp(unit, "m"));
-  CHECK(fe_channelParse(&m, "1.w", &ch, &unit) == FE_ERROR);
-  CHECK(fe_channelParse(&m, "2.z", &ch, &unit) == FE_ERROR);
-  CHECK(fe_channelParse(&m, "track.z", &ch, &unit) == FE_ERROR);    // the track has no DOF
-  CHECK(fe_channelParse(&m, "1.L.Q", &ch, &unit) == FE_ERROR);      // no contact
-  CHECK(fe_channelParse(&m, "nodot", &ch, &unit) == FE_ERROR);
+  CHECK(fe_channelParse(&m, &d, "1.ddz", &ch, &unit) == FE_OK && ch.kind == FE_CH_QACC && !strcmp(unit, "m/s2"));
+  CHECK(fe_channelParse(&m, &d, "1.az", &ch, &unit) == FE_OK && ch.kind == FE_CH_FELT && ch.index == 3 * 1 + 2);
+  CHECK(fe_channelParse(&m, &d, "s.Fz", &ch, &unit) == FE_OK && ch.kind == FE_CH_CONNF && ch.index == 2 && !strcmp(unit, "N"));
+  CHECK(fe_channelParse(&m, &d, "s.Mx", &ch, &unit) == FE_OK && ch.index == 3 && !strcmp(unit, "N m"));
+  CHECK(fe_channelParse(&m, &d, "s.dz", &ch, &unit) == FE_OK && ch.kind == FE_CH_CONND && !strcmp(unit, "m"));
+  CHECK(fe_channelParse(&m, &d, "1.w", &ch, &unit) == FE_ERROR);
+  CHECK(fe_channelParse(&m, &d, "2.z", &ch, &unit) == FE_ERROR);
+  CHECK(fe_channelParse(&m, &d, "track.z", &ch, &unit) == FE_ERROR);    // the track has no DOF
+  CHECK(fe_channelParse(&m, &d, "1.L.Q", &ch, &unit) == FE_ERROR);      // no contact
+  CHECK(fe_channelParse(&m, &d, "nodot", &ch, &unit) == FE_ERROR);
+  fe_freeData(&d);
   fe_freeModel(&m);
 }
 
@@ -107,7 +110,7 @@ static void test_rows_on_the_grid_and_flush(void) {
   d.qpos[2] = 0.01;
   const char *spec[3] = { "time", "1.z", "s.Fz" }, *units[3];
   feChannel ch[3];
-  for (int i = 0; i < 3; i++) CHECK(fe_channelParse(&m, spec[i], &ch[i], &units[i]) == FE_OK);
+  for (int i = 0; i < 3; i++) CHECK(fe_channelParse(&m, &d, spec[i], &ch[i], &units[i]) == FE_OK);
   char path[512];
   snprintf(path, sizeof(path), "%s", tmp_path("test_output.csv"));
   long long nsteps;

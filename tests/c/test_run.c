@@ -103,7 +103,7 @@ static void test_recorded_run(void) {
   d.qpos[2] = 0.01;
   const char *names[2] = { "time", "1.z" }, *units[2];
   feChannel ch[2];
-  for (int i = 0; i < 2; i++) CHECK(fe_channelParse(&m, names[i], &ch[i], &units[i]) == FE_OK);
+  for (int i = 0; i < 2; i++) CHECK(fe_channelParse(&m, &d, names[i], &ch[i], &units[i]) == FE_OK);
   char path[512];
   const char *dir = getenv("FERRO_TMP");
   snprintf(path, sizeof(path), "%s/test_run.csv", dir && *dir ? dir : "build/test-output");
