@@ -35,13 +35,17 @@ static inline void relative_motion(const double *restrict qa, const double *rest
   out[5] = qb[5] - qa[5];
 }
 
+/* the same relative motion as the forces see (fe_connForces): the ends' motion plus, on a track,
+   its geometric terms between them (the track frames of the state, fe_trackFrames) */
 void fe_connKinematics(const feModel *m, feData *d) {
   for (int c = 0; c < m->nconn; c++) {
     int a = m->conn_body[2 * c], b = m->conn_body[2 * c + 1];
     const double *ra = m->conn_ra + 3 * c, *rb = m->conn_rb + 3 * c;
     double pa = m->conn_pitch[2 * c], pb = m->conn_pitch[2 * c + 1];
-    relative_motion(body_q(m, d->qpos, a), body_q(m, d->qpos, b), ra, rb, pa, pb, d->conn_d + 6 * c);
-    relative_motion(body_q(m, d->qvel, a), body_q(m, d->qvel, b), ra, rb, pa, pb, d->conn_v + 6 * c);
+    double *disp = d->conn_d + 6 * c, *vel = d->conn_v + 6 * c;
+    relative_motion(body_q(m, d->qpos, a), body_q(m, d->qpos, b), ra, rb, pa, pb, disp);
+    relative_motion(body_q(m, d->qvel, a), body_q(m, d->qvel, b), ra, rb, pa, pb, vel);
+    if (d->run.track) fe_trackConnection(m, d, c, disp, vel);
   }
 }
 

@@ -9,7 +9,7 @@
 
 extern const char *const fe_dof_names[FE_NDOF];  // x y z phi chi psi
 
-void fe_connKinematics(const feModel *m, feData *d);  // conn_d, conn_v from qpos, qvel
+void fe_connKinematics(const feModel *m, feData *d);  // conn_d, conn_v from qpos, qvel (and the track)
 void fe_connForces(const feModel *m, feData *d);      // conn_f and conn_snext; adds to qfrc
 void fe_bodyForces(const feModel *m, feData *d);      // gravity, gyroscopics, equilibration damping
 // all stages: qfrc, qacc and the derived outputs at the current state; changes no state (the
