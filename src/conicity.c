@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
-#include "model.h"      // feStatus
 
 #define NQUAD 4000   /* midpoint nodes in the phase variable */
 

@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
-#include "model.h"      // feStatus
 
 #define WHEEL_STEP 1e-4     /* wheel sampling step of the gap scan [m] */
 #define MATCH_DU 2e-3       /* zones of table nodes next in y closer than this on the rail are the

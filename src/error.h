@@ -8,6 +8,14 @@
 
 #define FE_ERRLEN 256   // size of every error-message buffer [bytes]
 
+typedef enum {            // status codes of engine functions
+  FE_OK = 0,
+  FE_ERROR = 1,           // bad input; message in the err buffer
+  FE_DIVERGED = 2,        // the integration left its sane bounds; diagnosis in d->message
+  FE_INTERRUPTED = 3,     // stopped by fe_interrupt (Ctrl-C)
+  FE_OFF_TRACK = 4        // the vehicle ran past an end of the described track (d->message)
+} feStatus;
+
 // formats the message into err (if err and errlen) and returns code
 int fe_fail(int code, char *err, size_t errlen, const char *fmt, ...)
     __attribute__((format(printf, 4, 5)));

@@ -168,7 +168,7 @@ static int contact_solve(lua_State *L) {
   }
   lua_pop(L, 3);
   feSolveResult *r = lua_newuserdatauv(L, sizeof(feSolveResult), 0);
-  char err[256];
+  char err[FE_ERRLEN];
   if (fe_contactSolve(c, w, &s, r, err, sizeof(err)) != 0) return luaL_error(L, "%s", err);
   lua_createtable(L, 0, 6);
   lua_pushnumber(L, r->z); lua_setfield(L, -2, "z");

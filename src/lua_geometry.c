@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "conicity.h"
+#include "error.h"
 #include "lua_geometry.h"
 #include "lua_profile.h"
 #include "lua_util.h"
@@ -60,7 +61,7 @@ static int l_contact_geometry(lua_State *L) {
   luaL_setmetatable(L, GEO_MT);
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, -2, 1);     // keeps the profiles alive
-  char err[512];
+  char err[FE_ERRLEN];
   if (fe_wheelrail_build(&h->g, &s, err, sizeof(err)) != 0) return luaL_error(L, "contact geometry: %s", err);
   h->valid = 1;
   return 1;
@@ -159,16 +160,16 @@ static int geo_table(lua_State *L) {
 static int geo_conicity(lua_State *L) {
   GeoHandle *h = check_geo(L, 1);
   double amp = luaL_checknumber(L, 2), tg;
-  char err[512];
+  char err[FE_ERRLEN];
   if (!h->has_dr) {
     if (fe_deltar_from_wheelrail(&h->dr, &h->g, err, sizeof(err)) != 0) return luaL_error(L, "conicity: %s", err);
     h->has_dr = 1;
   }
   if (fe_conicity_en15302(&h->dr, amp, &tg) != 0) {
     const feDeltaR *d = &h->dr;
-    snprintf(err, sizeof(err), "conicity: the limit cycle at amplitude %.3f mm does not fit the Δr table "
-             "(y from %.3f to %.3f mm: its cycles reach amplitudes up to %.3f mm); build the geometry with a "
-             "larger dy_max", 1e3 * amp, 1e3 * d->y[0], 1e3 * d->y[d->n - 1], 1e3 * fe_conicity_reach(d));
+    fe_fail(FE_ERROR, err, sizeof(err), "conicity: the limit cycle at amplitude %.3f mm does not fit the Δr "
+            "table (y from %.3f to %.3f mm: its cycles reach amplitudes up to %.3f mm); build the geometry "
+            "with a larger dy_max", 1e3 * amp, 1e3 * d->y[0], 1e3 * d->y[d->n - 1], 1e3 * fe_conicity_reach(d));
     return luaL_error(L, "%s", err);
   }
   lua_pushnumber(L, tg);

@@ -4,6 +4,7 @@
 #include <lua.h>
 #include <string.h>
 
+#include "error.h"
 #include "lua_profile.h"
 #include "lua_util.h"
 
@@ -25,20 +26,20 @@ static int profile_done(lua_State *L, ProfileHandle *h, int rc, const char *err)
 }
 
 static int l_profile_s1002(lua_State *L) {
-  char err[256];
+  char err[FE_ERRLEN];
   ProfileHandle *h = new_profile(L);
   return profile_done(L, h, fe_profile_s1002(&h->p, err, sizeof(err)), err);
 }
 
 static int l_profile_uic60(lua_State *L) {
-  char err[256];
+  char err[FE_ERRLEN];
   double incline = luaL_checknumber(L, 1);
   ProfileHandle *h = new_profile(L);
   return profile_done(L, h, fe_profile_uic60(&h->p, incline, err, sizeof(err)), err);
 }
 
 static int l_profile_cone(lua_State *L) {
-  char err[256];
+  char err[FE_ERRLEN];
   double conicity = luaL_checknumber(L, 1), r0 = luaL_checknumber(L, 2);
   double y_flange = luaL_optnumber(L, 3, -0.035), angle = luaL_optnumber(L, 4, 0);
   ProfileHandle *h = new_profile(L);
@@ -61,7 +62,7 @@ static int l_profile_load(lua_State *L) {
   o.r0 = fe_lua_number(L, 2, "r0", 0, "profile.load");
   o.y_back = fe_lua_number(L, 2, "y_back", 0, "profile.load");
   o.smooth = fe_lua_number(L, 2, "smooth", 0, "profile.load");
-  char err[512];
+  char err[FE_ERRLEN];
   ProfileHandle *h = new_profile(L);
   return profile_done(L, h, fe_profile_load(&h->p, path, &o, err, sizeof(err)), err);
 }

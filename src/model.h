@@ -6,11 +6,12 @@
 #ifndef FERRO_MODEL_H
 #define FERRO_MODEL_H
 
+#include "error.h"
+
 #include <stddef.h>
 
 #define FE_NPAR   24   // parameters per connection
 #define FE_NDOF   6    // DOFs per body: x y z phi chi psi
-#define FE_ERRLEN 256
 #define FE_NWOUT  23   // outputs per wheel (contact.h: FE_WOUT)
 #define FE_NFRAME 9    // track frame values per body (track_frame.h: FE_F_*)
 #define FE_NGEO   10   // geometric terms per connection (track_frame.h: FE_G_*)
@@ -21,14 +22,6 @@ typedef enum {            // body levels of VOCO's I.J.K hierarchy
   FE_BOGIE = 2,
   FE_WHEELSET = 3
 } feBodyLevel;
-
-typedef enum {            // status codes of engine functions
-  FE_OK = 0,
-  FE_ERROR = 1,           // bad input; message in the err buffer
-  FE_DIVERGED = 2,        // the integration left its sane bounds; diagnosis in d->message
-  FE_INTERRUPTED = 3,     // stopped by fe_interrupt (Ctrl-C)
-  FE_OFF_TRACK = 4        // the vehicle ran past an end of the described track (d->message)
-} feStatus;
 
 typedef struct {          // numerical options, fixed for a model
   double dt;              // default time step of a run [s] (a run steps with its own feRun.dt)

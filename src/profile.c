@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
-#include "model.h"      // feStatus
 
 #define MIN_POINTS 5
 

@@ -146,18 +146,17 @@ void fe_forward(const feModel *m, feData *d) {
 }
 
 static int diverged(const feModel *m, feData *d, int body, int dof, double value, const char *why) {
-  snprintf(d->message, sizeof(d->message),
-           "diverged: body %s DOF %s %s (value %.4g) at t = %.6g s, s = %.6g m",
-           fe_bodyName(m, body), fe_dof_names[dof], why, value, d->time, d->run.s_start + d->dist);
-  return FE_DIVERGED;
+  return fe_fail(FE_DIVERGED, d->message, sizeof(d->message),
+                 "diverged: body %s DOF %s %s (value %.4g) at t = %.6g s, s = %.6g m",
+                 fe_bodyName(m, body), fe_dof_names[dof], why, value, d->time, d->run.s_start + d->dist);
 }
 
 int fe_checkState(const feModel *m, feData *d) {
   if (d->conn_diverged) {
-    snprintf(d->message, sizeof(d->message), "diverged: connection %s switches between opposite "
-             "slip limits at every step (dt = %g s is too large for its serial stiffness) at "
-             "t = %.6g s, s = %.6g m", fe_connName(m, d->conn_diverged - 1), d->run.dt, d->time, d->run.s_start + d->dist);
-    return FE_DIVERGED;
+    return fe_fail(FE_DIVERGED, d->message, sizeof(d->message), "diverged: connection %s switches between "
+                   "opposite slip limits at every step (dt = %g s is too large for its serial stiffness) at "
+                   "t = %.6g s, s = %.6g m", fe_connName(m, d->conn_diverged - 1), d->run.dt, d->time,
+                   d->run.s_start + d->dist);
   }
   for (int i = 1; i < m->nbody; i++) {
     const double *q = d->qpos + m->body_dofadr[i], *v = d->qvel + m->body_dofadr[i];
