@@ -13,7 +13,7 @@
 
 #define fail(...) fe_fail(FE_ERROR, __VA_ARGS__)
 
-int fe_deltar_init(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen) {
+int fe_deltarInit(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen) {
   memset(d, 0, sizeof *d);
   if (n < 3) return fail(err, errlen, "delta_r: %d nodes, need 3", n);
   for (int i = 1; i < n; i++)
@@ -30,16 +30,16 @@ int fe_deltar_init(feDeltaR *d, const double *y, const double *dr, int n, char *
   return 0;
 }
 
-int fe_deltar_from_wheelrail(feDeltaR *d, const feWheelRail *g, char *err, size_t errlen) {
+int fe_deltarFromWheelrail(feDeltaR *d, const feWheelRail *g, char *err, size_t errlen) {
   double *y = malloc(sizeof(double) * 2 * (size_t)g->ndy);
   if (!y) return fail(err, errlen, "delta_r: out of memory");
   for (int i = 0; i < g->ndy; i++) { y[i] = g->rig[i].y; y[g->ndy + i] = g->rig[i].dr; }
-  int rc = fe_deltar_init(d, y, y + g->ndy, g->ndy, err, errlen);
+  int rc = fe_deltarInit(d, y, y + g->ndy, g->ndy, err, errlen);
   free(y);
   return rc;
 }
 
-void fe_deltar_free(feDeltaR *d) {
+void fe_deltarFree(feDeltaR *d) {
   free(d->y);
   memset(d, 0, sizeof *d);
 }
@@ -76,7 +76,7 @@ static int cycle_centre(const feDeltaR *d, double a, double *m) {
   return 0;
 }
 
-double fe_conicity_reach(const feDeltaR *d) {
+double fe_conicityReach(const feDeltaR *d) {
   double m, lo = 0, hi = 0.5 * (d->y[d->n - 1] - d->y[0]);
   if (cycle_centre(d, hi, &m) == 0) return hi;
   for (int it = 0; it < 60; it++) {
@@ -86,7 +86,7 @@ double fe_conicity_reach(const feDeltaR *d) {
   return lo;
 }
 
-int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge) {
+int fe_conicityEn15302(const feDeltaR *d, double amp, double *tan_ge) {
   double m;
   if (!(amp > 0) || cycle_centre(d, amp, &m)) return FE_ERROR;
   double C = 0.5 * (integral(d, m + amp) + integral(d, m - amp)), I = 0, h = M_PI / NQUAD;

@@ -17,18 +17,18 @@ typedef struct {
 } feDeltaR;
 
 /* From a table (copied). FE_OK, or FE_ERROR with a message. */
-int fe_deltar_init(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen);
+int fe_deltarInit(feDeltaR *d, const double *y, const double *dr, int n, char *err, size_t errlen);
 /* From the rigid solution of a wheelset on its track (its whole lateral grid). */
-int fe_deltar_from_wheelrail(feDeltaR *d, const feWheelRail *g, char *err, size_t errlen);
-void fe_deltar_free(feDeltaR *d);
+int fe_deltarFromWheelrail(feDeltaR *d, const feWheelRail *g, char *err, size_t errlen);
+void fe_deltarFree(feDeltaR *d);
 
 /* Equivalent conicity at amplitude amp [m] (half the peak-to-peak lateral motion of the limit cycle).
    Writes tan(γe) (0 when Δr is flat over the whole cycle). FE_OK, or FE_ERROR if the cycle leaves the
    table (its centre m, where S(m + amp) = S(m - amp), would put an end beyond the first or last node).
    Wavelength of the motion: λ = 2π sqrt(e0 r0 / tanγe) for half contact distance e0. */
-int fe_conicity_en15302(const feDeltaR *d, double amp, double *tan_ge);
+int fe_conicityEn15302(const feDeltaR *d, double amp, double *tan_ge);
 /* The table's reach: the largest amplitude [m] whose cycle fits the table (0 if none does). An offset
    Δr (unequal wheel radii) moves the cycle off y = 0, so the reach is less than half the table's width. */
-double fe_conicity_reach(const feDeltaR *d);
+double fe_conicityReach(const feDeltaR *d);
 
 #endif

@@ -8,7 +8,7 @@
 
 const feConnType fe_conn_types[FE_CONN_NTYPE] = {
 #define ROW(id, name, fn, nstate, in_eq, doc) \
-  [FE_CONN_##id] = { name, nstate, in_eq, fe_conn_##fn##_force, fe_conn_##fn##_stiffness, fe_conn_##fn##_par, doc },
+  [FE_CONN_##id] = { name, nstate, in_eq, fe_conn##fn##Force, fe_conn##fn##Stiffness, fe_conn##fn##Par, doc },
   FE_CONN_TYPES(ROW)
 #undef ROW
 };

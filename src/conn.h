@@ -14,31 +14,31 @@
    (doc/connections.md, "How to add a connection type"). in_equilibrium 1: carries static load
    (linear family); 0: a non-linear element defined around the equilibrium. */
 #define FE_CONN_TYPES(X)                                                                                 \
-  X(SPRING,         "spring",              spring,         0,              1,                            \
+  X(SPRING,         "spring",              Spring,         0,              1,                            \
     "3-axis linear spring-damper at a point, with rotational terms")                                     \
-  X(ROTSPRING,      "rotational_spring",   spring,         0,              1,                            \
+  X(ROTSPRING,      "rotational_spring",   Spring,         0,              1,                            \
     "rotational spring-damper (the spring layout, translations zero)")                                   \
-  X(FRICTION,       "friction",            friction,       FE_FRIC_NSTATE, 0,                            \
+  X(FRICTION,       "friction",            Friction,       FE_FRIC_NSTATE, 0,                            \
     "regulated 1-DOF dry friction along a line, optional free play")                                     \
-  X(FRICTION_ROT,   "friction_rotational", friction_rot,   FE_FRIC_NSTATE, 0,                            \
+  X(FRICTION_ROT,   "friction_rotational", FrictionRot,   FE_FRIC_NSTATE, 0,                            \
     "regulated rotational dry friction about an axis (centre bowl)")                                     \
-  X(FRICTION_PLANE, "friction_plane",      friction_plane, FE_FPL_NSTATE,  0,                            \
+  X(FRICTION_PLANE, "friction_plane",      FrictionPlane, FE_FPL_NSTATE,  0,                            \
     "regulated dry friction in a plane, circular Coulomb limit")                                         \
-  X(BUMPSTOP,       "bumpstop",            bumpstop,       0,              0,                            \
+  X(BUMPSTOP,       "bumpstop",            Bumpstop,       0,              0,                            \
     "bump stop with free play, linear or tabulated, along a line")                                       \
-  X(TABLE_SPRING,   "table_spring",        table_spring,   0,              1,                            \
+  X(TABLE_SPRING,   "table_spring",        TableSpring,   0,              1,                            \
     "tabulated non-linear spring along a line (carries load)")                                           \
-  X(TABLE_DAMPER,   "table_damper",        table_damper,   0,              1,                            \
+  X(TABLE_DAMPER,   "table_damper",        TableDamper,   0,              1,                            \
     "tabulated non-linear damper along a line")                                                          \
-  X(DAMPER,         "damper",              damper,         FE_DAMP_NSTATE, 1,                            \
+  X(DAMPER,         "damper",              Damper,         FE_DAMP_NSTATE, 1,                            \
     "viscous damper along a line with series stiffness, bilinear")                                       \
-  X(ROD,            "rod",                 rod,            0,              1,                            \
+  X(ROD,            "rod",                 Rod,            0,              1,                            \
     "traction rod / link: axial stiffness and damping along the rod")                                    \
-  X(ANTIROLL,       "antiroll",            antiroll,       0,              1,                            \
+  X(ANTIROLL,       "antiroll",            Antiroll,       0,              1,                            \
     "anti-roll bar: roll moment from torsion bar and two vertical links")                                \
-  X(AIRSPRING,      "airspring",           airspring,      FE_AIR_NSTATE,  1,                            \
+  X(AIRSPRING,      "airspring",           Airspring,      FE_AIR_NSTATE,  1,                            \
     "air spring: bellows + reservoir through an orifice, shear terms")                                   \
-  X(COUPLER,        "coupler",             coupler,        0,              0,                            \
+  X(COUPLER,        "coupler",             Coupler,        0,              0,                            \
     "inter-vehicle draw gear and buffers with free play")
 
 typedef enum {
@@ -240,9 +240,9 @@ double fe_tableEval(const double *tab, int n, double x);
 void fe_connDiverged(const feConnCtx *c);
 
 #define FE_CONN_DECL(id, name, fn, nstate, in_eq, doc) \
-  void fe_conn_##fn##_force(const feConnCtx *c, double f[6]); \
-  void fe_conn_##fn##_stiffness(const double *par, double k[6]); \
-  extern const feConnPar fe_conn_##fn##_par[];
+  void fe_conn##fn##Force(const feConnCtx *c, double f[6]); \
+  void fe_conn##fn##Stiffness(const double *par, double k[6]); \
+  extern const feConnPar fe_conn##fn##Par[];
 FE_CONN_TYPES(FE_CONN_DECL)
 #undef FE_CONN_DECL
 

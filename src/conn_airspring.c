@@ -7,12 +7,12 @@
 #include "conn.h"
 
 /* the parameter layout by name (conn.h FE_CONN_TYPES) */
-const feConnPar fe_conn_airspring_par[] = {
+const feConnPar fe_connAirspringPar[] = {
   { "k1", FE_AIR_K1, 1 }, { "k2", FE_AIR_K2, 1 }, { "c", FE_AIR_C, 1 }, { "kx", FE_AIR_KX, 1 },
   { "ky", FE_AIR_KY, 1 }, { "cy", FE_AIR_CY, 1 }, { "kr", FE_AIR_KR, 3 }, { NULL, 0, 0 }
 };
 
-void fe_conn_airspring_force(const feConnCtx *c, double f[6]) {
+void fe_connAirspringForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *d = c->disp, *v = c->vel;
   double k2 = p[FE_AIR_K2], branch = 0;
   const double *s = c->state;
@@ -30,7 +30,7 @@ void fe_conn_airspring_force(const feConnCtx *c, double f[6]) {
   for (int i = 0; i < 3; i++) f[3 + i] = -p[FE_AIR_KR + i] * d[3 + i];
 }
 
-void fe_conn_airspring_stiffness(const double *par, double k[6]) {
+void fe_connAirspringStiffness(const double *par, double k[6]) {
   k[0] = par[FE_AIR_KX];
   k[1] = par[FE_AIR_KY];
   k[2] = par[FE_AIR_K1];

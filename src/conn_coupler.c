@@ -6,13 +6,13 @@
 #include "conn.h"
 
 /* the parameter layout by name (conn.h FE_CONN_TYPES) */
-const feConnPar fe_conn_coupler_par[] = {
+const feConnPar fe_connCouplerPar[] = {
   { "dir", FE_CPL_DIR, 3 }, { "slack", FE_CPL_GD, 1 }, { "k_draw", FE_CPL_KD, 1 },
   { "buffer_gap", FE_CPL_GB, 1 }, { "k_buffer", FE_CPL_KB, 1 }, { "c", FE_CPL_C, 1 },
   { "k_transverse", FE_CPL_KT, 1 }, { "c_transverse", FE_CPL_CT, 1 }, { NULL, 0, 0 }
 };
 
-void fe_conn_coupler_force(const feConnCtx *c, double f[6]) {
+void fe_connCouplerForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_CPL_DIR;
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double e = feu_dot3(n, rel), v = feu_dot3(n, c->vel), t = 0;
@@ -31,7 +31,7 @@ void fe_conn_coupler_force(const feConnCtx *c, double f[6]) {
   f[3] = f[4] = f[5] = 0;
 }
 
-void fe_conn_coupler_stiffness(const double *par, double k[6]) {
+void fe_connCouplerStiffness(const double *par, double k[6]) {
   const double *n = par + FE_CPL_DIR;
   double ka = par[FE_CPL_KD] > par[FE_CPL_KB] ? par[FE_CPL_KD] : par[FE_CPL_KB];
   for (int i = 0; i < 3; i++) {

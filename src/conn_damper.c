@@ -7,7 +7,7 @@
 #include "conn.h"
 
 /* the parameter layout by name (conn.h FE_CONN_TYPES) */
-const feConnPar fe_conn_damper_par[] = {
+const feConnPar fe_connDamperPar[] = {
   { "dir", FE_DAMP_DIR, 3 }, { "c", FE_DAMP_C, 1 }, { "ks", FE_DAMP_KS, 1 },
   { "blowoff", FE_DAMP_FB, 1 }, { "c2", FE_DAMP_C2, 1 }, { NULL, 0, 0 }
 };
@@ -19,7 +19,7 @@ static double damper_law(double v, double c1, double fb, double c2) {
   return t;
 }
 
-void fe_conn_damper_force(const feConnCtx *c, double f[6]) {
+void fe_connDamperForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_DAMP_DIR;
   double c1 = p[FE_DAMP_C], ks = p[FE_DAMP_KS], fb = p[FE_DAMP_FB], c2 = p[FE_DAMP_C2];
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
@@ -49,7 +49,7 @@ void fe_conn_damper_force(const feConnCtx *c, double f[6]) {
   f[3] = f[4] = f[5] = 0;
 }
 
-void fe_conn_damper_stiffness(const double *par, double k[6]) {
+void fe_connDamperStiffness(const double *par, double k[6]) {
   (void)par;                          // no static stiffness
   for (int i = 0; i < 6; i++) k[i] = 0;
 }

@@ -9,19 +9,19 @@
 #include "conn.h"
 
 /* the parameter layout by name (conn.h FE_CONN_TYPES) */
-const feConnPar fe_conn_friction_par[] = {
+const feConnPar fe_connFrictionPar[] = {
   { "dir", FE_FRIC_DIR, 3 }, { "ks", FE_FRIC_KS, 1 }, { "mu", FE_FRIC_MU, 1 }, { "F0", FE_FRIC_F0, 1 },
   { "gain", FE_FRIC_GAIN, 1 }, { "load", FE_FRIC_LOADC, 1 }, { "gap", FE_FRIC_GAP, 1 },
   { "radius", FE_FRIC_RADIUS, 1 }, { "cs", FE_FRIC_CS, 1 }, { NULL, 0, 0 }
 };
 
-const feConnPar fe_conn_friction_rot_par[] = {
+const feConnPar fe_connFrictionRotPar[] = {
   { "axis", FE_FRIC_DIR, 3 }, { "ks", FE_FRIC_KS, 1 }, { "mu", FE_FRIC_MU, 1 },
   { "F0", FE_FRIC_F0, 1 }, { "gain", FE_FRIC_GAIN, 1 }, { "load", FE_FRIC_LOADC, 1 },
   { "gap", FE_FRIC_GAP, 1 }, { "radius", FE_FRIC_RADIUS, 1 }, { "cs", FE_FRIC_CS, 1 }, { NULL, 0, 0 }
 };
 
-const feConnPar fe_conn_friction_plane_par[] = {
+const feConnPar fe_connFrictionPlanePar[] = {
   { "normal", FE_FPL_N, 3 }, { "t1", FE_FPL_T1, 3 }, { "t2", FE_FPL_T2, 3 }, { "ks", FE_FPL_KS, 1 },
   { "mu", FE_FPL_MU, 1 }, { "F0", FE_FPL_F0, 1 }, { "gain", FE_FPL_GAIN, 1 },
   { "load", FE_FPL_LOADC, 1 }, { "cs", FE_FPL_CS, 1 }, { NULL, 0, 0 }
@@ -70,7 +70,7 @@ static double regulated(const feConnCtx *c, double e, double v, const double *st
   return t;
 }
 
-void fe_conn_friction_force(const feConnCtx *c, double f[6]) {
+void fe_connFrictionForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_FRIC_DIR;
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double limit = p[FE_FRIC_MU] * normal_load(c, p[FE_FRIC_F0], p[FE_FRIC_GAIN], p[FE_FRIC_LOADC]);
@@ -80,7 +80,7 @@ void fe_conn_friction_force(const feConnCtx *c, double f[6]) {
   f[3] = f[4] = f[5] = 0;
 }
 
-void fe_conn_friction_rot_force(const feConnCtx *c, double f[6]) {
+void fe_connFrictionRotForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_FRIC_DIR;
   double rel[3] = { c->disp[3] - c->disp0[3], c->disp[4] - c->disp0[4], c->disp[5] - c->disp0[5] };
   double limit = p[FE_FRIC_MU] * p[FE_FRIC_RADIUS] *
@@ -92,7 +92,7 @@ void fe_conn_friction_rot_force(const feConnCtx *c, double f[6]) {
 }
 
 /* plane: trial force ks (e - p) + cs v in (t1, t2); radial return onto the circle mu N */
-void fe_conn_friction_plane_force(const feConnCtx *c, double f[6]) {
+void fe_connFrictionPlaneForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *t1 = p + FE_FPL_T1, *t2 = p + FE_FPL_T2;
   const double *st = c->state;
   double *next = c->next, ks = p[FE_FPL_KS], cs = p[FE_FPL_CS];
@@ -124,7 +124,7 @@ void fe_conn_friction_plane_force(const feConnCtx *c, double f[6]) {
   f[3] = f[4] = f[5] = 0;
 }
 
-void fe_conn_friction_stiffness(const double *par, double k[6]) {
+void fe_connFrictionStiffness(const double *par, double k[6]) {
   const double *n = par + FE_FRIC_DIR;
   for (int i = 0; i < 3; i++) {
     k[i] = par[FE_FRIC_KS] * n[i] * n[i];
@@ -132,7 +132,7 @@ void fe_conn_friction_stiffness(const double *par, double k[6]) {
   }
 }
 
-void fe_conn_friction_rot_stiffness(const double *par, double k[6]) {
+void fe_connFrictionRotStiffness(const double *par, double k[6]) {
   const double *n = par + FE_FRIC_DIR;
   for (int i = 0; i < 3; i++) {
     k[i] = 0;
@@ -140,7 +140,7 @@ void fe_conn_friction_rot_stiffness(const double *par, double k[6]) {
   }
 }
 
-void fe_conn_friction_plane_stiffness(const double *par, double k[6]) {
+void fe_connFrictionPlaneStiffness(const double *par, double k[6]) {
   const double *t1 = par + FE_FPL_T1, *t2 = par + FE_FPL_T2;
   for (int i = 0; i < 3; i++) {
     k[i] = par[FE_FPL_KS] * (t1[i] * t1[i] + t2[i] * t2[i]);

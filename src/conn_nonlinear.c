@@ -7,17 +7,17 @@
 #include "conn.h"
 
 /* the parameter layout by name (conn.h FE_CONN_TYPES) */
-const feConnPar fe_conn_bumpstop_par[] = {
+const feConnPar fe_connBumpstopPar[] = {
   { "dir", FE_BUMP_DIR, 3 }, { "sides", FE_BUMP_SIDES, 1 }, { "ntab", FE_BUMP_NTAB, 1 },
   { "c", FE_BUMP_C, 1 }, { "table", FE_BUMP_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
 };
 
-const feConnPar fe_conn_table_spring_par[] = {
+const feConnPar fe_connTableSpringPar[] = {
   { "dir", FE_TAB_DIR, 3 }, { "symmetric", FE_TAB_SYM, 1 }, { "ntab", FE_TAB_NTAB, 1 },
   { "c", FE_TAB_C, 1 }, { "table", FE_TAB_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
 };
 
-const feConnPar fe_conn_table_damper_par[] = {
+const feConnPar fe_connTableDamperPar[] = {
   { "dir", FE_TAB_DIR, 3 }, { "symmetric", FE_TAB_SYM, 1 }, { "ntab", FE_TAB_NTAB, 1 },
   { "table", FE_TAB_TAB, 2 * FE_TAB_MAX }, { NULL, 0, 0 }
 };
@@ -27,7 +27,7 @@ static void along(const double *n, double t, double f[6]) {
   f[3] = f[4] = f[5] = 0;
 }
 
-void fe_conn_bumpstop_force(const feConnCtx *c, double f[6]) {
+void fe_connBumpstopForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_BUMP_DIR, *tab = p + FE_BUMP_TAB;
   double rel[3] = { c->disp[0] - c->disp0[0], c->disp[1] - c->disp0[1], c->disp[2] - c->disp0[2] };
   double e = feu_dot3(n, rel), sides = p[FE_BUMP_SIDES], sign = e >= 0 ? 1 : -1, t = 0;
@@ -40,7 +40,7 @@ void fe_conn_bumpstop_force(const feConnCtx *c, double f[6]) {
   along(n, sign * t, f);
 }
 
-void fe_conn_bumpstop_stiffness(const double *par, double k[6]) {
+void fe_connBumpstopStiffness(const double *par, double k[6]) {
   const double *n = par + FE_BUMP_DIR, *tab = par + FE_BUMP_TAB;
   int nt = (int)par[FE_BUMP_NTAB];
   double slope = (tab[2 * nt - 1] - tab[2 * nt - 3]) / (tab[2 * nt - 2] - tab[2 * nt - 4]);
@@ -54,7 +54,7 @@ static double table_value(const double *p, double x) {
   return fe_tableEval(tab, nt, x);
 }
 
-void fe_conn_table_spring_force(const feConnCtx *c, double f[6]) {
+void fe_connTableSpringForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_TAB_DIR;
   double t = table_value(p, feu_dot3(n, c->disp));
   if (c->damping) t += p[FE_TAB_C] * feu_dot3(n, c->vel);
@@ -62,7 +62,7 @@ void fe_conn_table_spring_force(const feConnCtx *c, double f[6]) {
 }
 
 /* largest slope of the table (a safe bound for the equilibration step and damping) */
-void fe_conn_table_spring_stiffness(const double *par, double k[6]) {
+void fe_connTableSpringStiffness(const double *par, double k[6]) {
   const double *n = par + FE_TAB_DIR, *tab = par + FE_TAB_TAB;
   double slope = 0;
   for (int i = 1; i < (int)par[FE_TAB_NTAB]; i++)
@@ -70,12 +70,12 @@ void fe_conn_table_spring_stiffness(const double *par, double k[6]) {
   for (int i = 0; i < 3; i++) { k[i] = slope * n[i] * n[i]; k[3 + i] = 0; }
 }
 
-void fe_conn_table_damper_force(const feConnCtx *c, double f[6]) {
+void fe_connTableDamperForce(const feConnCtx *c, double f[6]) {
   const double *p = c->par, *n = p + FE_TAB_DIR;
   along(n, c->damping ? table_value(p, feu_dot3(n, c->vel)) : 0, f);
 }
 
-void fe_conn_table_damper_stiffness(const double *par, double k[6]) {
+void fe_connTableDamperStiffness(const double *par, double k[6]) {
   (void)par;
   for (int i = 0; i < 6; i++) k[i] = 0;
 }

@@ -27,7 +27,7 @@ void fe_contactDefaults(feContact *c) {
   c->E = 2.1e11;
   c->nu = 0.28;
   c->G = c->E / (2 * (1 + c->nu));
-  c->Estar = fe_hertz_estar(c->E, c->nu, c->E, c->nu);
+  c->Estar = fe_hertzEstar(c->E, c->nu, c->E, c->nu);
   c->k_serial = 2e9;
   c->c_normal = 2e5;
   c->vmin = FE_CREEP_VMIN;
@@ -42,21 +42,21 @@ static const double kalker_gmin = 1.0 / 60;   // tables cover min(a/b, b/a) in [
 
 void fe_contactPrepare(feContact *c) {
   c->G = c->E / (2 * (1 + c->nu));
-  c->Estar = fe_hertz_estar(c->E, c->nu, c->E, c->nu);
-  fe_hertz_table_init(&c->hertz);
+  c->Estar = fe_hertzEstar(c->E, c->nu, c->E, c->nu);
+  fe_hertzTableInit(&c->hertz);
   int n = c->fastsim_n > 0 ? c->fastsim_n : FE_FASTSIM_NX;
-  fe_fastsim_grid(n, c->fastsim_n > 0 ? n : FE_FASTSIM_NY, FE_FASTSIM_ELLIPTIC, &c->grid);
+  fe_fastsimGrid(n, c->fastsim_n > 0 ? n : FE_FASTSIM_NY, FE_FASTSIM_ELLIPTIC, &c->grid);
   for (int w = 0; w < c->nwheelset && c->cone; w++) {
     feCone *cn = &c->cone[w];
     cn->delta = atan(cn->conicity);
     cn->sd = sin(cn->delta);
     cn->cd = cos(cn->delta);
-    if (cn->a_ref > 0 && cn->b_ref > 0) fe_kalker_coef(cn->a_ref / cn->b_ref, c->nu, &cn->kalker);
+    if (cn->a_ref > 0 && cn->b_ref > 0) fe_kalkerCoef(cn->a_ref / cn->b_ref, c->nu, &cn->kalker);
   }
   for (int i = 0; i < FE_KALKER_NTAB; i++) {
     double g = kalker_gmin + (1 - kalker_gmin) * i / (FE_KALKER_NTAB - 1);
-    fe_kalker_coef(g, c->nu, &c->kalker[0][i]);       // a <= b
-    fe_kalker_coef(1 / g, c->nu, &c->kalker[1][i]);   // a > b
+    fe_kalkerCoef(g, c->nu, &c->kalker[0][i]);       // a <= b
+    fe_kalkerCoef(1 / g, c->nu, &c->kalker[1][i]);   // a > b
   }
 }
 
@@ -64,7 +64,7 @@ void fe_contactPrepare(feContact *c) {
 static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
   int longer = aob > 1;
   double g = longer ? 1 / aob : aob;
-  if (!(g >= kalker_gmin)) { fe_kalker_coef(aob, c->nu, k); return; }
+  if (!(g >= kalker_gmin)) { fe_kalkerCoef(aob, c->nu, k); return; }
   double x = (g - kalker_gmin) / (1 - kalker_gmin) * (FE_KALKER_NTAB - 1);
   int i = (int)x;
   if (i >= FE_KALKER_NTAB - 1) i = FE_KALKER_NTAB - 2;
@@ -133,7 +133,7 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   B = 0.5 * (z->k_wheel + z->k_rail);
   B = fmax(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
   feHertz h1;
-  if (fe_hertz_approach_tab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
+  if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
   double x = series_approach(h1.N, c->k_serial, dn), sx = sqrt(x);
   if (!(x > 0)) return 0;
   p->N = c->k_serial * (dn - x);
@@ -194,7 +194,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   r->force[4] += rc[2] * f[0] - rc[0] * f[2] + cr.Mz * n[1];
   r->force[5] += rc[0] * f[1] - rc[1] * f[0] + cr.Mz * n[2];
   st->kn += p->kn;
-  double vr = fe_creepage_reference_speed(k->V, c->vmin);
+  double vr = fe_creepageReferenceSpeed(k->V, c->vmin);
   if (!c->explicit_only &&
       (fabs(k->V) < c->implicit_speed || c->G * p->a * p->b * kc.C11 / vr > k->c_limit)) {
     double ab = p->a * p->b, cc = sqrt(ab);
@@ -257,12 +257,12 @@ static int wheel_zones(const feContact *c, int w, int side, double s, double dy,
     if (s >= c->change_s1[i]) { g = next; continue; }
     if (s <= c->change_s0[i]) break;
     feZone a[FE_MAXBLEND], b[FE_MAXBLEND], all[FE_MAXBLEND];
-    int na = fe_wheelrail_zones_all(g, side, dy, dphi, a);
-    int nb = fe_wheelrail_zones_all(next, side, dy, dphi, b);
-    int n = fe_wheelrail_blend(a, na, b, nb, (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]), all);
-    return fe_wheelrail_in_contact(all, n, dz, zone, FE_MAXCONTACT);
+    int na = fe_wheelrailZonesAll(g, side, dy, dphi, a);
+    int nb = fe_wheelrailZonesAll(next, side, dy, dphi, b);
+    int n = fe_wheelrailBlend(a, na, b, nb, (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]), all);
+    return fe_wheelrailInContact(all, n, dz, zone, FE_MAXCONTACT);
   }
-  return fe_wheelrail_zones(g, side, dy, dphi, dz, zone, FE_MAXCONTACT);
+  return fe_wheelrailZones(g, side, dy, dphi, dz, zone, FE_MAXCONTACT);
 }
 
 static void multihertz_wheel(const feContact *c, int w, int side, const feWheelsetKin *k,
@@ -271,7 +271,7 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
   double sg = side ? -1 : 1, dy, dz, dphi;
   feZone zone[FE_MAXCONTACT];
   Patch patch[FE_MAXCONTACT];
-  fe_wheelrail_pose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int nz = wheel_zones(c, w, side, k->s, dy, dphi, dz, zone), np = 0, main = -1;
   for (int i = 0; i < nz; i++) {

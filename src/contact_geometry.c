@@ -32,10 +32,10 @@ static double rail_top(const feProfile *r, double *utop) {
   double a = r->y[k > 0 ? k - 1 : 0], b = r->y[k < r->n - 1 ? k + 1 : k];
   for (int it = 0; it < 60; it++) {
     double m1 = a + 0.382 * (b - a), m2 = a + 0.618 * (b - a);
-    if (fe_profile_eval(r, m1, NULL, NULL) > fe_profile_eval(r, m2, NULL, NULL)) b = m2; else a = m1;
+    if (fe_profileEval(r, m1, NULL, NULL) > fe_profileEval(r, m2, NULL, NULL)) b = m2; else a = m1;
   }
   *utop = 0.5 * (a + b);
-  return fe_profile_eval(r, *utop, NULL, NULL);
+  return fe_profileEval(r, *utop, NULL, NULL);
 }
 
 /* gauge point: first point GAUGE_DEPTH below the top of rail (z_top), going from the highest point
@@ -50,11 +50,11 @@ static int gauge_point(const feProfile *r, double *ug) {
   if (r->z[i] > zg) {  /* just below the first knot: search the linear extension over 1 mm */
     a = r->y[0] - 1e-3;
     b = r->y[0];
-    if (fe_profile_eval(r, a, NULL, NULL) > zg) return -1;
+    if (fe_profileEval(r, a, NULL, NULL) > zg) return -1;
   }
   for (int it = 0; it < 80; it++) {
     double m = 0.5 * (a + b);
-    if (fe_profile_eval(r, m, NULL, NULL) > zg) b = m; else a = m;
+    if (fe_profileEval(r, m, NULL, NULL) > zg) b = m; else a = m;
   }
   *ug = 0.5 * (a + b);
   return 0;
@@ -79,8 +79,8 @@ static int sample_wheels(feWheelRail *g, char *err, size_t errlen) {
   double lo[2], hi[2];
   int nw = 0;
   for (int k = 0; k < 2; k++) {
-    lo[k] = fe_profile_ymin(g->spec.wheel[k]);
-    hi[k] = fe_profile_ymax(g->spec.wheel[k]);
+    lo[k] = fe_profileYmin(g->spec.wheel[k]);
+    hi[k] = fe_profileYmax(g->spec.wheel[k]);
     int n = (int)((hi[k] - lo[k]) / WHEEL_STEP) + 1;
     if (n > nw) nw = n;
   }
@@ -92,7 +92,7 @@ static int sample_wheels(feWheelRail *g, char *err, size_t errlen) {
     for (int i = 0; i < nw; i++) {
       double s = lo[k] + (hi[k] - lo[k]) * i / (nw - 1);
       g->ws[k * nw + i] = s;
-      g->wz[k * nw + i] = fe_profile_eval(g->spec.wheel[k], s, NULL, NULL);
+      g->wz[k * nw + i] = fe_profileEval(g->spec.wheel[k], s, NULL, NULL);
     }
   return 0;
 }
@@ -108,10 +108,10 @@ static pose local_pose(const feWheelRail *g, int side, double dy, double dphi) {
 
 /* gap g(s), and g'(s), g''(s) along the wheel coordinate s */
 static double gap_at(const feWheelRail *g, int side, const pose *p, double s, double *g1, double *g2) {
-  double zw1, zw2, zw = fe_profile_eval(g->spec.wheel[side], s, &zw1, &zw2);
+  double zw1, zw2, zw = fe_profileEval(g->spec.wheel[side], s, &zw1, &zw2);
   double u = p->ut + s * p->c - zw * p->sn, w = s * p->sn + zw * p->c;
   double u1 = p->c - zw1 * p->sn, w1 = p->sn + zw1 * p->c, u2 = -zw2 * p->sn, w2 = zw2 * p->c;
-  double zr1, zr2, zr = fe_profile_eval(g->spec.rail[side], u, &zr1, &zr2);
+  double zr1, zr2, zr = fe_profileEval(g->spec.rail[side], u, &zr1, &zr2);
   if (g1) *g1 = w1 - zr1 * u1;
   if (g2) *g2 = w2 - zr2 * u1 * u1 - zr1 * u2;
   return w - zr;
@@ -136,10 +136,10 @@ static double curvature(double d1, double d2) { return d2 / pow(1 + d1 * d1, 1.5
 
 static feZone zone_at(const feWheelRail *g, int side, const pose *p, double s, double dz) {
   feZone z;
-  double zw1, zw2, zw = fe_profile_eval(g->spec.wheel[side], s, &zw1, &zw2);
+  double zw1, zw2, zw = fe_profileEval(g->spec.wheel[side], s, &zw1, &zw2);
   double u = p->ut + s * p->c - zw * p->sn;
   double zr1, zr2;
-  fe_profile_eval(g->spec.rail[side], u, &zr1, &zr2);
+  fe_profileEval(g->spec.rail[side], u, &zr1, &zr2);
   z.gap = gap_at(g, side, p, s, NULL, NULL);
   z.pen = -(z.gap + dz);
   z.u_rail = u;
@@ -197,12 +197,12 @@ static void set_depths(feZone *z, Saddle a, Saddle b) {
   z->share2 = share(fmax(d2, d2 - d1 + nb1), nb2);   /* the merged region's depth below saddle 2 */
 }
 
-int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, double dz, double tol,
+int fe_wheelrailScan(const feWheelRail *g, int side, double dy, double dphi, double dz, double tol,
                       feZone *zone, int maxzone) {
   pose p = local_pose(g, side, dy, dphi);
   const double *ws = g->ws + side * g->nw, *wz = g->wz + side * g->nw;
   const feProfile *rail = g->spec.rail[side];
-  double ulo = fe_profile_ymin(rail), uhi = fe_profile_ymax(rail);
+  double ulo = fe_profileYmin(rail), uhi = fe_profileYmax(rail);
   double gm2 = INFINITY, gm1 = INFINITY, lowest = INFINITY;
   double top = -INFINITY, first = NAN, last = NAN;   /* highest gap since the last candidate or the
                                                         start of the run of samples on the rail; the
@@ -214,7 +214,7 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
     double gi = INFINITY;
     if (i < g->nw) {
       double u = p.ut + ws[i] * p.c - wz[i] * p.sn;
-      if (u > ulo && u < uhi) gi = ws[i] * p.sn + wz[i] * p.c - fe_profile_eval(rail, u, NULL, NULL);
+      if (u > ulo && u < uhi) gi = ws[i] * p.sn + wz[i] * p.c - fe_profileEval(rail, u, NULL, NULL);
     }
     if (!isfinite(gi)) {                             /* the run ends: the edge beyond its last zone */
       if (prev >= 0) right[prev] = edge_saddle(top, last);
@@ -254,28 +254,28 @@ int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* ---------------------------------------------------------------- strips */
 
-void fe_wheelrail_gaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
+void fe_wheelrailGaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        double u0, double du, int n, double *gap) {
   pose p = local_pose(g, side, dy, dphi);
   const feProfile *wheel = g->spec.wheel[side], *rail = g->spec.rail[side];
-  double slo = fe_profile_ymin(wheel), shi = fe_profile_ymax(wheel);
+  double slo = fe_profileYmin(wheel), shi = fe_profileYmax(wheel);
   double s = u0 - p.ut;
   for (int k = 0; k < n; k++) {
     double u = u0 + k * du, zw = 0, zw1;
     if (k == 0 || !(s > slo && s < shi)) s = u - p.ut;
     for (int it = 0; it < 4; it++) {  /* the wheel point above u: p.ut + s c - zw(s) sn = u */
-      zw = fe_profile_eval(wheel, s, &zw1, NULL);
+      zw = fe_profileEval(wheel, s, &zw1, NULL);
       s -= (p.ut + s * p.c - zw * p.sn - u) / (p.c - zw1 * p.sn);
     }
-    zw = fe_profile_eval(wheel, s, NULL, NULL);
-    int inside = s > slo && s < shi && u > fe_profile_ymin(rail) && u < fe_profile_ymax(rail);
-    gap[k] = inside ? s * p.sn + zw * p.c + dz - fe_profile_eval(rail, u, NULL, NULL) : 1.0;
+    zw = fe_profileEval(wheel, s, NULL, NULL);
+    int inside = s > slo && s < shi && u > fe_profileYmin(rail) && u < fe_profileYmax(rail);
+    gap[k] = inside ? s * p.sn + zw * p.c + dz - fe_profileEval(rail, u, NULL, NULL) : 1.0;
   }
 }
 
 /* ---------------------------------------------------------------- rigid wheelset */
 
-void fe_wheelrail_pose(const feWheelRail *g, int side, double y, double z, double phi,
+void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double phi,
                        double *dy, double *dz, double *dphi) {
   double sg = side ? -1 : 1, rbar = 0.5 * (g->r0[0] + g->r0[1]), yt = g->y_tape[side], r0 = g->r0[side];
   *dy = y + sg * yt * cos(phi) + r0 * sin(phi) - sg * yt;
@@ -288,8 +288,8 @@ void fe_wheelrail_pose(const feWheelRail *g, int side, double y, double z, doubl
 static double side_clearance(const feWheelRail *g, int side, double y, double phi) {
   double dy, dz, dphi;
   feZone z[1];
-  fe_wheelrail_pose(g, side, y, 0, phi, &dy, &dz, &dphi);
-  if (!fe_wheelrail_scan(g, side, dy, dphi, 0, 0, z, 1)) return NAN;
+  fe_wheelrailPose(g, side, y, 0, phi, &dy, &dz, &dphi);
+  if (!fe_wheelrailScan(g, side, dy, dphi, 0, 0, z, 1)) return NAN;
   return z[0].gap + dz;
 }
 
@@ -364,10 +364,10 @@ static int solve_roll(const feWheelRail *g, double y, double *phi) {
 /* gap at wheel coordinate s for pose p, +inf where the wheel point is off the rail */
 static double gap_or_inf(const feWheelRail *g, int side, const pose *p, double s, double *zw) {
   const feProfile *rail = g->spec.rail[side];
-  *zw = fe_profile_eval(g->spec.wheel[side], s, NULL, NULL);
+  *zw = fe_profileEval(g->spec.wheel[side], s, NULL, NULL);
   double u = p->ut + s * p->c - *zw * p->sn;
-  if (!(u > fe_profile_ymin(rail) && u < fe_profile_ymax(rail))) return INFINITY;
-  return s * p->sn + *zw * p->c - fe_profile_eval(rail, u, NULL, NULL);
+  if (!(u > fe_profileYmin(rail) && u < fe_profileYmax(rail))) return INFINITY;
+  return s * p->sn + *zw * p->c - fe_profileEval(rail, u, NULL, NULL);
 }
 
 /* rolling radius averaged over the wheel points whose gap is within `band` of the lowest gap gmin,
@@ -386,7 +386,7 @@ static double band_radius(const feWheelRail *g, int side, const pose *p, double 
   return sw > 0 ? g->r0[side] - swz / sw : (double)NAN;
 }
 
-int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out) {
+int fe_wheelrailRigidSolve(const feWheelRail *g, double y, feRigid *out) {
   memset(out, 0, sizeof *out);
   out->y = y;
   double drop[2] = { 0, 0 };
@@ -404,8 +404,8 @@ int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out) {
   }
   for (int k = 0; k < 2; k++) {
     double dy, dz, dphi;
-    fe_wheelrail_pose(g, k, y, out->z - drop[k], out->phi, &dy, &dz, &dphi);
-    out->nzone[k] = fe_wheelrail_scan(g, k, dy, dphi, dz, g->spec.rigid_tol, out->zone[k], FE_MAXZONE);
+    fe_wheelrailPose(g, k, y, out->z - drop[k], out->phi, &dy, &dz, &dphi);
+    out->nzone[k] = fe_wheelrailScan(g, k, dy, dphi, dz, g->spec.rigid_tol, out->zone[k], FE_MAXZONE);
     int n = 0;  /* keep the zones in contact within the tolerance */
     for (int i = 0; i < out->nzone[k]; i++) if (out->zone[k][i].gap + dz <= g->spec.rigid_tol) n++;
     out->nzone[k] = n;
@@ -421,11 +421,11 @@ int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out) {
   return 0;
 }
 
-const feRigid *fe_wheelrail_rigid_node(const feWheelRail *g, int i) {
+const feRigid *fe_wheelrailRigidNode(const feWheelRail *g, int i) {
   return i >= 0 && i < g->ndy ? &g->rig[i] : NULL;
 }
 
-double fe_wheelrail_delta_r(const feWheelRail *g, double y) {
+double fe_wheelrailDeltaR(const feWheelRail *g, double y) {
   double x = (y - g->dy_lo) / g->ddy;
   if (x <= 0) return g->rig[0].dr;
   if (x >= g->ndy - 1) return g->rig[g->ndy - 1].dr;
@@ -448,7 +448,7 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
         double dyl = g->dy_lo + i * g->ddy, thl = g->phi_lo + j * g->dphi;
         /* tables are in local axes: pass track axes so that local_pose gives back (dyl, thl) */
         double dy = k ? -dyl : dyl, dphi = k ? -thl : thl;
-        g->tabn[k][node] = (unsigned char)fe_wheelrail_scan(g, k, dy, dphi, 0, g->spec.zone_tol,
+        g->tabn[k][node] = (unsigned char)fe_wheelrailScan(g, k, dy, dphi, 0, g->spec.zone_tol,
                                                            g->tab[k] + node * FE_MAXZONE, FE_MAXZONE);
       }
   }
@@ -459,7 +459,7 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
 #define ZONE_FIELDS(X) X(gap) X(u_rail) X(s_wheel) X(delta) X(r) X(k_wheel) X(k_rail) \
   X(depth) X(share) X(depth2) X(share2)
 
-feZone fe_zone_lerp(const feZone *a, const feZone *b, double t) {
+feZone fe_zoneLerp(const feZone *a, const feZone *b, double t) {
   feZone z;
 #define LERP(f) z.f = a->f + t * (b->f - a->f);
   ZONE_FIELDS(LERP) LERP(pen) LERP(weight)
@@ -480,7 +480,7 @@ static double indentation(const feZone *z, double pen) {
   return z->weight * c * c;
 }
 
-double fe_zone_indentation(const feZone *z) { return indentation(z, z->pen); }
+double fe_zoneIndentation(const feZone *z) { return indentation(z, z->pen); }
 
 /* A group of zones taken for one zone of the blend: its member in each of up to four lists (table
    corners, or rail profiles), and a key to pair it by (the members' mean rail position). */
@@ -586,7 +586,7 @@ static int mix(const unsigned char *zmap, int ng, const feZone *const list[4], c
   return m;
 }
 
-int fe_wheelrail_blend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out) {
+int fe_wheelrailBlend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out) {
   Group ga[FE_MAXBLEND], gb[FE_MAXBLEND], g[FE_MAXBLEND];
   unsigned char zmap[4 * FE_MAXBLEND];
   const feZone *list[4] = { a, b, NULL, NULL };
@@ -607,7 +607,7 @@ static double cell(double x, double lo, double h, int n, int *i) {
   return f - *i;
 }
 
-int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dphi, feZone *zone) {
+int fe_wheelrailZonesAll(const feWheelRail *g, int side, double dy, double dphi, feZone *zone) {
   double dyl = side ? -dy : dy, thl = side ? -dphi : dphi;
   int i, j;
   double a = cell(dyl, g->dy_lo, g->ddy, g->ndy, &i), b = cell(thl, g->phi_lo, g->dphi, g->nphi, &j);
@@ -619,7 +619,7 @@ int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dph
   return mix(g->cellz[side] + c * FE_MAXBLEND * 4, g->celln[side][c], list, w, zone);
 }
 
-int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone) {
+int fe_wheelrailInContact(const feZone *all, int n, double dz, feZone *zone, int maxzone) {
   int m = 0;
   for (int k = 0; k < n; k++) {
     double pen = -(all[k].gap + dz);
@@ -638,11 +638,11 @@ int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, i
   return m;
 }
 
-int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
+int fe_wheelrailZones(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        feZone *zone, int maxzone) {
   feZone all[FE_MAXBLEND];
-  int n = fe_wheelrail_zones_all(g, side, dy, dphi, all);
-  return fe_wheelrail_in_contact(all, n, dz, zone, maxzone);
+  int n = fe_wheelrailZonesAll(g, side, dy, dphi, all);
+  return fe_wheelrailInContact(all, n, dz, zone, maxzone);
 }
 
 /* the pairing of the zones at the corners of every cell, once (it depends on the tables only) */
@@ -684,7 +684,7 @@ static int build_rigid(feWheelRail *g, char *err, size_t errlen) {
   if (!g->rig) return fail(err, errlen, "wheelrail: out of memory");
   for (int i = 0; i < g->ndy; i++) {
     double y = g->dy_lo + i * g->ddy;
-    int rc = fe_wheelrail_rigid_solve(g, y, &g->rig[i]);
+    int rc = fe_wheelrailRigidSolve(g, y, &g->rig[i]);
     if (rc == FE_ROLL_NO_ROOT)
       return fail(err, errlen, "wheelrail: no rigid contact at y = %.2f mm (no wheelset roll within +-%.3f rad "
                   "puts both wheels on their rails at once; reduce dy_max)", y * 1e3, ROLL_MAX);
@@ -695,7 +695,7 @@ static int build_rigid(feWheelRail *g, char *err, size_t errlen) {
   return 0;
 }
 
-int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, size_t errlen) {
+int fe_wheelrailBuild(feWheelRail *g, const feWheelRailSpec *spec, char *err, size_t errlen) {
   memset(g, 0, sizeof *g);
   g->spec = *spec;
   fill_defaults(&g->spec);
@@ -711,11 +711,11 @@ int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, s
   if (!rc) rc = build_rigid(g, err, errlen);
   if (!rc && !s->rigid_only) rc = build_tables(g, err, errlen);
   if (!rc && !s->rigid_only) rc = build_cells(g, err, errlen);
-  if (rc) fe_wheelrail_free(g);
+  if (rc) fe_wheelrailFree(g);
   return rc;
 }
 
-void fe_wheelrail_free(feWheelRail *g) {
+void fe_wheelrailFree(feWheelRail *g) {
   free(g->ws);
   free(g->rig);
   for (int k = 0; k < 2; k++) { free(g->tab[k]); free(g->tabn[k]); free(g->cellz[k]); free(g->celln[k]); }

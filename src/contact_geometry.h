@@ -44,7 +44,7 @@ typedef struct {
    the excess; above the higher saddle that region shares again with the zone beyond. A zone born at
    a saddle (depth 0, share 0) starts from zero load, and a neighbour dying into it (share -> 1) hands
    its part back gradually. Times the zone's weight in a blend. */
-double fe_zone_indentation(const feZone *z);
+double fe_zoneIndentation(const feZone *z);
 
 /* What a wheelset on its track is made of. Zeros mean the defaults given. */
 typedef struct {
@@ -103,48 +103,48 @@ typedef struct {
 } feWheelRail;
 
 /* Builds everything once (about a second). FE_OK, or FE_ERROR with a message. */
-int fe_wheelrail_build(feWheelRail *g, const feWheelRailSpec *spec, char *err, size_t errlen);
-void fe_wheelrail_free(feWheelRail *g);
+int fe_wheelrailBuild(feWheelRail *g, const feWheelRailSpec *spec, char *err, size_t errlen);
+void fe_wheelrailFree(feWheelRail *g);
 
 /* Pose of one wheel relative to its rail from the wheelset DOFs (track axes, y left, z up, roll phi
    about x): the displacement (dy, dz) of the wheel's tape point from its nominal place (dz = 0: tape
    point at top-of-rail height) and the relative roll dphi = phi - rail roll (rail roll 0 here). */
-void fe_wheelrail_pose(const feWheelRail *g, int side, double y, double z, double phi,
+void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double phi,
                        double *dy, double *dz, double *dphi);
 
 /* Contact zones of wheel `side` displaced by (dy, dz) and rolled by dphi about its tape point, all
-   in TRACK axes (dy + left, dz + up, dphi + raises the left side), as fe_wheelrail_pose gives them.
-   Interpolated from the tables; writes the zones with an indentation pen = fe_zone_indentation > 0
+   in TRACK axes (dy + left, dz + up, dphi + raises the left side), as fe_wheelrailPose gives them.
+   Interpolated from the tables; writes the zones with an indentation pen = fe_zoneIndentation > 0
    (the deepest maxzone) and returns their number. No allocation. */
-int fe_wheelrail_zones(const feWheelRail *g, int side, double dy, double dphi, double dz,
+int fe_wheelrailZones(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        feZone *zone, int maxzone);
 
 /* A zone interpolated between a (t = 0) and b (t = 1), every field. */
-feZone fe_zone_lerp(const feZone *a, const feZone *b, double t);
+feZone fe_zoneLerp(const feZone *a, const feZone *b, double t);
 
 /* Blends two zone lists of the same wheel on two rail profiles (a rail change): zones matched by
    their rail position (the nearest within 8 mm; the tables pair their nodes the same way, within
    2 mm in y and 5 mm in roll) are interpolated with weight t of b; a
    zone of one list only is kept with its weight scaled by that list's, so its load fades to zero
    where the list ends. Returns the number written to out (at most FE_MAXBLEND). */
-int fe_wheelrail_blend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out);
+int fe_wheelrailBlend(const feZone *a, int na, const feZone *b, int nb, double t, feZone *out);
 
 /* Every zone of the tables at the pose (no indentation filter, pen unset); at most FE_MAXBLEND. */
-int fe_wheelrail_zones_all(const feWheelRail *g, int side, double dy, double dphi, feZone *zone);
+int fe_wheelrailZonesAll(const feWheelRail *g, int side, double dy, double dphi, feZone *zone);
 
-/* The zones of a list that are in contact with the wheel at dz: pen = fe_zone_indentation > 0 (the
+/* The zones of a list that are in contact with the wheel at dz: pen = fe_zoneIndentation > 0 (the
    deepest maxzone when more are). Returns their number. */
-int fe_wheelrail_in_contact(const feZone *all, int n, double dz, feZone *zone, int maxzone);
+int fe_wheelrailInContact(const feZone *all, int n, double dz, feZone *zone, int maxzone);
 
 /* Same zones computed directly from the profiles (slow; used to build the tables): every local minimum
    with gap <= lowest + tol, sorted by gap, pen = -(gap + dz). Returns their number. */
-int fe_wheelrail_scan(const feWheelRail *g, int side, double dy, double dphi, double dz, double tol,
+int fe_wheelrailScan(const feWheelRail *g, int side, double dy, double dphi, double dz, double tol,
                       feZone *zone, int maxzone);
 
 /* Vertical gap [m] (+ open) between wheel and rail at the rail-profile lateral coordinates
-   u0 + k du, k < n, for the same pose as fe_wheelrail_zones; strips outside the profiles get 1 m.
+   u0 + k du, k < n, for the same pose as fe_wheelrailZones; strips outside the profiles get 1 m.
    For a semi-Hertzian model (STRIPES: Ayasse and Chollet, VSD 43, 2005; not in ferro yet). No allocation. */
-void fe_wheelrail_gaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
+void fe_wheelrailGaps(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        double u0, double du, int n, double *gap);
 
 /* Rigid contact solved directly at wheelset lateral displacement y. The roll is bracketed from 0
@@ -152,10 +152,10 @@ void fe_wheelrail_gaps(const feWheelRail *g, int side, double dy, double dphi, d
    its rail at every roll tried, or FE_ROLL_NO_ROOT if no roll puts both wheels on their rails at once. */
 #define FE_ROLL_OFF_RAIL (-1)
 #define FE_ROLL_NO_ROOT  (-2)
-int fe_wheelrail_rigid_solve(const feWheelRail *g, double y, feRigid *out);
+int fe_wheelrailRigidSolve(const feWheelRail *g, double y, feRigid *out);
 
 /* The tabulated rigid solution: node i (0..ndy-1, y = dy_lo + i ddy), and Δr(y) interpolated [m]. */
-const feRigid *fe_wheelrail_rigid_node(const feWheelRail *g, int i);
-double fe_wheelrail_delta_r(const feWheelRail *g, double y);
+const feRigid *fe_wheelrailRigidNode(const feWheelRail *g, int i);
+double fe_wheelrailDeltaR(const feWheelRail *g, double y);
 
 #endif

@@ -8,7 +8,7 @@
 
 static const double G_MIN = 1e-7;   /* smallest semi-axis ratio the solver searches */
 
-void fe_ellip_kebd(double g, double *K, double *E, double *B, double *D) {
+void fe_ellipKebd(double g, double *K, double *E, double *B, double *D) {
   /* AGM a_n, b_n from (1, g); e_n = (a_n - b_n)/(1 - g) kept directly so that nothing cancels
      near g = 1; K - E = K sum_{n>=0} 2^(n-1) c_n^2, c_0 = k, c_n = (a_{n-1} - b_{n-1})/2 */
   double a = 1.0, b = g, d0 = 1.0 - g, e = 1.0, w = 1.0, sum = 0.0;
@@ -30,24 +30,24 @@ void fe_ellip_kebd(double g, double *K, double *E, double *B, double *D) {
   if (D) *D = dD;
 }
 
-double fe_hertz_ratio(double g) {
+double fe_hertzRatio(double g) {
   double bB, dD;
-  fe_ellip_kebd(g, 0, 0, &bB, &dD);
+  fe_ellipKebd(g, 0, 0, &bB, &dD);
   return g * g * dD / bB;
 }
 
-int fe_hertz_axis_ratio(double r, double *g) {
+int fe_hertzAxisRatio(double r, double *g) {
   if (!(r >= FE_HERTZ_RMIN)) return FE_HERTZ_ESLENDER;
   if (r >= 1.0) { *g = 1.0; return FE_HERTZ_OK; }
   /* f(u) = ln r(e^u) - ln r is increasing and nearly linear in u = ln g: Illinois regula falsi */
   double lr = log(r), ulo = log(G_MIN), uhi = 0.0;
-  double flo = log(fe_hertz_ratio(G_MIN)) - lr, fhi = -lr;
+  double flo = log(fe_hertzRatio(G_MIN)) - lr, fhi = -lr;
   if (flo > 0.0) return FE_HERTZ_ESLENDER;
   int side = 0;
   double u = uhi;
   for (int it = 0; it < 200 && uhi - ulo > 1e-15; it++) {
     u = uhi - fhi * (uhi - ulo) / (fhi - flo);
-    double f = log(fe_hertz_ratio(exp(u))) - lr;
+    double f = log(fe_hertzRatio(exp(u))) - lr;
     if (f == 0.0) break;
     if (f < 0.0) {
       ulo = u; flo = f;
@@ -63,16 +63,16 @@ int fe_hertz_axis_ratio(double r, double *g) {
   return FE_HERTZ_OK;
 }
 
-int fe_hertz_curvatures(double kwx, double kwy, double krx, double kry, double *A, double *B) {
+int fe_hertzCurvatures(double kwx, double kwy, double krx, double kry, double *A, double *B) {
   *A = 0.5 * (kwx + krx);
   *B = 0.5 * (kwy + kry);
   if (!(*A > 0.0) || !(*B > 0.0) || !isfinite(*A + *B)) return FE_HERTZ_ECURV;
   return FE_HERTZ_OK;
 }
 
-double fe_hertz_wheel_curvature(double Rw, double gamma) { return cos(gamma) / Rw; }
+double fe_hertzWheelCurvature(double Rw, double gamma) { return cos(gamma) / Rw; }
 
-double fe_hertz_estar(double E1, double nu1, double E2, double nu2) {
+double fe_hertzEstar(double E1, double nu1, double E2, double nu2) {
   return 1.0 / ((1.0 - nu1 * nu1) / E1 + (1.0 - nu2 * nu2) / E2);
 }
 
@@ -102,13 +102,13 @@ static void axes(feHertz *h, double c, double sg, double N, double delta) {
 
 static int shape(double A, double B, feHertz *h) {
   double r = A < B ? A / B : B / A;
-  int st = fe_hertz_axis_ratio(r, &h->g);
+  int st = fe_hertzAxisRatio(r, &h->g);
   if (st) return st;
-  fe_ellip_kebd(h->g, &h->K, &h->E, 0, 0);
+  fe_ellipKebd(h->g, &h->K, &h->E, 0, 0);
   return FE_HERTZ_OK;
 }
 
-int fe_hertz_mn(double A, double B, double *m, double *n) {
+int fe_hertzMn(double A, double B, double *m, double *n) {
   feHertz h;
   int st = check(A, B, 1.0);
   if (st) return st;
@@ -119,7 +119,7 @@ int fe_hertz_mn(double A, double B, double *m, double *n) {
   return FE_HERTZ_OK;
 }
 
-int fe_hertz_force(double A, double B, double Estar, double N, feHertz *h) {
+int fe_hertzForce(double A, double B, double Estar, double N, feHertz *h) {
   int st = check(A, B, Estar);
   clear(h, A, B);
   if (st || (st = shape(A, B, h))) return st;
@@ -130,7 +130,7 @@ int fe_hertz_force(double A, double B, double Estar, double N, feHertz *h) {
   return FE_HERTZ_OK;
 }
 
-int fe_hertz_approach(double A, double B, double Estar, double delta, feHertz *h) {
+int fe_hertzApproach(double A, double B, double Estar, double delta, feHertz *h) {
   int st = check(A, B, Estar);
   clear(h, A, B);
   if (st || (st = shape(A, B, h))) return st;
@@ -141,14 +141,14 @@ int fe_hertz_approach(double A, double B, double Estar, double delta, feHertz *h
   return FE_HERTZ_OK;
 }
 
-void fe_hertz_table_init(feHertzTable *t) {
+void fe_hertzTableInit(feHertzTable *t) {
   t->s0 = log(FE_HERTZ_TAB_RMIN);
   double ds = -t->s0 / (FE_HERTZ_NTAB - 1);
   t->ds_inv = 1.0 / ds;
   for (int i = 0; i < FE_HERTZ_NTAB; i++) {
     double r = i == FE_HERTZ_NTAB - 1 ? 1.0 : exp(t->s0 + i * ds), g, K, E;
-    fe_hertz_axis_ratio(r, &g);
-    fe_ellip_kebd(g, &K, &E, 0, 0);
+    fe_hertzAxisRatio(r, &g);
+    fe_ellipKebd(g, &K, &E, 0, 0);
     t->sg[i] = sqrt(g);
     t->fc[i] = cbrt(E / t->sg[i]);
     t->fd[i] = g * K / E;
@@ -174,10 +174,10 @@ static int lookup(const feHertzTable *t, double A, double B, double v[4]) {
   return 1;
 }
 
-int fe_hertz_force_tab(const feHertzTable *t, double A, double B, double Estar, double N, feHertz *h) {
+int fe_hertzForceTab(const feHertzTable *t, double A, double B, double Estar, double N, feHertz *h) {
   double v[4];
   int st = check(A, B, Estar);
-  if (st || !lookup(t, A, B, v)) return fe_hertz_force(A, B, Estar, N, h);
+  if (st || !lookup(t, A, B, v)) return fe_hertzForce(A, B, Estar, N, h);
   clear(h, A, B);
   h->g = v[0] * v[0];
   h->K = h->E = NAN;   /* not tabulated */
@@ -187,11 +187,11 @@ int fe_hertz_force_tab(const feHertzTable *t, double A, double B, double Estar, 
   return FE_HERTZ_OK;
 }
 
-int fe_hertz_approach_tab(const feHertzTable *t, double A, double B, double Estar, double delta,
+int fe_hertzApproachTab(const feHertzTable *t, double A, double B, double Estar, double delta,
                           feHertz *h) {
   double v[4];
   int st = check(A, B, Estar);
-  if (st || !lookup(t, A, B, v)) return fe_hertz_approach(A, B, Estar, delta, h);
+  if (st || !lookup(t, A, B, v)) return fe_hertzApproach(A, B, Estar, delta, h);
   clear(h, A, B);
   h->g = v[0] * v[0];
   h->K = h->E = NAN;
@@ -201,7 +201,7 @@ int fe_hertz_approach_tab(const feHertzTable *t, double A, double B, double Esta
   return FE_HERTZ_OK;
 }
 
-const char *fe_hertz_strerror(int status) {
+const char *fe_hertzStrerror(int status) {
   switch (status) {
   case FE_HERTZ_OK: return "ok";
   case FE_HERTZ_NOCONTACT: return "no contact (normal force or approach not positive)";

@@ -28,7 +28,7 @@ typedef struct {
 } feHertz;
 
 /* shape factors tabulated against s = ln(min(A,B)/max(A,B)) on a uniform grid; fill once with
-   fe_hertz_table_init (e.g. when the model is compiled), then read-only */
+   fe_hertzTableInit (e.g. when the model is compiled), then read-only */
 typedef struct {
   double s0, ds_inv;             /* first node ln(FE_HERTZ_TAB_RMIN), 1 / node spacing */
   double sg[FE_HERTZ_NTAB];      /* sqrt(g) */
@@ -39,38 +39,38 @@ typedef struct {
 
 /* complete elliptic integrals K(k), E(k) of modulus k = sqrt(1-g^2), given g in (0, 1], by the AGM;
    also Fukushima's B = (E - g^2 K)/k^2 and D = (K - E)/k^2 without cancellation (any may be NULL) */
-void fe_ellip_kebd(double g, double *K, double *E, double *B, double *D);
+void fe_ellipKebd(double g, double *K, double *E, double *B, double *D);
 
 /* curvature ratio min(A,B)/max(A,B) produced by semi-axis ratio g: g^2 D(g) / B(g) */
-double fe_hertz_ratio(double g);
+double fe_hertzRatio(double g);
 
-/* inverse of fe_hertz_ratio: semi-axis ratio g in (0,1] for curvature ratio r in [FE_HERTZ_RMIN, 1] */
-int fe_hertz_axis_ratio(double r, double *g);
+/* inverse of fe_hertzRatio: semi-axis ratio g in (0,1] for curvature ratio r in [FE_HERTZ_RMIN, 1] */
+int fe_hertzAxisRatio(double r, double *g);
 
 /* combined curvatures A = (kwx + krx)/2, B = (kwy + kry)/2 from the principal curvatures [1/m] of wheel
    (w) and rail (r) in rolling (x) and lateral (y) direction; convex > 0, concave < 0, flat = 0 */
-int fe_hertz_curvatures(double kwx, double kwy, double krx, double kry, double *A, double *B);
+int fe_hertzCurvatures(double kwx, double kwy, double krx, double kry, double *A, double *B);
 
 /* rolling-direction curvature of the wheel at contact angle gamma [rad]: cos(gamma) / Rw */
-double fe_hertz_wheel_curvature(double Rw, double gamma);
+double fe_hertzWheelCurvature(double Rw, double gamma);
 
 /* combined modulus E* from both bodies: 1/E* = (1-nu1^2)/E1 + (1-nu2^2)/E2 [Pa] */
-double fe_hertz_estar(double E1, double nu1, double E2, double nu2);
+double fe_hertzEstar(double E1, double nu1, double E2, double nu2);
 
 /* classical Hertz coefficients m, n: a_major = m [3N/(4E*(A+B))]^(1/3), b_minor = n [...]^(1/3) */
-int fe_hertz_mn(double A, double B, double *m, double *n);
+int fe_hertzMn(double A, double B, double *m, double *n);
 
 /* exact path: from the normal force N [N] */
-int fe_hertz_force(double A, double B, double Estar, double N, feHertz *h);
+int fe_hertzForce(double A, double B, double Estar, double N, feHertz *h);
 /* exact path: from the approach delta [m] (penetration-based dynamics) */
-int fe_hertz_approach(double A, double B, double Estar, double delta, feHertz *h);
+int fe_hertzApproach(double A, double B, double Estar, double delta, feHertz *h);
 
 /* fast path: the same from the table; ratios below FE_HERTZ_TAB_RMIN fall back to the exact path */
-void fe_hertz_table_init(feHertzTable *t);
-int fe_hertz_force_tab(const feHertzTable *t, double A, double B, double Estar, double N, feHertz *h);
-int fe_hertz_approach_tab(const feHertzTable *t, double A, double B, double Estar, double delta,
+void fe_hertzTableInit(feHertzTable *t);
+int fe_hertzForceTab(const feHertzTable *t, double A, double B, double Estar, double N, feHertz *h);
+int fe_hertzApproachTab(const feHertzTable *t, double A, double B, double Estar, double delta,
                           feHertz *h);
 
-const char *fe_hertz_strerror(int status);
+const char *fe_hertzStrerror(int status);
 
 #endif

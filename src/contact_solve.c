@@ -105,7 +105,7 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   p.q[5] = s->yaw;
   if (c->kind == FE_CONTACT_MULTIHERTZ) {
     feRigid rig;
-    if (fe_wheelrail_rigid_solve(c->geo[w], s->y, &rig) == 0) { p.q[2] = rig.z; p.q[3] = rig.phi; }
+    if (fe_wheelrailRigidSolve(c->geo[w], s->y, &rig) == 0) { p.q[2] = rig.z; p.q[3] = rig.phi; }
   }
   if (s->fix_roll) p.q[3] = s->roll;
   if (s->fix_omega) p.v[4] = s->omega - s->V / s->r0;

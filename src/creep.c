@@ -14,7 +14,7 @@ typedef struct {           /* a row of the registry (creep_law.h FE_CREEP_LAWS) 
 } LawRow;
 
 static const LawRow laws[FE_CREEP_NLAW] = {
-#define FE_XROW(id, name, fn, slip, text) [FE_CREEP_##id] = { fe_creep_##fn, slip, text },
+#define FE_XROW(id, name, fn, slip, text) [FE_CREEP_##id] = { fe_creep##fn, slip, text },
   FE_CREEP_LAWS(FE_XROW)
 #undef FE_XROW
 };
@@ -55,7 +55,7 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   if (bad_input(in)) return FE_CREEP_EINPUT;
   feKalkerCoef k;
   if (in->coef) k = *in->coef;
-  else fe_kalker_coef(in->a / in->b, in->nu, &k);
+  else fe_kalkerCoef(in->a / in->b, in->nu, &k);
   out->coef = k;
   if (!(in->N > 0.0)) return FE_CREEP_OK;
 
@@ -84,7 +84,7 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   return FE_CREEP_OK;
 }
 
-const char *fe_creep_strerror(int status) {
+const char *fe_creepStrerror(int status) {
   switch (status) {
   case FE_CREEP_OK: return "ok";
   case FE_CREEP_EINPUT: return "creep input: a, b, G must be positive, 0 <= nu <= 0.5, mu >= 0";
@@ -94,18 +94,18 @@ const char *fe_creep_strerror(int status) {
   }
 }
 
-double fe_creepage_reference_speed(double V, double vmin) {
+double fe_creepageReferenceSpeed(double V, double vmin) {
   double v = fabs(V);
   if (!(vmin > 0.0)) vmin = FE_CREEP_VMIN;
   return v >= 2.0 * vmin ? v : vmin + v * v / (4.0 * vmin);
 }
 
-double fe_creepage_backward_weight(double V, double vmin) {
-  return 0.5 * (1.0 - V / fe_creepage_reference_speed(V, vmin));
+double fe_creepageBackwardWeight(double V, double vmin) {
+  return 0.5 * (1.0 - V / fe_creepageReferenceSpeed(V, vmin));
 }
 
 void fe_creepages(double vx, double vy, double wz, double V, double vmin, feCreepInput *in) {
-  double vr = fe_creepage_reference_speed(V, vmin);
+  double vr = fe_creepageReferenceSpeed(V, vmin);
   in->xi = vx / vr;
   in->eta = vy / vr;
   in->phi = wz / vr;

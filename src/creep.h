@@ -15,7 +15,7 @@
 
 /* the entry point: one law, one contact; no allocation, usable per wheel and step */
 int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out);
-const char *fe_creep_strerror(int status);
+const char *fe_creepStrerror(int status);
 
 /* the registries, NULL-terminated in enum order (luaL_checkoption lists): creep laws (feCreepLaw)
    and FASTSIM flexibilities (feFastsimFlex); fe_creepLawDoc: a law's one-line description */
@@ -25,9 +25,9 @@ const char *fe_creepLawDoc(int law);
 
 /* low speed: reference speed V_ref = |V| for |V| >= 2 vmin, vmin + V^2/(4 vmin) below (C1, >= vmin);
    vmin <= 0 selects FE_CREEP_VMIN */
-double fe_creepage_reference_speed(double V, double vmin);
+double fe_creepageReferenceSpeed(double V, double vmin);
 /* weight of the backward direction, (1 - V/V_ref)/2: 0 forward, 1 backward, smooth through V = 0 */
-double fe_creepage_backward_weight(double V, double vmin);
+double fe_creepageBackwardWeight(double V, double vmin);
 /* creepages from the slip velocity (vx, vy) [m/s] and spin slip wz [rad/s] of wheel relative to rail
    and the rolling speed V [m/s] (signed, along +x): sets in->xi, eta, phi and rev */
 void fe_creepages(double vx, double vy, double wz, double V, double vmin, feCreepInput *in);

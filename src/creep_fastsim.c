@@ -30,7 +30,7 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
 
 /* pressure shape factors of a grid: along a strip sx_i = sqrt(1-t_i^2) (Hertz) or 1-t_i^2
    (parabolic) at the cell centres t_i = 1 - (2i+1)/nx; across strips r_j = sqrt(1 - y_j^2/b^2) */
-void fe_fastsim_grid(int nx, int ny, int bound, feFastsimGrid *g) {
+void fe_fastsimGrid(int nx, int ny, int bound, feFastsimGrid *g) {
   int ell = bound != FE_FASTSIM_PARABOLIC;
   g->nx = nx;
   g->ny = ny;
@@ -48,7 +48,7 @@ void fe_fastsim_grid(int nx, int ny, int bound, feFastsimGrid *g) {
   }
 }
 
-int fe_creep_fastsim(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
+int fe_creepFastsim(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
   int nx = in->nx ? in->nx : FE_FASTSIM_NX, ny = in->ny ? in->ny : FE_FASTSIM_NY;
   if (nx < 1 || nx > FE_FASTSIM_NMAX || ny < 1 || ny > FE_FASTSIM_NMAX) return FE_CREEP_EGRID;
   out->Fx = out->Fy = out->Mz = 0.0;
@@ -66,7 +66,7 @@ int fe_creep_fastsim(const feCreepInput *in, const feKalkerCoef *k, feCreepResul
   feFastsimGrid own;
   const feFastsimGrid *gr = in->grid;
   if (!gr || gr->nx != nx || gr->ny != ny || gr->bound != in->bound) {
-    fe_fastsim_grid(nx, ny, in->bound, &own);
+    fe_fastsimGrid(nx, ny, in->bound, &own);
     gr = &own;
   }
   const double *sx = gr->sx, *rj = gr->rj;

@@ -83,7 +83,7 @@ static void asymptote(int wide, double g, double nu, const double c01[4], double
   }
 }
 
-int fe_kalker_coef(double aob, double nu, feKalkerCoef *kc) {
+int fe_kalkerCoef(double aob, double nu, feKalkerCoef *kc) {
   if (!(aob > 0.0) || !isfinite(aob) || !(nu >= 0.0 && nu <= 0.5)) return FE_CREEP_EINPUT;
   int wide = aob <= 1.0;
   double g = wide ? aob : 1.0 / aob, c[4];
@@ -104,7 +104,7 @@ int fe_kalker_coef(double aob, double nu, feKalkerCoef *kc) {
   return FE_CREEP_OK;
 }
 
-int fe_creep_linear(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
+int fe_creepLinear(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
   double c2 = in->a * in->b, c = sqrt(c2), G = in->G;
   out->Fx = -G * c2 * k->C11 * in->xi;
   out->Fy = -G * c2 * (k->C22 * in->eta + c * k->C23 * in->phi);

@@ -18,7 +18,7 @@
 #define FE_FASTSIM_NMAX  256   /* largest nx, ny (fixed stack arrays, no allocation) */
 #define FE_POLACH_KA     1.0   /* Polach 2005, dry: reduction factor in the adhesion area */
 #define FE_POLACH_KS     0.4   /* Polach 2005, dry: reduction factor in the slip area */
-#define FE_CREEP_VMIN    0.1   /* default regularisation speed of fe_creepage_reference_speed [m/s] */
+#define FE_CREEP_VMIN    0.1   /* default regularisation speed of fe_creepageReferenceSpeed [m/s] */
 
 typedef enum { FE_FASTSIM_ELLIPTIC = 0, FE_FASTSIM_PARABOLIC } feFastsimBound;
 /* FASTSIM's flexibilities: X(enum suffix, name in the Lua API, meaning) */
@@ -41,7 +41,7 @@ typedef struct {
   double C11, C22, C23, C33;   /* Kalker's linear-theory creep coefficients [-] */
 } feKalkerCoef;
 
-typedef struct {               /* FASTSIM pressure shape factors of one grid (fe_fastsim_grid) */
+typedef struct {               /* FASTSIM pressure shape factors of one grid (fe_fastsimGrid) */
   int nx, ny, bound;
   double sx[FE_FASTSIM_NMAX];  /* along a strip, at the cell centres */
   double rj[FE_FASTSIM_NMAX];  /* across the strips */
@@ -56,7 +56,7 @@ typedef struct {
   double xi, eta;   /* longitudinal, lateral creepage [-] */
   double phi;       /* spin creepage [1/m] */
   double rev;       /* weight of backward rolling in [0,1] (0: rolling towards +x; see
-                       fe_creepage_backward_weight); in between, the two directions are blended */
+                       fe_creepageBackwardWeight); in between, the two directions are blended */
   const feKalkerCoef *coef;  /* precomputed coefficients for a/b and nu, or NULL: computed per call */
   double kA, kS;    /* Polach reduction factors [-]; 0: FE_POLACH_KA, FE_POLACH_KS */
   int nx, ny;       /* FASTSIM cells per strip and strips; 0: FE_FASTSIM_NX, FE_FASTSIM_NY */
@@ -80,10 +80,10 @@ typedef struct {
    input checks), k set; returns FE_CREEP_OK or an FE_CREEP_E* status. A new law is one row here
    and its file creep_<fn>.c (doc/contact_mechanics.md, "How to add a creep law"). */
 #define FE_CREEP_LAWS(X)                                                                               \
-  X(LINEAR,  "linear",  linear,  0, "Kalker's linear theory, unbounded")                                \
-  X(SHE,     "she",     she,     0, "Kalker + Shen-Hedrick-Elkins saturation")                          \
-  X(POLACH,  "polach",  polach,  0, "Polach 1999/2005 with spin")                                      \
-  X(FASTSIM, "fastsim", fastsim, 1, "Kalker's FASTSIM on the ellipse")
+  X(LINEAR,  "linear",  Linear,  0, "Kalker's linear theory, unbounded")                                \
+  X(SHE,     "she",     She,     0, "Kalker + Shen-Hedrick-Elkins saturation")                          \
+  X(POLACH,  "polach",  Polach,  0, "Polach 1999/2005 with spin")                                      \
+  X(FASTSIM, "fastsim", Fastsim, 1, "Kalker's FASTSIM on the ellipse")
 
 typedef enum {
 #define FE_XENUM(id, name, fn, slip, text) FE_CREEP_##id,
@@ -93,18 +93,18 @@ typedef enum {
 } feCreepLaw;
 
 #define FE_XDECL(id, name, fn, slip, text) \
-  int fe_creep_##fn(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out);
+  int fe_creep##fn(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out);
 FE_CREEP_LAWS(FE_XDECL)
 #undef FE_XDECL
 
 /* Kalker's coefficients for semi-axis ratio a/b > 0 and 0 <= nu <= 0.5 (Kalker 1990 Table E.3,
    quadratic in nu through 1/C; C33 from the values of doc/reference) */
-int fe_kalker_coef(double aob, double nu, feKalkerCoef *c);
+int fe_kalkerCoef(double aob, double nu, feKalkerCoef *c);
 
 /* FASTSIM's pressure shape factors of an nx x ny grid (creep_fastsim.c) */
-void fe_fastsim_grid(int nx, int ny, int bound, feFastsimGrid *g);
+void fe_fastsimGrid(int nx, int ny, int bound, feFastsimGrid *g);
 
 /* Polach's falling friction mu = mu0 ((1 - A) exp(-B w) + A), w = slip velocity [m/s], B [s/m] */
-double fe_polach_friction(double mu0, double A, double B, double w);
+double fe_polachFriction(double mu0, double A, double B, double w);
 
 #endif

@@ -12,11 +12,11 @@ static double spin_weight(double em) {
   return fabs(em) * (d * d / 2.0 - d * d * d / 3.0 - 1.0 / 6.0) + q * sqrt(q) / 3.0;
 }
 
-int fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
+int fe_creepPolach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult *out) {
   double a = in->a, b = in->b, G = in->G, Q = in->N, mu = in->mu;
   double sx = in->xi, sy = in->eta, phi = in->phi;
   double kA = in->kA > 0.0 ? in->kA : FE_POLACH_KA, kS = in->kS > 0.0 ? in->kS : FE_POLACH_KS;
-  fe_creep_linear(in, k, out);   /* Polach gives no spin moment: Mz is linear, SHE-saturated below */
+  fe_creepLinear(in, k, out);   /* Polach gives no spin moment: Mz is linear, SHE-saturated below */
   double Flin = fe_norm2(out->Fx, out->Fy), Mlin = out->Mz;
   out->Fx = out->Fy = out->Mz = 0.0;
   double syc = fabs(sy + phi * a) > fabs(sy) ? sy + phi * a : sy;   /* spin-corrected lateral */
@@ -38,6 +38,6 @@ int fe_creep_polach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult
   return FE_CREEP_OK;
 }
 
-double fe_polach_friction(double mu0, double A, double B, double w) {
+double fe_polachFriction(double mu0, double A, double B, double w) {
   return mu0 * ((1.0 - A) * exp(-B * fabs(w)) + A);
 }

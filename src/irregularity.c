@@ -67,7 +67,7 @@ static int adopt(feIrregularity *irr, int n, double *s, double *rail, int cubic,
   if (cubic) {
     irr->slope = malloc((size_t)n * 4 * sizeof *irr->slope);
     if (!irr->slope) {
-      fe_irr_free(irr);
+      fe_irrFree(irr);
       return fail(err, errlen, "irregularities: out of memory");
     }
     compute_slopes(irr);
@@ -75,7 +75,7 @@ static int adopt(feIrregularity *irr, int n, double *s, double *rail, int cubic,
   return FE_OK;
 }
 
-int fe_irr_make(feIrregularity *irr, int n, const double *s, const double *v, int columns, int cubic,
+int fe_irrMake(feIrregularity *irr, int n, const double *s, const double *v, int columns, int cubic,
                 char *err, size_t errlen) {
   memset(irr, 0, sizeof *irr);
   if (n < 2) return fail(err, errlen, "irregularities: %d samples, at least 2 needed", n);
@@ -100,7 +100,7 @@ int fe_irr_make(feIrregularity *irr, int n, const double *s, const double *v, in
   return adopt(irr, n, ss, rail, cubic, err, errlen);
 }
 
-void fe_irr_free(feIrregularity *irr) {
+void fe_irrFree(feIrregularity *irr) {
   free(irr->s); free(irr->rail); free(irr->slope);
   memset(irr, 0, sizeof *irr);
 }
@@ -225,7 +225,7 @@ static int read_rows(FILE *f, const char *path, const feIrrOptions *o, int *colu
   return FE_OK;
 }
 
-int fe_irr_read(feIrregularity *irr, const char *path, const feIrrOptions *opt, char *err,
+int fe_irrRead(feIrregularity *irr, const char *path, const feIrrOptions *opt, char *err,
                 size_t errlen) {
   memset(irr, 0, sizeof *irr);
   feIrrOptions o = { 0 };
@@ -246,11 +246,11 @@ int fe_irr_read(feIrregularity *irr, const char *path, const feIrrOptions *opt, 
     to_rails(columns, v, r.v + 4 * i);
   }
   st = adopt(irr, r.n, r.s, r.v, o.cubic, err, errlen);
-  if (st == FE_OK && o.fade > 0) fe_irr_fade(irr, o.fade);
+  if (st == FE_OK && o.fade > 0) fe_irrFade(irr, o.fade);
   return st;
 }
 
-int fe_irr_write(const feIrregularity *irr, const char *path, int columns, int unit, char *err,
+int fe_irrWrite(const feIrregularity *irr, const char *path, int columns, int unit, char *err,
                  size_t errlen) {
   FILE *f = fopen(path, "w");
   if (!f) return fail(err, errlen, "%s: cannot create: %s", path, strerror(errno));
@@ -278,7 +278,7 @@ double fe_smoothstep5(double u) {
   return u * u * u * (10 + u * (-15 + 6 * u));
 }
 
-void fe_irr_fade(feIrregularity *irr, double length) {
+void fe_irrFade(feIrregularity *irr, double length) {
   if (!(length > 0)) return;
   double a = irr->s[0], b = irr->s[irr->n - 1];
   for (int i = 0; i < irr->n; i++) {
@@ -313,7 +313,7 @@ static int interval(const feIrregularity *irr, double s, int *hint) {
   return i;
 }
 
-void fe_irr_at(const feIrregularity *irr, double s, int *hint, feIrrPoint *p) {
+void fe_irrAt(const feIrregularity *irr, double s, int *hint, feIrrPoint *p) {
   double r[4] = { 0 }, d[4] = { 0 };
   if (irr && irr->n >= 2 && s >= irr->s[0] && s <= irr->s[irr->n - 1]) {
     int i = interval(irr, s, hint);

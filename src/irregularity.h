@@ -39,22 +39,22 @@ typedef struct {          // options of the reader; NONE fields come from the fi
 
 // From n samples: v is n x 4 in the order of columns (combined: align level cross gauge; rails:
 // yl yr zl zr) [m]. Allocates. FE_OK or FE_ERROR (message names the sample, 1-based).
-int fe_irr_make(feIrregularity *irr, int n, const double *s, const double *v, int columns, int cubic,
+int fe_irrMake(feIrregularity *irr, int n, const double *s, const double *v, int columns, int cubic,
                 char *err, size_t errlen);
 // Text file: '#' comment lines (header directives inside them), blank lines, rows of 5 numbers.
 // Errors name the file and line: bad number, too few or too many columns, non-increasing s.
-int fe_irr_read(feIrregularity *irr, const char *path, const feIrrOptions *opt, char *err,
+int fe_irrRead(feIrregularity *irr, const char *path, const feIrrOptions *opt, char *err,
                 size_t errlen);
-// Writes every sample in the format fe_irr_read reads, with its header lines.
-int fe_irr_write(const feIrregularity *irr, const char *path, int columns, int unit, char *err,
+// Writes every sample in the format fe_irrRead reads, with its header lines.
+int fe_irrWrite(const feIrregularity *irr, const char *path, int columns, int unit, char *err,
                  size_t errlen);
-void fe_irr_free(feIrregularity *irr);
+void fe_irrFree(feIrregularity *irr);
 
 // Irregularities at s; hint (may be NULL) is the sample interval of the previous query. No allocation.
-void fe_irr_at(const feIrregularity *irr, double s, int *hint, feIrrPoint *p);
+void fe_irrAt(const feIrregularity *irr, double s, int *hint, feIrrPoint *p);
 
 // Multiplies the samples by smoothstep5 of the distance to the nearer end over length [m].
-void fe_irr_fade(feIrregularity *irr, double length);
+void fe_irrFade(feIrregularity *irr, double length);
 double fe_smoothstep5(double u);   // 6u^5 - 15u^4 + 10u^3 on [0, 1], clamped outside
 
 #endif

@@ -59,7 +59,7 @@ double fe_psd(int spectrum, int channel, double omega) {
   return 0;
 }
 
-double fe_psd_variance(int spectrum, int channel, double omega_min, double omega_max) {
+double fe_psdVariance(int spectrum, int channel, double omega_min, double omega_max) {
   double a = log(fmax(omega_min, 1e-9)), b = log(fmin(omega_max, 1e4));
   if (!(b > a)) return 0;
   int np = (int)ceil((b - a) / 0.05);
@@ -79,7 +79,7 @@ static const char *const names[FE_PSD_NSPECTRUM] = {
   NULL, "FRA1", "FRA2", "FRA3", "FRA4", "FRA5", "FRA6", "ERRI-B176-low", "ERRI-B176-high",
 };
 
-int fe_psd_lookup(const char *name) {
+int fe_psdLookup(const char *name) {
   if (!name) return -1;
   for (int i = 1; i < FE_PSD_NSPECTRUM; i++)
     if (!strcasecmp(name, names[i])) return i;
@@ -90,7 +90,7 @@ int fe_psd_lookup(const char *name) {
   return -1;
 }
 
-const char *fe_psd_name(int spectrum) {
+const char *fe_psdName(int spectrum) {
   return spectrum > 0 && spectrum < FE_PSD_NSPECTRUM ? names[spectrum] : "unknown";
 }
 
@@ -165,7 +165,7 @@ static double synth_channel(const feIrrSynth *sy, int c, double scale, int M, do
   return var;
 }
 
-int fe_irr_synth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCHAN], char *err,
+int fe_irrSynth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCHAN], char *err,
                  size_t errlen) {
   memset(irr, 0, sizeof *irr);
   double lmin = sy->lambda_min > 0 ? sy->lambda_min : 3, lmax = sy->lambda_max > 0 ? sy->lambda_max : 150;
@@ -195,8 +195,8 @@ int fe_irr_synth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NC
       for (int k = 0; k < n; k++) v[4 * k + c] = re[k];
     }
     for (int k = 0; k < n; k++) s[k] = sy->s0 + k * ds;
-    st = fe_irr_make(irr, n, s, v, FE_IRR_COLS_COMBINED, sy->cubic, err, errlen);
-    if (st == FE_OK) fe_irr_fade(irr, sy->fade);
+    st = fe_irrMake(irr, n, s, v, FE_IRR_COLS_COMBINED, sy->cubic, err, errlen);
+    if (st == FE_OK) fe_irrFade(irr, sy->fade);
   }
   free(s); free(v); free(re); free(im); free(twr); free(twi);
   return st;

@@ -21,14 +21,14 @@ typedef enum {
   FE_PSD_NSPECTRUM
 } feSpectrum;
 
-int fe_psd_lookup(const char *name);      // "FRA1".."FRA6", "German-low", "ERRI-B176-low", ...; -1
-const char *fe_psd_name(int spectrum);
+int fe_psdLookup(const char *name);      // "FRA1".."FRA6", "German-low", "ERRI-B176-low", ...; -1
+const char *fe_psdName(int spectrum);
 
 // one-sided S(Omega) [m^2/(rad/m)] of a channel (feIrrChannel); 0 for an unknown spectrum
 double fe_psd(int spectrum, int channel, double omega);
 // variance over [omega_min, omega_max] [m^2] by Gauss-Legendre quadrature in log Omega (relative
 // accuracy ~1e-12); omega_min = 0 and omega_max = inf are integrated from 1e-9 to 1e4 rad/m
-double fe_psd_variance(int spectrum, int channel, double omega_min, double omega_max);
+double fe_psdVariance(int spectrum, int channel, double omega_min, double omega_max);
 
 typedef struct {
   int spectrum;           // feSpectrum
@@ -46,7 +46,7 @@ typedef struct {
 // Omega_j = j dOmega on the band, theta_j uniform, evaluated on the samples by an FFT of the
 // period M ds >= max(length, 8 lambda_max). var (may be NULL) receives the discrete variance
 // sum a_j^2 / 2 per channel [m^2]. Allocates.
-int fe_irr_synth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCHAN], char *err,
+int fe_irrSynth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCHAN], char *err,
                  size_t errlen);
 
 #endif

@@ -46,26 +46,26 @@ static int l_contact_setup(lua_State *L) {
   feContact *c = &h->c;
   fe_contactDefaults(c);
   const char *where = "contact";
-  c->kind = fe_lua_option(L, 1, "model", c->kind, fe_contact_model_names, where);
-  c->law = fe_lua_option(L, 1, "creep", c->law, fe_creep_law_names, where);
-  c->fastsim_flex = fe_lua_option(L, 1, "fastsim_flex", c->fastsim_flex, fe_fastsim_flex_names, where);
-  c->mu = fe_lua_number(L, 1, "mu", c->mu, where);
-  c->E = fe_lua_number(L, 1, "E", c->E, where);
-  c->nu = fe_lua_number(L, 1, "nu", c->nu, where);
-  c->k_serial = fe_lua_number(L, 1, "k_serial", c->k_serial, where);
-  c->c_normal = fe_lua_number(L, 1, "c_normal", c->c_normal, where);
-  c->vmin = fe_lua_number(L, 1, "vmin", c->vmin, where);
-  c->jerk_tol = fe_lua_number(L, 1, "jerk_tol", c->jerk_tol, where);
-  c->max_substeps = fe_lua_integer(L, 1, "max_substeps", c->max_substeps, where);
-  c->fastsim_n = fe_lua_integer(L, 1, "fastsim_grid", c->fastsim_n, where);
-  c->implicit_speed = fe_lua_number(L, 1, "implicit_speed", c->implicit_speed, where);
+  c->kind = fe_luaOption(L, 1, "model", c->kind, fe_contact_model_names, where);
+  c->law = fe_luaOption(L, 1, "creep", c->law, fe_creep_law_names, where);
+  c->fastsim_flex = fe_luaOption(L, 1, "fastsim_flex", c->fastsim_flex, fe_fastsim_flex_names, where);
+  c->mu = fe_luaNumber(L, 1, "mu", c->mu, where);
+  c->E = fe_luaNumber(L, 1, "E", c->E, where);
+  c->nu = fe_luaNumber(L, 1, "nu", c->nu, where);
+  c->k_serial = fe_luaNumber(L, 1, "k_serial", c->k_serial, where);
+  c->c_normal = fe_luaNumber(L, 1, "c_normal", c->c_normal, where);
+  c->vmin = fe_luaNumber(L, 1, "vmin", c->vmin, where);
+  c->jerk_tol = fe_luaNumber(L, 1, "jerk_tol", c->jerk_tol, where);
+  c->max_substeps = fe_luaInteger(L, 1, "max_substeps", c->max_substeps, where);
+  c->fastsim_n = fe_luaInteger(L, 1, "fastsim_grid", c->fastsim_n, where);
+  c->implicit_speed = fe_luaNumber(L, 1, "implicit_speed", c->implicit_speed, where);
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);
   lua_getfield(L, 1, "wheelsets");
   for (int w = 0; w < n; w++) {
     lua_geti(L, -1, w + 1);
-    h->geo[w] = fe_lua_togeometry(L, -1);
+    h->geo[w] = fe_luaTogeometry(L, -1);
     if (!h->geo[w] && lua_istable(L, -1)) {   // a cone: the defaults of fe_coneDefaults where absent
       int t = lua_gettop(L);
       feCone *cn = &h->cone[w];
@@ -73,7 +73,7 @@ static int l_contact_setup(lua_State *L) {
       const char *keys[] = { "conicity", "b0", "k_vertical", "flange_gap", "k_flange", "N_ref", "a_ref", "b_ref" };
       double *dst[] = { &cn->conicity, &cn->b0, &cn->k_vertical, &cn->flange_gap, &cn->k_flange, &cn->N_ref,
                         &cn->a_ref, &cn->b_ref };
-      for (int k = 0; k < 8; k++) *dst[k] = fe_lua_number(L, t, keys[k], *dst[k], "contact: cone");
+      for (int k = 0; k < 8; k++) *dst[k] = fe_luaNumber(L, t, keys[k], *dst[k], "contact: cone");
     }
     lua_pop(L, 1);
   }
@@ -85,12 +85,12 @@ static int l_contact_setup(lua_State *L) {
     lua_getfield(L, 1, "rail_changes");
     lua_geti(L, -1, i + 1);
     int t = lua_gettop(L);
-    change_s[i] = fe_lua_number(L, t, "s0", 0, "contact: rail change");
-    change_s[nch + i] = fe_lua_number(L, t, "s1", 0, "contact: rail change");
+    change_s[i] = fe_luaNumber(L, t, "s0", 0, "contact: rail change");
+    change_s[nch + i] = fe_luaNumber(L, t, "s1", 0, "contact: rail change");
     lua_getfield(L, t, "wheelsets");
     for (int w = 0; w < n; w++) {
       lua_geti(L, -1, w + 1);
-      change_geo[i * n + w] = fe_lua_togeometry(L, -1);   // NULL: fe_contactCheck names it
+      change_geo[i * n + w] = fe_luaTogeometry(L, -1);   // NULL: fe_contactCheck names it
       lua_pop(L, 1);
     }
     lua_pop(L, 3);
@@ -99,10 +99,10 @@ static int l_contact_setup(lua_State *L) {
   if (lua_istable(L, -1)) {
     int t = lua_gettop(L);
     feRailSupport *r = &c->rail;
-    fe_lua_vector(L, t, "m", r->m, 3, "contact: rail_support");
-    fe_lua_vector(L, t, "k", r->k, 3, "contact: rail_support");
-    fe_lua_vector(L, t, "c", r->c, 3, "contact: rail_support");
-    r->h = fe_lua_number(L, t, "h", 0.15, "contact: rail_support");
+    fe_luaVector(L, t, "m", r->m, 3, "contact: rail_support");
+    fe_luaVector(L, t, "k", r->k, 3, "contact: rail_support");
+    fe_luaVector(L, t, "c", r->c, 3, "contact: rail_support");
+    r->h = fe_luaNumber(L, t, "h", 0.15, "contact: rail_support");
     r->on = 1;
   }
   lua_pop(L, 1);
@@ -124,7 +124,7 @@ static int contact_tostring(lua_State *L) {
   return 1;
 }
 
-const feContact *fe_lua_checkcontact(lua_State *L, int i) {
+const feContact *fe_luaCheckcontact(lua_State *L, int i) {
   ContactHandle *h = luaL_checkudata(L, i, CONTACT_MT);
   if (!h->valid) luaL_error(L, "the contact set-up is not valid");
   return &h->c;
@@ -151,12 +151,12 @@ static void push_wheel(lua_State *L, const feWheelResult *r) {
 /* contact:solve(w, { y, yaw, load, speed, r0, roll, omega, wheel = "left"|"right" })
    -> { z, phi, omega, iterations, left = {...}, right = {...} } */
 static int contact_solve(lua_State *L) {
-  const feContact *c = fe_lua_checkcontact(L, 1);
+  const feContact *c = fe_luaCheckcontact(L, 1);
   int w = (int)luaL_checkinteger(L, 2) - 1;
   luaL_argcheck(L, w >= 0 && w < c->nwheelset, 2, "wheelset index");
   luaL_checktype(L, 3, LUA_TTABLE);
-  feSolveSpec s = { fe_lua_number(L, 3, "y", 0, "solve"), fe_lua_number(L, 3, "yaw", 0, "solve"), fe_lua_number(L, 3, "load", 0, "solve"),
-                    fe_lua_number(L, 3, "speed", 0, "solve"), fe_lua_number(L, 3, "r0", 0.46, "solve"), 0, 0, 0, 0, FE_LEFT };
+  feSolveSpec s = { fe_luaNumber(L, 3, "y", 0, "solve"), fe_luaNumber(L, 3, "yaw", 0, "solve"), fe_luaNumber(L, 3, "load", 0, "solve"),
+                    fe_luaNumber(L, 3, "speed", 0, "solve"), fe_luaNumber(L, 3, "r0", 0.46, "solve"), 0, 0, 0, 0, FE_LEFT };
   lua_getfield(L, 3, "roll");
   if (!lua_isnil(L, -1)) { s.fix_roll = 1; s.roll = luaL_checknumber(L, -1); }
   lua_getfield(L, 3, "omega");
@@ -164,7 +164,7 @@ static int contact_solve(lua_State *L) {
   lua_getfield(L, 3, "wheel");               // the wheel balanced when the roll is prescribed
   if (!lua_isnil(L, -1)) {
     static const char *const wheels[] = { "left", "right", NULL };
-    s.wheel = fe_lua_option(L, 3, "wheel", -1, wheels, "solve") ? FE_RIGHT : FE_LEFT;
+    s.wheel = fe_luaOption(L, 3, "wheel", -1, wheels, "solve") ? FE_RIGHT : FE_LEFT;
   }
   lua_pop(L, 3);
   feSolveResult *r = lua_newuserdatauv(L, sizeof(feSolveResult), 0);
@@ -187,8 +187,8 @@ static int l_hertz(lua_State *L) {
   double A = luaL_checknumber(L, 1), B = luaL_checknumber(L, 2), E = luaL_checknumber(L, 3);
   double nu = luaL_checknumber(L, 4), N = luaL_checknumber(L, 5);
   feHertz h;
-  int rc = fe_hertz_force(A, B, fe_hertz_estar(E, nu, E, nu), N, &h);
-  if (rc < 0) return luaL_error(L, "hertz: %s", fe_hertz_strerror(rc));
+  int rc = fe_hertzForce(A, B, fe_hertzEstar(E, nu, E, nu), N, &h);
+  if (rc < 0) return luaL_error(L, "hertz: %s", fe_hertzStrerror(rc));
   lua_pushnumber(L, h.a);
   lua_pushnumber(L, h.b);
   lua_pushnumber(L, h.p0);
@@ -199,7 +199,7 @@ static int l_hertz(lua_State *L) {
 /* core.kalker(a_over_b, nu) -> C11, C22, C23, C33 (Kalker's linear-theory coefficients) */
 static int l_kalker(lua_State *L) {
   feKalkerCoef k;
-  if (fe_kalker_coef(luaL_checknumber(L, 1), luaL_checknumber(L, 2), &k) != FE_CREEP_OK)
+  if (fe_kalkerCoef(luaL_checknumber(L, 1), luaL_checknumber(L, 2), &k) != FE_CREEP_OK)
     return luaL_error(L, "kalker: a/b must be > 0 and 0 <= nu <= 0.5");
   lua_pushnumber(L, k.C11);
   lua_pushnumber(L, k.C22);
@@ -231,14 +231,14 @@ static int l_contact_defaults(lua_State *L) {
   return 1;
 }
 
-void fe_lua_contact_register(lua_State *L) {
+void fe_luaContactRegister(lua_State *L) {
   static const luaL_Reg methods[] = { { "solve", contact_solve }, { NULL, NULL } };
-  fe_lua_newclass(L, CONTACT_MT, methods, NULL, contact_tostring);
+  fe_luaNewclass(L, CONTACT_MT, methods, NULL, contact_tostring);
   static const luaL_Reg funcs[] = {
     { "contact_setup", l_contact_setup }, { "contact_defaults", l_contact_defaults },
     { "hertz", l_hertz }, { "kalker", l_kalker }, { NULL, NULL } };
   luaL_setfuncs(L, funcs, 0);
-  fe_lua_pushnames(L, fe_contact_model_names); lua_setfield(L, -2, "contact_models");
-  fe_lua_pushnames(L, fe_creep_law_names); lua_setfield(L, -2, "creep_laws");
-  fe_lua_pushnames(L, fe_fastsim_flex_names); lua_setfield(L, -2, "fastsim_flexes");
+  fe_luaPushnames(L, fe_contact_model_names); lua_setfield(L, -2, "contact_models");
+  fe_luaPushnames(L, fe_creep_law_names); lua_setfield(L, -2, "creep_laws");
+  fe_luaPushnames(L, fe_fastsim_flex_names); lua_setfield(L, -2, "fastsim_flexes");
 }

@@ -10,9 +10,9 @@
 #include "contact.h"
 
 // adds core.contact_setup, hertz, kalker and the registries to the table on top of the stack
-void fe_lua_contact_register(lua_State *L);
+void fe_luaContactRegister(lua_State *L);
 
 // the set-up of the "ferro.Contact" handle at index i (a Lua error otherwise)
-const feContact *fe_lua_checkcontact(lua_State *L, int i);
+const feContact *fe_luaCheckcontact(lua_State *L, int i);
 
 #endif

@@ -28,12 +28,12 @@ static int l_clock(lua_State *L) {
 int luaopen_ferro_core(lua_State *L) {
   static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { NULL, NULL } };
   luaL_newlib(L, funcs);
-  fe_lua_model_register(L);
-  fe_lua_sim_register(L);
-  fe_lua_profile_register(L);
-  fe_lua_geometry_register(L);
-  fe_lua_contact_register(L);
-  fe_lua_track_register(L);
+  fe_luaModelRegister(L);
+  fe_luaSimRegister(L);
+  fe_luaProfileRegister(L);
+  fe_luaGeometryRegister(L);
+  fe_luaContactRegister(L);
+  fe_luaTrackRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -19,7 +19,7 @@ typedef struct { feWheelRail g; feDeltaR dr; int valid, has_dr; } GeoHandle;
 static const feProfile *field_profile(lua_State *L, int t, const char *key, int required) {
   lua_getfield(L, t, key);
   if (lua_isnil(L, -1) && !required) { lua_pop(L, 1); return NULL; }
-  const feProfile *p = fe_lua_toprofile(L, -1);
+  const feProfile *p = fe_luaToprofile(L, -1);
   if (!p) luaL_error(L, "contact geometry: field '%s' must be a profile", key);
   lua_pop(L, 1);   // kept alive by the user value table below
   return p;
@@ -41,20 +41,20 @@ static int l_contact_geometry(lua_State *L) {
     return luaL_error(L, "contact geometry: field 'wheel' must be a wheel profile");
   if (s.rail[0]->kind != FE_RAIL || s.rail[1]->kind != FE_RAIL)
     return luaL_error(L, "contact geometry: field 'rail' must be a rail profile");
-  s.gauge = fe_lua_number(L, 1, "gauge", 1.435, "contact geometry");
-  s.flange_back = fe_lua_number(L, 1, "flange_back", 1.360, "contact geometry");
-  s.r0[0] = fe_lua_number(L, 1, "r0", 0, "contact geometry");
-  s.r0[1] = fe_lua_number(L, 1, "r0_right", s.r0[0], "contact geometry");
-  s.dy_max = fe_lua_number(L, 1, "dy_max", 0, "contact geometry");
-  s.ddy = fe_lua_number(L, 1, "ddy", 0, "contact geometry");
-  s.r_band = fe_lua_number(L, 1, "r_band", 0, "contact geometry");
+  s.gauge = fe_luaNumber(L, 1, "gauge", 1.435, "contact geometry");
+  s.flange_back = fe_luaNumber(L, 1, "flange_back", 1.360, "contact geometry");
+  s.r0[0] = fe_luaNumber(L, 1, "r0", 0, "contact geometry");
+  s.r0[1] = fe_luaNumber(L, 1, "r0_right", s.r0[0], "contact geometry");
+  s.dy_max = fe_luaNumber(L, 1, "dy_max", 0, "contact geometry");
+  s.ddy = fe_luaNumber(L, 1, "ddy", 0, "contact geometry");
+  s.r_band = fe_luaNumber(L, 1, "r_band", 0, "contact geometry");
   if (!(s.dy_max >= 0 && s.dy_max < 1))      // 0: the default
     return luaL_error(L, "contact geometry: field 'dy_max' = %f m must be > 0 and below 1 m (the lateral reach of the tables)", s.dy_max);
   if (!(s.ddy >= 0 && s.ddy <= (s.dy_max > 0 ? s.dy_max : 0.012)))
     return luaL_error(L, "contact geometry: field 'ddy' = %f m must be > 0 and at most dy_max", s.ddy);
   if (!(s.r_band >= 0)) return luaL_error(L, "contact geometry: field 'r_band' = %f m must be > 0", s.r_band);
-  s.no_roll = fe_lua_flag(L, 1, "no_roll");
-  s.rigid_only = fe_lua_flag(L, 1, "rigid_only");
+  s.no_roll = fe_luaFlag(L, 1, "no_roll");
+  s.rigid_only = fe_luaFlag(L, 1, "rigid_only");
   if (!(s.gauge > 1 && s.gauge < 2)) return luaL_error(L, "contact geometry: field 'gauge' = %f m is not a track gauge", s.gauge);
   GeoHandle *h = lua_newuserdatauv(L, sizeof(GeoHandle), 1);
   memset(h, 0, sizeof(*h));
@@ -62,7 +62,7 @@ static int l_contact_geometry(lua_State *L) {
   lua_pushvalue(L, 1);
   lua_setiuservalue(L, -2, 1);     // keeps the profiles alive
   char err[FE_ERRLEN];
-  if (fe_wheelrail_build(&h->g, &s, err, sizeof(err)) != 0) return luaL_error(L, "contact geometry: %s", err);
+  if (fe_wheelrailBuild(&h->g, &s, err, sizeof(err)) != 0) return luaL_error(L, "contact geometry: %s", err);
   h->valid = 1;
   return 1;
 }
@@ -76,8 +76,8 @@ static GeoHandle *check_geo(lua_State *L, int i) {
 static int geo_gc(lua_State *L) {
   GeoHandle *h = luaL_checkudata(L, 1, GEO_MT);
   if (h->valid) {
-    fe_wheelrail_free(&h->g);
-    if (h->has_dr) fe_deltar_free(&h->dr);
+    fe_wheelrailFree(&h->g);
+    if (h->has_dr) fe_deltarFree(&h->dr);
   }
   h->valid = 0;
   return 0;
@@ -108,7 +108,7 @@ static void push_zone(lua_State *L, const feZone *z) {
 static int geo_rigid(lua_State *L) {
   GeoHandle *h = check_geo(L, 1);
   feRigid r;
-  if (fe_wheelrail_rigid_solve(&h->g, luaL_checknumber(L, 2), &r) != 0)
+  if (fe_wheelrailRigidSolve(&h->g, luaL_checknumber(L, 2), &r) != 0)
     return luaL_error(L, "rigid contact: no solution at y = %f m", luaL_checknumber(L, 2));
   lua_createtable(L, 0, 7);
   lua_pushnumber(L, r.y); lua_setfield(L, -2, "y");
@@ -127,7 +127,7 @@ static int geo_rigid(lua_State *L) {
 /* geo:delta_r(y) -> tabulated rolling radius difference [m] */
 static int geo_delta_r(lua_State *L) {
   GeoHandle *h = check_geo(L, 1);
-  lua_pushnumber(L, fe_wheelrail_delta_r(&h->g, luaL_checknumber(L, 2)));
+  lua_pushnumber(L, fe_wheelrailDeltaR(&h->g, luaL_checknumber(L, 2)));
   return 1;
 }
 
@@ -143,7 +143,7 @@ static int geo_table(lua_State *L) {
   for (int k = 0; k < nn; k++) {
     lua_createtable(L, h->g.ndy, 0);
     for (int i = 0; i < h->g.ndy; i++) {
-      const feRigid *r = fe_wheelrail_rigid_node(&h->g, i);
+      const feRigid *r = fe_wheelrailRigidNode(&h->g, i);
       static const feZone none = { NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN, NAN };
       const feZone *zl = r->nzone[0] ? &r->zone[0][0] : &none, *zr = r->nzone[1] ? &r->zone[1][0] : &none;
       double v[] = { r->y, r->z, r->phi, r->dr, r->ddelta, zl->r, zr->r, zl->delta, zr->delta,
@@ -162,14 +162,14 @@ static int geo_conicity(lua_State *L) {
   double amp = luaL_checknumber(L, 2), tg;
   char err[FE_ERRLEN];
   if (!h->has_dr) {
-    if (fe_deltar_from_wheelrail(&h->dr, &h->g, err, sizeof(err)) != 0) return luaL_error(L, "conicity: %s", err);
+    if (fe_deltarFromWheelrail(&h->dr, &h->g, err, sizeof(err)) != 0) return luaL_error(L, "conicity: %s", err);
     h->has_dr = 1;
   }
-  if (fe_conicity_en15302(&h->dr, amp, &tg) != 0) {
+  if (fe_conicityEn15302(&h->dr, amp, &tg) != 0) {
     const feDeltaR *d = &h->dr;
     fe_fail(FE_ERROR, err, sizeof(err), "conicity: the limit cycle at amplitude %.3f mm does not fit the Δr "
             "table (y from %.3f to %.3f mm: its cycles reach amplitudes up to %.3f mm); build the geometry "
-            "with a larger dy_max", 1e3 * amp, 1e3 * d->y[0], 1e3 * d->y[d->n - 1], 1e3 * fe_conicity_reach(d));
+            "with a larger dy_max", 1e3 * amp, 1e3 * d->y[0], 1e3 * d->y[d->n - 1], 1e3 * fe_conicityReach(d));
     return luaL_error(L, "%s", err);
   }
   lua_pushnumber(L, tg);
@@ -183,23 +183,23 @@ static int geo_gaps(lua_State *L) {
   int n = (int)luaL_checkinteger(L, 8);
   luaL_argcheck(L, n > 0 && n <= 100000, 8, "strip count");
   double *gap = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
-  fe_wheelrail_gaps(&h->g, side, luaL_checknumber(L, 3), luaL_checknumber(L, 4), luaL_checknumber(L, 5),
+  fe_wheelrailGaps(&h->g, side, luaL_checknumber(L, 3), luaL_checknumber(L, 4), luaL_checknumber(L, 5),
                     luaL_checknumber(L, 6), luaL_checknumber(L, 7), n, gap);
   lua_createtable(L, n, 0);
   for (int i = 0; i < n; i++) { lua_pushnumber(L, gap[i]); lua_rawseti(L, -2, i + 1); }
   return 1;
 }
 
-const feWheelRail *fe_lua_togeometry(lua_State *L, int i) {
+const feWheelRail *fe_luaTogeometry(lua_State *L, int i) {
   GeoHandle *h = luaL_testudata(L, i, GEO_MT);
   return h && h->valid ? &h->g : NULL;
 }
 
-void fe_lua_geometry_register(lua_State *L) {
+void fe_luaGeometryRegister(lua_State *L) {
   static const luaL_Reg methods[] = {
     { "rigid", geo_rigid }, { "delta_r", geo_delta_r }, { "table", geo_table },
     { "conicity", geo_conicity }, { "gaps", geo_gaps }, { NULL, NULL } };
-  fe_lua_newclass(L, GEO_MT, methods, geo_gc, geo_tostring);
+  fe_luaNewclass(L, GEO_MT, methods, geo_gc, geo_tostring);
   lua_pushcfunction(L, l_contact_geometry);
   lua_setfield(L, -2, "contact_geometry");
 }

@@ -8,10 +8,10 @@
 #include "contact_geometry.h"
 
 // adds core.contact_geometry to the table on top of the stack
-void fe_lua_geometry_register(lua_State *L);
+void fe_luaGeometryRegister(lua_State *L);
 
 // the geometry of a valid "ferro.ContactGeometry" handle at index i, NULL for any other value; it
 // lives as long as the handle (a binding that keeps the pointer keeps the handle as a user value)
-const feWheelRail *fe_lua_togeometry(lua_State *L, int i);
+const feWheelRail *fe_luaTogeometry(lua_State *L, int i);
 
 #endif

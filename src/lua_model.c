@@ -26,32 +26,32 @@ typedef struct {
 static void read_body(lua_State *L, int t, int i, feBodySpec *b) {
   char where[64];
   snprintf(where, sizeof(where), "body %d", i);
-  b->name = fe_lua_string(L, t, "name", NULL, where);
+  b->name = fe_luaString(L, t, "name", NULL, where);
   snprintf(where, sizeof(where), "body %s", b->name);
-  b->level = fe_lua_integer(L, t, "level", 0, where);
-  b->parent = fe_lua_integer(L, t, "parent", -1, where);
+  b->level = fe_luaInteger(L, t, "level", 0, where);
+  b->parent = fe_luaInteger(L, t, "parent", -1, where);
   double ijk[3] = { 0, 0, 0 };
-  fe_lua_vector(L, t, "ijk", ijk, 3, where);
+  fe_luaVector(L, t, "ijk", ijk, 3, where);
   for (int k = 0; k < 3; k++) b->ijk[k] = (int)ijk[k];
-  b->mass = fe_lua_number(L, t, "mass", 0, where);
-  fe_lua_vector(L, t, "inertia", b->inertia, 3, where);
-  fe_lua_vector(L, t, "pos", b->pos, 3, where);
-  b->r0 = fe_lua_number(L, t, "r0", 0, where);
+  b->mass = fe_luaNumber(L, t, "mass", 0, where);
+  fe_luaVector(L, t, "inertia", b->inertia, 3, where);
+  fe_luaVector(L, t, "pos", b->pos, 3, where);
+  b->r0 = fe_luaNumber(L, t, "r0", 0, where);
 }
 
 static void read_conn(lua_State *L, int t, int i, feConnSpec *c) {
   char where[96];
   snprintf(where, sizeof(where), "connection %d", i + 1);
-  c->name = fe_lua_string(L, t, "name", NULL, where);
+  c->name = fe_luaString(L, t, "name", NULL, where);
   snprintf(where, sizeof(where), "connection %s", c->name);
-  const char *type = fe_lua_string(L, t, "type", NULL, where);
+  const char *type = fe_luaString(L, t, "type", NULL, where);
   c->type = fe_connKind(type);
   if (c->type < 0) luaL_error(L, "%s: unknown connection type '%s'", where, type);
-  c->a = fe_lua_integer(L, t, "a", -1, where);
-  c->b = fe_lua_integer(L, t, "b", -1, where);
-  c->load = fe_lua_integer(L, t, "load", -1, where);
-  fe_lua_vector(L, t, "at", c->at, 3, where);
-  fe_lua_vector(L, t, "par", c->par, FE_NPAR, where);
+  c->a = fe_luaInteger(L, t, "a", -1, where);
+  c->b = fe_luaInteger(L, t, "b", -1, where);
+  c->load = fe_luaInteger(L, t, "load", -1, where);
+  fe_luaVector(L, t, "at", c->at, 3, where);
+  fe_luaVector(L, t, "par", c->par, FE_NPAR, where);
 }
 
 static void read_option(lua_State *L, int t, feOption *o) {
@@ -59,10 +59,10 @@ static void read_option(lua_State *L, int t, feOption *o) {
   lua_getfield(L, t, "option");
   if (lua_istable(L, -1)) {
     int ot = lua_gettop(L);
-    o->dt = fe_lua_number(L, ot, "dt", o->dt, "option");
-    o->gravity = fe_lua_number(L, ot, "gravity", o->gravity, "option");
-    o->max_disp = fe_lua_number(L, ot, "max_disp", o->max_disp, "option");
-    o->max_angle = fe_lua_number(L, ot, "max_angle", o->max_angle, "option");
+    o->dt = fe_luaNumber(L, ot, "dt", o->dt, "option");
+    o->gravity = fe_luaNumber(L, ot, "gravity", o->gravity, "option");
+    o->max_disp = fe_luaNumber(L, ot, "max_disp", o->max_disp, "option");
+    o->max_angle = fe_luaNumber(L, ot, "max_angle", o->max_angle, "option");
   }
   lua_pop(L, 1);
 }
@@ -83,7 +83,7 @@ static void read_equilibrium(lua_State *L, int t, feModel *m) {
       if (n != eq[i].count)
         luaL_error(L, "equilibrium: field '%s' has %d values, the model expects %d (%s)", eq[i].key,
                    (int)n, eq[i].count, eq[i].name);
-      fe_lua_vector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
+      fe_luaVector(L, et, eq[i].key, eq[i].data, eq[i].count, "equilibrium");
     }
   }
   lua_pop(L, 1);
@@ -149,9 +149,9 @@ static int model_free(lua_State *L) {
   return 0;
 }
 
-void *fe_lua_modelhandle(lua_State *L, int i) { return check_model(L, i); }
+void *fe_luaModelhandle(lua_State *L, int i) { return check_model(L, i); }
 
-void fe_lua_modeluse(void *handle, int delta) {
+void fe_luaModeluse(void *handle, int delta) {
   ModelHandle *h = handle;
   h->nsim += delta;
   if (h->nsim == 0 && !h->valid) fe_freeModel(&h->m);   // freed meanwhile
@@ -246,12 +246,12 @@ static int model_equilibrate(lua_State *L) {
   feEquilOption o;
   fe_defaultEquilOption(&o);
   if (lua_istable(L, 2)) {
-    o.tau = fe_lua_number(L, 2, "tau", o.tau, "equilibrate");
-    o.tmax = fe_lua_number(L, 2, "tmax", o.tmax, "equilibrate");
-    o.dt = fe_lua_number(L, 2, "dt", o.dt, "equilibrate");
-    o.residual_tol = fe_lua_number(L, 2, "tol", o.residual_tol, "equilibrate");
+    o.tau = fe_luaNumber(L, 2, "tau", o.tau, "equilibrate");
+    o.tmax = fe_luaNumber(L, 2, "tmax", o.tmax, "equilibrate");
+    o.dt = fe_luaNumber(L, 2, "dt", o.dt, "equilibrate");
+    o.residual_tol = fe_luaNumber(L, 2, "tol", o.residual_tol, "equilibrate");
   }
-  const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
+  const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_luaCheckcontact(L, 3);
   if (contact && contact->nwheelset != m->nwheelset)
     return luaL_error(L, "equilibrate: the contact set-up has %d wheelsets, the model %d",
                       contact->nwheelset, m->nwheelset);
@@ -309,16 +309,16 @@ static int l_conn_types(lua_State *L) {
   return 1;
 }
 
-feModel *fe_lua_checkmodel(lua_State *L, int i) {
+feModel *fe_luaCheckmodel(lua_State *L, int i) {
   return &check_model(L, i)->m;
 }
 
-void fe_lua_model_register(lua_State *L) {
+void fe_luaModelRegister(lua_State *L) {
   static const luaL_Reg model_methods[] = {
     { "array", model_array }, { "info", model_info }, { "equilibrate", model_equilibrate },
     { "equilibrium", model_equilibrium }, { "free", model_free }, { NULL, NULL }
   };
-  fe_lua_newclass(L, MODEL_MT, model_methods, model_free, model_tostring);
+  fe_luaNewclass(L, MODEL_MT, model_methods, model_free, model_tostring);
   static const luaL_Reg funcs[] = {
     { "compile", l_compile }, { "conn_types", l_conn_types }, { "model_fields", l_model_fields }, { NULL, NULL }
   };

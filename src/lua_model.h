@@ -9,14 +9,14 @@
 #include "model.h"
 
 // adds core.compile, conn_types, model_fields and npar to the table on top of the stack
-void fe_lua_model_register(lua_State *L);
+void fe_luaModelRegister(lua_State *L);
 
 // the model of the "ferro.Model" handle at index i (a Lua error if it is not one or was freed)
-feModel *fe_lua_checkmodel(lua_State *L, int i);
+feModel *fe_luaCheckmodel(lua_State *L, int i);
 
 // a simulation starts (+1) or stops (-1) using the model of handle h (the pointer that
-// fe_lua_modelhandle gives): the model is fixed while any does, and its arrays go with the last one
-void *fe_lua_modelhandle(lua_State *L, int i);
-void fe_lua_modeluse(void *h, int delta);
+// fe_luaModelhandle gives): the model is fixed while any does, and its arrays go with the last one
+void *fe_luaModelhandle(lua_State *L, int i);
+void fe_luaModeluse(void *h, int delta);
 
 #endif

@@ -8,9 +8,9 @@
 #include "profile.h"
 
 // adds core.profile_s1002, profile_uic60, profile_cone, profile_load to the table on top of the stack
-void fe_lua_profile_register(lua_State *L);
+void fe_luaProfileRegister(lua_State *L);
 
 // the profile of a valid "ferro.Profile" handle at index i, NULL for any other value
-const feProfile *fe_lua_toprofile(lua_State *L, int i);
+const feProfile *fe_luaToprofile(lua_State *L, int i);
 
 #endif

@@ -22,7 +22,7 @@
 #define SIM_MT "ferro.Sim"
 
 typedef struct {
-  void *model;            // the model's handle (kept alive as user value 1; fe_lua_modeluse)
+  void *model;            // the model's handle (kept alive as user value 1; fe_luaModeluse)
   const feModel *m;       // its model, shared, never changed
   feData d;               // the state, with the simulation's options in d.run
   feRecorder rec;
@@ -39,41 +39,41 @@ static SimHandle *check_sim(lua_State *L, int i) {
 
 /* core.simulation(model, { dt, speed }) -> sim handle (keeps the model as its user value) */
 static int l_simulation(lua_State *L) {
-  const feModel *src = fe_lua_checkmodel(L, 1);
-  void *mh = fe_lua_modelhandle(L, 1);
+  const feModel *src = fe_luaCheckmodel(L, 1);
+  void *mh = fe_luaModelhandle(L, 1);
   luaL_checktype(L, 2, LUA_TTABLE);
-  double dt = fe_lua_number(L, 2, "dt", src->opt.dt, "simulation");
-  double speed = fe_lua_number(L, 2, "speed", 0, "simulation");
+  double dt = fe_luaNumber(L, 2, "dt", src->opt.dt, "simulation");
+  double speed = fe_luaNumber(L, 2, "speed", 0, "simulation");
   if (!(dt > 0) || !isfinite(dt)) return luaL_error(L, "simulation: field 'dt' must be > 0, got %f", dt);
   if (!isfinite(speed)) return luaL_error(L, "simulation: field 'speed' must be finite");
-  const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_lua_checkcontact(L, 3);
+  const struct feContact *contact = lua_isnoneornil(L, 3) ? NULL : fe_luaCheckcontact(L, 3);
   if (contact && contact->nwheelset != src->nwheelset)
     return luaL_error(L, "simulation: the contact set-up has %d wheelsets, the model %d",
                       contact->nwheelset, src->nwheelset);
-  const feTrack *track = lua_isnoneornil(L, 4) ? NULL : fe_lua_checktrack(L, 4);
-  const feIrregularity *irr = lua_isnoneornil(L, 4) ? NULL : fe_lua_trackirr(L, 4);
+  const feTrack *track = lua_isnoneornil(L, 4) ? NULL : fe_luaChecktrack(L, 4);
+  const feIrregularity *irr = lua_isnoneornil(L, 4) ? NULL : fe_luaTrackirr(L, 4);
   feRun run;
   fe_defaultRun(src, &run);
   run.dt = dt;
   run.contact = contact;
-  run.track = track && !fe_track_is_straight(track) ? track : NULL;   // no frame terms on straight track
+  run.track = track && !fe_trackIsStraight(track) ? track : NULL;   // no frame terms on straight track
   run.irr = irr;
-  run.s_start = fe_lua_number(L, 2, "start", 0, "simulation");
+  run.s_start = fe_luaNumber(L, 2, "start", 0, "simulation");
   lua_getfield(L, 2, "track_s1");   // a bounded track: the run stops at its ends
   if (!lua_isnil(L, -1)) {
     run.track_ends = 1;
-    run.track_s0 = fe_lua_number(L, 2, "track_s0", 0, "simulation");
-    run.track_s1 = fe_lua_number(L, 2, "track_s1", 0, "simulation");
+    run.track_s0 = fe_luaNumber(L, 2, "track_s0", 0, "simulation");
+    run.track_s1 = fe_luaNumber(L, 2, "track_s1", 0, "simulation");
     if (!(run.track_s1 > run.track_s0))
       return luaL_error(L, "simulation: the track's range %f to %f m is empty", run.track_s0, run.track_s1);
   }
   lua_pop(L, 1);
-  run.irr_fade_in = fe_lua_number(L, 2, "fade_in", 0, "simulation");
+  run.irr_fade_in = fe_luaNumber(L, 2, "fade_in", 0, "simulation");
   if (!(run.irr_fade_in >= 0) || !isfinite(run.irr_fade_in))
     return luaL_error(L, "simulation: field 'fade_in' must be a length >= 0 [m], got %f", run.irr_fade_in);
-  run.track_refresh = fe_lua_number(L, 2, "track_refresh", 0.2, "simulation");
-  run.track_gauge = fe_lua_number(L, 2, "gauge", 1.435, "simulation");
-  run.hold_speed = fe_lua_number(L, 2, "hold_speed", 0, "simulation");
+  run.track_refresh = fe_luaNumber(L, 2, "track_refresh", 0.2, "simulation");
+  run.track_gauge = fe_luaNumber(L, 2, "gauge", 1.435, "simulation");
+  run.hold_speed = fe_luaNumber(L, 2, "hold_speed", 0, "simulation");
   if (!(run.track_refresh > 0)) return luaL_error(L, "simulation: field 'track_refresh' must be > 0");
   int nspeed = 0;
   lua_getfield(L, 2, "profile_v");
@@ -91,8 +91,8 @@ static int l_simulation(lua_State *L) {
   lua_setiuservalue(L, -2, 3);      // and the track
   if (nspeed) {                     // profile_x, profile_v, profile_by_distance
     double *x = (double *)(void *)(h + 1), *v = x + nspeed;
-    fe_lua_vector(L, 2, "profile_x", x, nspeed, "simulation speed profile");
-    fe_lua_vector(L, 2, "profile_v", v, nspeed, "simulation speed profile");
+    fe_luaVector(L, 2, "profile_x", x, nspeed, "simulation speed profile");
+    fe_luaVector(L, 2, "profile_v", v, nspeed, "simulation speed profile");
     lua_getfield(L, 2, "profile_by_distance");
     h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
     lua_pop(L, 1);
@@ -103,7 +103,7 @@ static int l_simulation(lua_State *L) {
   h->d.speed = nspeed ? h->speed.v[0] : speed;
   h->model = mh;
   h->m = src;
-  fe_lua_modeluse(mh, 1);
+  fe_luaModeluse(mh, 1);
   h->valid = 1;
   return 1;
 }
@@ -113,7 +113,7 @@ static int sim_free(lua_State *L) {
   if (h->valid) {
     fe_recorderClose(&h->rec);
     fe_freeData(&h->d);
-    fe_lua_modeluse(h->model, -1);
+    fe_luaModeluse(h->model, -1);
   }
   h->valid = 0;
   return 0;
@@ -291,13 +291,13 @@ static int sim_reset(lua_State *L) {
   return 0;
 }
 
-void fe_lua_sim_register(lua_State *L) {
+void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "clock", sim_clock },
     { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_free }, { NULL, NULL }
   };
-  fe_lua_newclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
+  fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);
   lua_setfield(L, -2, "simulation");
 }

@@ -6,6 +6,6 @@
 #include <lua.h>
 
 // adds core.simulation to the table on top of the stack
-void fe_lua_sim_register(lua_State *L);
+void fe_luaSimRegister(lua_State *L);
 
 #endif

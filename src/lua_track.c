@@ -57,11 +57,11 @@ static const feSegSpec *read_segments(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    seg[k].kind = fe_lua_option(L, e, "kind", -1, seg_kinds, "track");
-    seg[k].length = fe_lua_number(L, e, "length", NAN, "track");
-    seg[k].radius = fe_lua_number(L, e, "radius", 0, "track");
-    seg[k].cant = fe_lua_number(L, e, "cant", 0, "track");
-    seg[k].shape = fe_lua_option(L, e, "shape", FE_SHAPE_CLOTHOID, shapes, "track");
+    seg[k].kind = fe_luaOption(L, e, "kind", -1, seg_kinds, "track");
+    seg[k].length = fe_luaNumber(L, e, "length", NAN, "track");
+    seg[k].radius = fe_luaNumber(L, e, "radius", 0, "track");
+    seg[k].cant = fe_luaNumber(L, e, "cant", 0, "track");
+    seg[k].shape = fe_luaOption(L, e, "shape", FE_SHAPE_CLOTHOID, shapes, "track");
     lua_pop(L, 1);
   }
   return seg;
@@ -75,10 +75,10 @@ static const feVertSpec *read_vertical(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    v[k].kind = fe_lua_option(L, e, "kind", -1, vert_kinds, "track");
-    v[k].length = fe_lua_number(L, e, "length", 0, "track");
-    v[k].radius = fe_lua_number(L, e, "radius", 0, "track");
-    v[k].grade = fe_lua_number(L, e, "grade", 0, "track");
+    v[k].kind = fe_luaOption(L, e, "kind", -1, vert_kinds, "track");
+    v[k].length = fe_luaNumber(L, e, "length", 0, "track");
+    v[k].radius = fe_luaNumber(L, e, "radius", 0, "track");
+    v[k].grade = fe_luaNumber(L, e, "grade", 0, "track");
     lua_pop(L, 1);
   }
   return v;
@@ -92,9 +92,9 @@ static const feGaugeSpec *read_gauges(lua_State *L, int spec, int *n) {
     lua_geti(L, lt, k + 1);
     int e = lua_gettop(L);
     luaL_checktype(L, e, LUA_TTABLE);
-    g[k].s = fe_lua_number(L, e, "s", NAN, "track");
-    g[k].length = fe_lua_number(L, e, "length", NAN, "track");
-    g[k].gauge = fe_lua_number(L, e, "gauge", NAN, "track");
+    g[k].s = fe_luaNumber(L, e, "s", NAN, "track");
+    g[k].length = fe_luaNumber(L, e, "length", NAN, "track");
+    g[k].gauge = fe_luaNumber(L, e, "gauge", NAN, "track");
     lua_pop(L, 1);
   }
   return g;
@@ -123,18 +123,18 @@ static const double *read_column(lua_State *L, int tab, const char *key, int *n)
 static int build_segments(lua_State *L, TrackHandle *h, int spec, char *err, size_t errlen) {
   feTrackSpec sp;
   memset(&sp, 0, sizeof sp);
-  sp.s0 = fe_lua_number(L, spec, "s0", 0, "track");
-  sp.gauge = fe_lua_number(L, spec, "gauge", 0, "track");
-  sp.b0 = fe_lua_number(L, spec, "b0", 0, "track");
-  sp.psi0 = fe_lua_number(L, spec, "psi0", 0, "track");
-  sp.grade0 = fe_lua_number(L, spec, "grade0", 0, "track");
+  sp.s0 = fe_luaNumber(L, spec, "s0", 0, "track");
+  sp.gauge = fe_luaNumber(L, spec, "gauge", 0, "track");
+  sp.b0 = fe_luaNumber(L, spec, "b0", 0, "track");
+  sp.psi0 = fe_luaNumber(L, spec, "psi0", 0, "track");
+  sp.grade0 = fe_luaNumber(L, spec, "grade0", 0, "track");
   sp.seg = read_segments(L, spec, &sp.nseg);
   sp.vert = read_vertical(L, spec, &sp.nvert);
   sp.gch = read_gauges(L, spec, &sp.ngch);
   h->nseg = sp.nseg;
   h->nvert = sp.nvert;
   h->ngch = sp.ngch;
-  return fe_track_build(&h->t, &sp, err, errlen);
+  return fe_trackBuild(&h->t, &sp, err, errlen);
 }
 
 static int build_table(lua_State *L, TrackHandle *h, int spec, char *err, size_t errlen) {
@@ -151,19 +151,19 @@ static int build_table(lua_State *L, TrackHandle *h, int spec, char *err, size_t
   tb.kappav = read_column(L, tab, "kappav", &n);
   tb.gauge = read_column(L, tab, "gauge", &n);
   tb.n = n;
-  tb.smooth = fe_lua_flag(L, tab, "smooth");
-  tb.gauge0 = fe_lua_number(L, spec, "gauge", 0, "track");
-  tb.b0 = fe_lua_number(L, spec, "b0", 0, "track");
-  tb.psi0 = fe_lua_number(L, spec, "psi0", 0, "track");
-  tb.grade0 = fe_lua_number(L, spec, "grade0", 0, "track");
+  tb.smooth = fe_luaFlag(L, tab, "smooth");
+  tb.gauge0 = fe_luaNumber(L, spec, "gauge", 0, "track");
+  tb.b0 = fe_luaNumber(L, spec, "b0", 0, "track");
+  tb.psi0 = fe_luaNumber(L, spec, "psi0", 0, "track");
+  tb.grade0 = fe_luaNumber(L, spec, "grade0", 0, "track");
   h->nrow = n;
-  return fe_track_from_table(&h->t, &tb, err, errlen);
+  return fe_trackFromTable(&h->t, &tb, err, errlen);
 }
 
 static int build_psd(lua_State *L, TrackHandle *h, int irr, char *err, size_t errlen) {
   feIrrSynth *sy = &h->sy;
   lua_getfield(L, irr, "spectrum");
-  sy->spectrum = fe_psd_lookup(lua_tostring(L, -1));
+  sy->spectrum = fe_psdLookup(lua_tostring(L, -1));
   lua_pop(L, 1);
   if (sy->spectrum < 0) return luaL_error(L, "track: irregularities: unknown spectrum");
   lua_getfield(L, irr, "seed");
@@ -171,13 +171,13 @@ static int build_psd(lua_State *L, TrackHandle *h, int irr, char *err, size_t er
   lua_Integer seed = lua_tointegerx(L, -1, &isint);
   lua_pop(L, 1);
   sy->seed = isint ? (uint64_t)seed : 1;
-  sy->lambda_min = fe_lua_number(L, irr, "lambda_min", 0, "track");
-  sy->lambda_max = fe_lua_number(L, irr, "lambda_max", 0, "track");
-  sy->s0 = fe_lua_number(L, irr, "s0", 0, "track");
-  sy->length = fe_lua_number(L, irr, "length", 0, "track");
-  sy->ds = fe_lua_number(L, irr, "ds", 0, "track");
-  sy->fade = fe_lua_number(L, irr, "fade", 0, "track");
-  sy->cubic = fe_lua_flag(L, irr, "cubic");
+  sy->lambda_min = fe_luaNumber(L, irr, "lambda_min", 0, "track");
+  sy->lambda_max = fe_luaNumber(L, irr, "lambda_max", 0, "track");
+  sy->s0 = fe_luaNumber(L, irr, "s0", 0, "track");
+  sy->length = fe_luaNumber(L, irr, "length", 0, "track");
+  sy->ds = fe_luaNumber(L, irr, "ds", 0, "track");
+  sy->fade = fe_luaNumber(L, irr, "fade", 0, "track");
+  sy->cubic = fe_luaFlag(L, irr, "cubic");
   if (lua_getfield(L, irr, "scale") == LUA_TTABLE)
     for (int c = 0; c < FE_IRR_NCHAN; c++) {
       lua_geti(L, -1, c + 1);
@@ -186,7 +186,7 @@ static int build_psd(lua_State *L, TrackHandle *h, int irr, char *err, size_t er
     }
   lua_pop(L, 1);
   h->synth = 1;
-  return fe_irr_synth(&h->irr, sy, h->var, err, errlen);
+  return fe_irrSynth(&h->irr, sy, h->var, err, errlen);
 }
 
 static int build_irr_file(lua_State *L, TrackHandle *h, int irr, char *err, size_t errlen) {
@@ -197,10 +197,10 @@ static int build_irr_file(lua_State *L, TrackHandle *h, int irr, char *err, size
   if (!path) return luaL_error(L, "track: irregularities: no file path");
   snprintf(h->irr_path, sizeof h->irr_path, "%s", path);
   lua_pop(L, 1);
-  feIrrOptions o = { fe_lua_option(L, irr, "columns", FE_IRR_COLS_NONE, cols, "track"),
-                     fe_lua_option(L, irr, "unit", FE_IRR_UNIT_NONE, units, "track"), fe_lua_flag(L, irr, "cubic"),
-                     fe_lua_number(L, irr, "fade", 0, "track") };
-  return fe_irr_read(&h->irr, h->irr_path, &o, err, errlen);
+  feIrrOptions o = { fe_luaOption(L, irr, "columns", FE_IRR_COLS_NONE, cols, "track"),
+                     fe_luaOption(L, irr, "unit", FE_IRR_UNIT_NONE, units, "track"), fe_luaFlag(L, irr, "cubic"),
+                     fe_luaNumber(L, irr, "fade", 0, "track") };
+  return fe_irrRead(&h->irr, h->irr_path, &o, err, errlen);
 }
 
 static int build_irregularities(lua_State *L, TrackHandle *h, int spec, char *err, size_t errlen) {
@@ -266,19 +266,19 @@ static TrackHandle *to_handle(lua_State *L, int i) {
   return check_handle(L, i);
 }
 
-const feTrack *fe_lua_checktrack(lua_State *L, int i) {
+const feTrack *fe_luaChecktrack(lua_State *L, int i) {
   return &to_handle(L, i)->t;
 }
 
-const feIrregularity *fe_lua_trackirr(lua_State *L, int i) {
+const feIrregularity *fe_luaTrackirr(lua_State *L, int i) {
   TrackHandle *h = to_handle(L, i);
   return h->has_irr ? &h->irr : NULL;
 }
 
 static int track_gc(lua_State *L) {
   TrackHandle *h = luaL_checkudata(L, 1, FE_LUA_TRACK_MT);
-  if (h->valid) fe_track_free(&h->t);
-  if (h->has_irr) fe_irr_free(&h->irr);
+  if (h->valid) fe_trackFree(&h->t);
+  if (h->has_irr) fe_irrFree(&h->irr);
   h->valid = h->has_irr = 0;
   return 0;
 }
@@ -302,7 +302,7 @@ static int track_at(lua_State *L) {
   TrackHandle *h = check_handle(L, 1);
   double s = luaL_checknumber(L, 2);
   feTrackPoint p;
-  fe_track_at(&h->t, s, &h->cur, &p);
+  fe_trackAt(&h->t, s, &h->cur, &p);
   lua_createtable(L, 0, 15);
   set_num(L, "s", s);
   set_num(L, "kappa", p.kappa); set_num(L, "dkappa", p.dkappa);
@@ -319,7 +319,7 @@ static int track_at(lua_State *L) {
 static int track_geometric(lua_State *L) {
   TrackHandle *h = check_handle(L, 1);
   feTrackRel r;
-  fe_track_geometric(&h->t, luaL_checknumber(L, 2), luaL_checknumber(L, 3), luaL_checknumber(L, 4),
+  fe_trackGeometric(&h->t, luaL_checknumber(L, 2), luaL_checknumber(L, 3), luaL_checknumber(L, 4),
                      &h->cur, &r);
   lua_createtable(L, 0, 10);
   set_num(L, "y", r.y); set_num(L, "z", r.z); set_num(L, "psi", r.psi);
@@ -333,7 +333,7 @@ static int track_geometric(lua_State *L) {
 static int track_xy(lua_State *L) {
   TrackHandle *h = check_handle(L, 1);
   double X, Y;
-  fe_track_xy(&h->t, luaL_checknumber(L, 2), &X, &Y);
+  fe_trackXy(&h->t, luaL_checknumber(L, 2), &X, &Y);
   lua_pushnumber(L, X);
   lua_pushnumber(L, Y);
   return 2;
@@ -342,7 +342,7 @@ static int track_xy(lua_State *L) {
 /* h:z(s) -> elevation of the centre line [m] from 0 at s0 */
 static int track_z(lua_State *L) {
   TrackHandle *h = check_handle(L, 1);
-  lua_pushnumber(L, fe_track_z(&h->t, luaL_checknumber(L, 2)));
+  lua_pushnumber(L, fe_trackZ(&h->t, luaL_checknumber(L, 2)));
   return 1;
 }
 
@@ -353,7 +353,7 @@ static int track_irregularity(lua_State *L) {
   double s = luaL_checknumber(L, 2);
   feIrrPoint p;
   memset(&p, 0, sizeof p);
-  if (h->has_irr) fe_irr_at(&h->irr, s, &h->hint, &p);
+  if (h->has_irr) fe_irrAt(&h->irr, s, &h->hint, &p);
   lua_createtable(L, 0, 12);
   set_num(L, "yl", p.yl); set_num(L, "yr", p.yr); set_num(L, "zl", p.zl); set_num(L, "zr", p.zr);
   set_num(L, "dyl", p.dyl); set_num(L, "dyr", p.dyr); set_num(L, "dzl", p.dzl); set_num(L, "dzr", p.dzr);
@@ -372,7 +372,7 @@ static int track_export(lua_State *L) {
   int unit = luaL_checkoption(L, 4, "m", units) ? FE_IRR_UNIT_MM : FE_IRR_UNIT_M;
   if (!h->has_irr) return luaL_error(L, "export_irregularities: the track has no irregularities");
   char err[FE_ERRLEN];
-  if (fe_irr_write(&h->irr, path, columns, unit, err, sizeof err) != FE_OK)
+  if (fe_irrWrite(&h->irr, path, columns, unit, err, sizeof err) != FE_OK)
     return luaL_error(L, "export_irregularities: %s", err);
   return 0;
 }
@@ -391,9 +391,9 @@ static void push_synth(lua_State *L, const TrackHandle *h) {
   for (int c = 0; c < FE_IRR_NCHAN; c++) any |= sy->scale[c] != 0;
   for (int c = 0; c < FE_IRR_NCHAN; c++) {
     double k = any ? sy->scale[c] : 1;
-    band[c] = k * k * fe_psd_variance(sy->spectrum, c, 2 * M_PI / lmax, 2 * M_PI / lmin);
+    band[c] = k * k * fe_psdVariance(sy->spectrum, c, 2 * M_PI / lmax, 2 * M_PI / lmin);
   }
-  lua_pushstring(L, fe_psd_name(sy->spectrum)); lua_setfield(L, -2, "spectrum");
+  lua_pushstring(L, fe_psdName(sy->spectrum)); lua_setfield(L, -2, "spectrum");
   lua_pushinteger(L, (lua_Integer)sy->seed); lua_setfield(L, -2, "seed");
   lua_createtable(L, 2, 0);
   lua_pushnumber(L, lmin); lua_rawseti(L, -2, 1);
@@ -436,7 +436,7 @@ static int track_info(lua_State *L) {
 /* core.psd(spectrum, channel, omega) -> S [m^2/(rad/m)]; core.psd_variance(spectrum, channel,
    omega_min, omega_max) -> [m^2]; channel "align"|"level"|"cross"|"gauge" */
 static int spectrum_arg(lua_State *L, int i) {
-  int sp = fe_psd_lookup(luaL_checkstring(L, i));
+  int sp = fe_psdLookup(luaL_checkstring(L, i));
   if (sp < 0) luaL_argerror(L, i, "unknown spectrum");
   return sp;
 }
@@ -449,11 +449,11 @@ static int l_psd(lua_State *L) {
 
 static int l_psd_variance(lua_State *L) {
   int sp = spectrum_arg(L, 1), c = luaL_checkoption(L, 2, NULL, chan_names);
-  lua_pushnumber(L, fe_psd_variance(sp, c, luaL_checknumber(L, 3), luaL_checknumber(L, 4)));
+  lua_pushnumber(L, fe_psdVariance(sp, c, luaL_checknumber(L, 3), luaL_checknumber(L, 4)));
   return 1;
 }
 
-void fe_lua_track_register(lua_State *L) {
+void fe_luaTrackRegister(lua_State *L) {
   static const luaL_Reg methods[] = {
     { "at", track_at }, { "geometric", track_geometric }, { "xy", track_xy }, { "z", track_z },
     { "irregularity", track_irregularity }, { "export_irregularities", track_export },
@@ -472,7 +472,7 @@ void fe_lua_track_register(lua_State *L) {
   set_num(L, "track_warn_cant", FE_TRACK_WARN_CANT);
   lua_createtable(L, FE_PSD_NSPECTRUM - 1, 0);
   for (int i = 1; i < FE_PSD_NSPECTRUM; i++) {
-    lua_pushstring(L, fe_psd_name(i));
+    lua_pushstring(L, fe_psdName(i));
     lua_rawseti(L, -2, i);
   }
   lua_setfield(L, -2, "track_spectra");

@@ -12,14 +12,14 @@
 #define FE_LUA_TRACK_MT "ferro.TrackGeometry"
 
 // Adds core.track, core.track_min_radius, core.track_spectra to the table on top of the stack.
-void fe_lua_track_register(lua_State *L);
+void fe_luaTrackRegister(lua_State *L);
 
 // The feTrack of the value at index i: a "ferro.TrackGeometry" userdata, or a Lua track table
 // (ferro.track{...}) whose field _h holds one. Raises a Lua error otherwise. The pointer lives as long
 // as the userdata: a binding that keeps it must keep the userdata too (e.g. as a user value).
-const feTrack *fe_lua_checktrack(lua_State *L, int i);
+const feTrack *fe_luaChecktrack(lua_State *L, int i);
 
 // The irregularities of that track, NULL if it has none (same argument rules).
-const feIrregularity *fe_lua_trackirr(lua_State *L, int i);
+const feIrregularity *fe_luaTrackirr(lua_State *L, int i);
 
 #endif

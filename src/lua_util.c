@@ -4,7 +4,7 @@
 
 #include "lua_util.h"
 
-void fe_lua_newclass(lua_State *L, const char *name, const luaL_Reg *methods, lua_CFunction gc,
+void fe_luaNewclass(lua_State *L, const char *name, const luaL_Reg *methods, lua_CFunction gc,
                      lua_CFunction tostring) {
   luaL_newmetatable(L, name);
   lua_newtable(L);
@@ -23,7 +23,7 @@ static int bad_field(lua_State *L, const char *where, const char *key, const cha
   return luaL_error(L, "%s%sfield '%s' must be %s", where ? where : "", where ? ": " : "", key, what);
 }
 
-double fe_lua_number(lua_State *L, int t, const char *key, double def, const char *where) {
+double fe_luaNumber(lua_State *L, int t, const char *key, double def, const char *where) {
   double v = def;
   if (lua_getfield(L, t, key) != LUA_TNIL) {
     if (!lua_isnumber(L, -1))
@@ -34,20 +34,20 @@ double fe_lua_number(lua_State *L, int t, const char *key, double def, const cha
   return v;
 }
 
-int fe_lua_integer(lua_State *L, int t, const char *key, int def, const char *where) {
-  double v = fe_lua_number(L, t, key, def, where);
+int fe_luaInteger(lua_State *L, int t, const char *key, int def, const char *where) {
+  double v = fe_luaNumber(L, t, key, def, where);
   if (v != floor(v) || fabs(v) > 2e9) bad_field(L, where, key, lua_pushfstring(L, "an integer, got %f", v));
   return (int)v;
 }
 
-int fe_lua_flag(lua_State *L, int t, const char *key) {
+int fe_luaFlag(lua_State *L, int t, const char *key) {
   lua_getfield(L, t, key);
   int v = lua_toboolean(L, -1);
   lua_pop(L, 1);
   return v;
 }
 
-void fe_lua_vector(lua_State *L, int t, const char *key, double *out, int n, const char *where) {
+void fe_luaVector(lua_State *L, int t, const char *key, double *out, int n, const char *where) {
   int ty = lua_getfield(L, t, key);
   if (ty == LUA_TTABLE) {
     for (int i = 0; i < n; i++) {
@@ -64,7 +64,7 @@ void fe_lua_vector(lua_State *L, int t, const char *key, double *out, int n, con
   lua_pop(L, 1);
 }
 
-const char *fe_lua_string(lua_State *L, int t, const char *key, const char *def, const char *where) {
+const char *fe_luaString(lua_State *L, int t, const char *key, const char *def, const char *where) {
   if (lua_getfield(L, t, key) == LUA_TNIL && def) {
     lua_pop(L, 1);
     return def;
@@ -75,8 +75,8 @@ const char *fe_lua_string(lua_State *L, int t, const char *key, const char *def,
   return s;
 }
 
-int fe_lua_option(lua_State *L, int t, const char *key, int def, const char *const list[], const char *where) {
-  const char *s = fe_lua_string(L, t, key, def >= 0 ? list[def] : NULL, where);
+int fe_luaOption(lua_State *L, int t, const char *key, int def, const char *const list[], const char *where) {
+  const char *s = fe_luaString(L, t, key, def >= 0 ? list[def] : NULL, where);
   for (int i = 0; list[i]; i++)
     if (!strcmp(s, list[i])) return i;
   luaL_Buffer b;
@@ -92,7 +92,7 @@ int fe_lua_option(lua_State *L, int t, const char *key, int def, const char *con
   return bad_field(L, where, key, lua_tostring(L, -1));
 }
 
-void fe_lua_pushnames(lua_State *L, const char *const list[]) {
+void fe_luaPushnames(lua_State *L, const char *const list[]) {
   lua_newtable(L);
   for (int i = 0; list[i]; i++) {
     lua_pushstring(L, list[i]);

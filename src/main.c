@@ -96,8 +96,8 @@ static void create_arg_table(lua_State *L, char **argv, int argc, int script) {
 }
 
 static int do_chunk(lua_State *L, int status) {
-  if (status == LUA_OK) status = fe_repl_docall(L, 0, 0);
-  return fe_repl_report(L, progname, status);
+  if (status == LUA_OK) status = fe_replDocall(L, 0, 0);
+  return fe_replReport(L, progname, status);
 }
 
 static int do_string(lua_State *L, const char *s, const char *name) {
@@ -112,9 +112,9 @@ static int do_file(lua_State *L, const char *name) {
 static int do_library(lua_State *L, const char *name) {
   lua_getglobal(L, "require");
   lua_pushstring(L, name);
-  int status = fe_repl_docall(L, 1, 1);
+  int status = fe_replDocall(L, 1, 1);
   if (status == LUA_OK) lua_setglobal(L, name);
-  return fe_repl_report(L, progname, status);
+  return fe_replReport(L, progname, status);
 }
 
 /* FERRO_INIT: "@file" runs the file, anything else runs as code */
@@ -153,8 +153,8 @@ static int handle_script(lua_State *L, char **argv) {
   const char *fname = argv[0];
   if (strcmp(fname, "-") == 0 && strcmp(argv[-1], "--") != 0) fname = NULL;  // stdin
   int status = luaL_loadfile(L, fname);
-  if (status == LUA_OK) status = fe_repl_docall(L, push_script_args(L), LUA_MULTRET);
-  return fe_repl_report(L, progname, status);
+  if (status == LUA_OK) status = fe_replDocall(L, push_script_args(L), LUA_MULTRET);
+  return fe_replReport(L, progname, status);
 }
 
 /* the ferro library as global `ferro`, with ferro.pretty when the library does not set it */
@@ -198,11 +198,11 @@ static int pmain(lua_State *L) {
   if (!run_args(L, argv, script)) return 0;
   if (script < argc && handle_script(L, argv + script) != LUA_OK) return 0;
   if (args & HAS_I) {
-    fe_repl_run(L);
+    fe_replRun(L);
   } else if (script == argc && !(args & (HAS_E | HAS_V))) {
     if (isatty(STDIN_FILENO)) {
       print_version();
-      fe_repl_run(L);
+      fe_replRun(L);
     } else if (do_file(L, NULL) != LUA_OK) {
       return 0;
     }
@@ -222,7 +222,7 @@ int main(int argc, char **argv) {
   lua_pushlightuserdata(L, argv);
   int status = lua_pcall(L, 2, 1, 0);
   int result = lua_toboolean(L, -1);
-  fe_repl_report(L, progname, status);
+  fe_replReport(L, progname, status);
   lua_close(L);
   return (result && status == LUA_OK) ? EXIT_SUCCESS : EXIT_FAILURE;
 }

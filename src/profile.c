@@ -77,7 +77,7 @@ static int smooth_values(int n, const double *x, double *f, double alpha) {
   return 0;
 }
 
-int fe_profile_from_points(feProfile *p, int kind, const double *y, const double *z, int n,
+int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen) {
   memset(p, 0, sizeof *p);
   if (n < MIN_POINTS) return fail(err, errlen, "%s: %d points, need at least %d", name, n, MIN_POINTS);
@@ -105,13 +105,13 @@ int fe_profile_from_points(feProfile *p, int kind, const double *y, const double
   return 0;
 }
 
-void fe_profile_free(feProfile *p) {
+void fe_profileFree(feProfile *p) {
   free(p->y);
   memset(p, 0, sizeof *p);
 }
 
-double fe_profile_ymin(const feProfile *p) { return p->y[0]; }
-double fe_profile_ymax(const feProfile *p) { return p->y[p->n - 1]; }
+double fe_profileYmin(const feProfile *p) { return p->y[0]; }
+double fe_profileYmax(const feProfile *p) { return p->y[p->n - 1]; }
 
 /* index i with y[i] <= t < y[i+1], clamped to [0, n-2] */
 static int find_interval(const double *x, int n, double t) {
@@ -123,7 +123,7 @@ static int find_interval(const double *x, int n, double t) {
   return lo;
 }
 
-double fe_profile_eval(const feProfile *p, double t, double *dz, double *d2z) {
+double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   const double *x = p->y, *f = p->z, *m = p->m;
   int n = p->n;
   if (t < x[0] || t > x[n - 1]) {  /* linear extension with the end slope */
@@ -184,7 +184,7 @@ double fe_s1002_F_mm(double S) {
   return arc_up(AH, BH, CH, S);
 }
 
-int fe_profile_s1002(feProfile *p, char *err, size_t errlen) {
+int fe_profileS1002(feProfile *p, char *err, size_t errlen) {
   /* sampled every 0.05 mm from S = -69.6 mm (the back face is vertical at -70) to 60 mm */
   enum { N = 2593 };
   static double y[N], z[N];
@@ -193,7 +193,7 @@ int fe_profile_s1002(feProfile *p, char *err, size_t errlen) {
     y[i] = S * 1e-3;
     z[i] = -fe_s1002_F_mm(S) * 1e-3;
   }
-  int rc = fe_profile_from_points(p, FE_WHEEL, y, z, N, "S1002", err, errlen);
+  int rc = fe_profileFromPoints(p, FE_WHEEL, y, z, N, "S1002", err, errlen);
   if (!rc) p->r0 = 0.46;
   return rc;
 }
@@ -228,7 +228,7 @@ static void uic60_half(pts *q, double step) {
   for (int i = 1; i <= 10; i++) pts_add(q, e3y - 0.2 * i / 20, e3z - 0.2 * i);  /* 2 mm of flank */
 }
 
-int fe_profile_uic60(feProfile *p, double incline, char *err, size_t errlen) {
+int fe_profileUic60(feProfile *p, double incline, char *err, size_t errlen) {
   enum { CAP = 4000 };
   static double hy[CAP], hz[CAP], y[2 * CAP], z[2 * CAP];
   pts half = { hy, hz, 0, CAP };
@@ -261,14 +261,14 @@ int fe_profile_uic60(feProfile *p, double incline, char *err, size_t errlen) {
   for (int i = 0; i < k; i++) { y[i] = (y[i] - y0) * 1e-3; z[i] = (z[i] - z0) * 1e-3; }
   char name[64];
   snprintf(name, sizeof name, "60E1 1:%.0f", incline > 0 ? 1 / incline : 0.0);
-  int rc = fe_profile_from_points(p, FE_RAIL, y, z, k, name, err, errlen);
+  int rc = fe_profileFromPoints(p, FE_RAIL, y, z, k, name, err, errlen);
   if (!rc) p->z_top = 0;
   return rc;
 }
 
 /* ---------------------------------------------------------------- cone */
 
-int fe_profile_cone(feProfile *p, double conicity, double r0, double y_flange, double flange_angle,
+int fe_profileCone(feProfile *p, double conicity, double r0, double y_flange, double flange_angle,
                     char *err, size_t errlen) {
   enum { N = 1201 };
   static double y[N], z[N];
@@ -279,7 +279,7 @@ int fe_profile_cone(feProfile *p, double conicity, double r0, double y_flange, d
     double soft = x > 30 ? x : log1p(exp(x));  /* smooth max(0, x) */
     z[i] = conicity * y[i] - (flange_angle > 0 ? t * w * soft : 0);
   }
-  int rc = fe_profile_from_points(p, FE_WHEEL, y, z, N, "cone", err, errlen);
+  int rc = fe_profileFromPoints(p, FE_WHEEL, y, z, N, "cone", err, errlen);
   if (!rc) { p->r0 = r0; p->y_back = y_flange - 0.030; }
   return rc;
 }
@@ -376,7 +376,7 @@ static const char *base_name(const char *path) {
   return s ? s + 1 : path;
 }
 
-int fe_profile_load(feProfile *p, const char *path, const feProfileOpts *opt, char *err, size_t errlen) {
+int fe_profileLoad(feProfile *p, const char *path, const feProfileOpts *opt, char *err, size_t errlen) {
   feProfileOpts o = { 0 };
   if (opt) o = *opt;
   memset(p, 0, sizeof *p);
@@ -401,7 +401,7 @@ int fe_profile_load(feProfile *p, const char *path, const feProfileOpts *opt, ch
       double kc = 2 * M_PI / o.smooth, h = (r.y[r.n - 1] - r.y[0]) / (r.n - 1);
       if (smooth_values(r.n, r.y, r.z, 1 / (h * kc * kc * kc * kc))) rc = fail(err, errlen, "%s: out of memory", path);
     }
-    if (!rc) rc = fe_profile_from_points(p, o.kind, r.y, r.z, r.n, base_name(path), err, errlen);
+    if (!rc) rc = fe_profileFromPoints(p, o.kind, r.y, r.z, r.n, base_name(path), err, errlen);
   }
   if (!rc && o.kind == FE_RAIL && o.top_at_origin) p->z_top = 0;
   if (!rc && o.kind == FE_WHEEL) {

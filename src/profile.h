@@ -25,7 +25,7 @@ typedef struct {
   char name[64];         /* short description (builder or file name) */
 } feProfile;
 
-/* Options for fe_profile_load. Zero-initialised means: metres, no mirroring, z up, auto-detect. */
+/* Options for fe_profileLoad. Zero-initialised means: metres, no mirroring, z up, auto-detect. */
 typedef struct {
   int kind;              /* FE_WHEEL or FE_RAIL */
   int unit_mm;           /* 1: coordinates in the file are mm (else m; SIMPACK headers override) */
@@ -40,33 +40,33 @@ typedef struct {
 } feProfileOpts;
 
 /* Build from points (y strictly increasing, in m). FE_OK, or FE_ERROR with a message in err. */
-int fe_profile_from_points(feProfile *p, int kind, const double *y, const double *z, int n,
+int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen);
-void fe_profile_free(feProfile *p);
+void fe_profileFree(feProfile *p);
 
 /* z(y), and dz/dy, d2z/dy2 if the pointers are not NULL. Outside the knots: linear extension. */
-double fe_profile_eval(const feProfile *p, double y, double *dz, double *d2z);
-double fe_profile_ymin(const feProfile *p);
-double fe_profile_ymax(const feProfile *p);
+double fe_profileEval(const feProfile *p, double y, double *dz, double *d2z);
+double fe_profileYmin(const feProfile *p);
+double fe_profileYmax(const feProfile *p);
 
 /* S1002 wheel (EN 13715, flange height 28 mm, thickness 32.5 mm) from its analytic sections. */
-int fe_profile_s1002(feProfile *p, char *err, size_t errlen);
+int fe_profileS1002(feProfile *p, char *err, size_t errlen);
 /* the analytic S1002 radial coordinate F(S) [mm] (radius increase from the tape circle; S in mm,
    S > 0 field side), valid -70 <= S <= 60 */
 double fe_s1002_F_mm(double S_mm);
 
 /* 60E1 (UIC60) rail head from its arcs, inclined by `incline` (tangent: 1/20, 1/40, or 0 upright)
    towards the track centre. Origin at the highest point of the inclined head. */
-int fe_profile_uic60(feProfile *p, double incline, char *err, size_t errlen);
+int fe_profileUic60(feProfile *p, double incline, char *err, size_t errlen);
 
 /* Ideal cone wheel: z = conicity * y on the tread. flange_angle > 0 adds a flange that starts at
    y = y_flange (< 0) and rises at that angle [rad] (smoothed over 2 mm); flange_angle = 0: no flange. */
-int fe_profile_cone(feProfile *p, double conicity, double r0, double y_flange, double flange_angle,
+int fe_profileCone(feProfile *p, double conicity, double r0, double y_flange, double flange_angle,
                     char *err, size_t errlen);
 
 /* Read a point file: two numbers a line (blank, comma or semicolon separated), '#' '%' '!' comments.
    Lines "# header: units.len.f = 1000" / "mirror.y = 1" (SIMPACK) are honoured and imply z down.
    Points may be in increasing or decreasing y. Errors name the file and line. */
-int fe_profile_load(feProfile *p, const char *path, const feProfileOpts *opt, char *err, size_t errlen);
+int fe_profileLoad(feProfile *p, const char *path, const feProfileOpts *opt, char *err, size_t errlen);
 
 #endif

@@ -53,7 +53,7 @@ static int msghandler(lua_State *L) {
   return 1;
 }
 
-int fe_repl_docall(lua_State *L, int narg, int nres) {
+int fe_replDocall(lua_State *L, int narg, int nres) {
   int base = lua_gettop(L) - narg;
   struct sigaction act, old;
   memset(&act, 0, sizeof(act));
@@ -71,7 +71,7 @@ int fe_repl_docall(lua_State *L, int narg, int nres) {
   return status;
 }
 
-int fe_repl_report(lua_State *L, const char *progname, int status) {
+int fe_replReport(lua_State *L, const char *progname, int status) {
   if (status == LUA_OK) return status;
   const char *msg = lua_tostring(L, -1);
   if (msg == NULL) msg = "(error object is not a string)";
@@ -544,7 +544,7 @@ static void print_results(lua_State *L, int first) {
   if (n <= 0) return;
   lua_pushcfunction(L, format_results);
   lua_insert(L, first);
-  int status = fe_repl_docall(L, n, 1);
+  int status = fe_replDocall(L, n, 1);
   if (status == LUA_OK) {
     size_t len;
     const char *s = lua_tolstring(L, -1, &len);
@@ -553,7 +553,7 @@ static void print_results(lua_State *L, int first) {
     fflush(stdout);
     lua_pop(L, 1);
   } else {
-    fe_repl_report(L, "error printing the result", status);
+    fe_replReport(L, "error printing the result", status);
   }
 }
 
@@ -569,7 +569,7 @@ static void install_prompt_signals(struct sigaction *old_int, struct sigaction *
   sigaction(SIGWINCH, &act, old_winch);
 }
 
-void fe_repl_run(lua_State *L) {
+void fe_replRun(lua_State *L) {
   struct sigaction old_int, old_winch;
   setup_readline(L);
   load_pretty(L);
@@ -579,9 +579,9 @@ void fe_repl_run(lua_State *L) {
     if (status == STMT_EOF) break;
     if (status == STMT_CANCEL) continue;
     int base = lua_gettop(L);
-    if (status == LUA_OK) status = fe_repl_docall(L, 0, LUA_MULTRET);
+    if (status == LUA_OK) status = fe_replDocall(L, 0, LUA_MULTRET);
     if (status == LUA_OK) print_results(L, base);
-    else fe_repl_report(L, NULL, status);
+    else fe_replReport(L, NULL, status);
     lua_settop(L, base - 1);
   }
   fputc('\n', stdout);

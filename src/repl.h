@@ -7,14 +7,14 @@
 
 /* calls the function below its narg arguments under lua_pcall with a traceback handler; Ctrl-C
    during the call sets fe_interrupt and stops Lua code with the error "interrupted!" */
-int fe_repl_docall(lua_State *L, int narg, int nres);
+int fe_replDocall(lua_State *L, int narg, int nres);
 
 /* when status is an error, prints the message on top of the stack to stderr (after "progname: " unless
    progname is NULL) and pops it; returns status */
-int fe_repl_report(lua_State *L, const char *progname, int status);
+int fe_replReport(lua_State *L, const char *progname, int status);
 
 /* reads, runs and prints statements until end of input: readline editing, ~/.ferro_history,
    completion by table lookup, results through ferro.pretty */
-void fe_repl_run(lua_State *L);
+void fe_replRun(lua_State *L);
 
 #endif

@@ -40,12 +40,12 @@ static void shape_coef(int shape, double L, double v0, double v1, double c[FE_CH
 static int push_shape(feTrackChannel *ch, double s, double L, int shape, double v0, double v1) {
   double c[FE_CH_NCOEF];
   shape_coef(shape, L, v0, v1, c);
-  return fe_chan_push(ch, s, s + L, c);
+  return fe_chanPush(ch, s, s + L, c);
 }
 
 static int const_channel(feTrackChannel *ch, double s0, double s1, double v) {
   double c[FE_CH_NCOEF] = { v };
-  return fe_chan_push(ch, s0, s1, c);
+  return fe_chanPush(ch, s0, s1, c);
 }
 
 static int oom(char *err, size_t errlen) {
@@ -161,7 +161,7 @@ static int build_gauge(feTrack *t, const feTrackSpec *sp, double gauge, char *er
 
 static double heading(const feTrack *t, double s, int *hint) {
   double P1, P2;
-  fe_chan_prim(&t->kappa, s, hint, &P1, &P2);
+  fe_chanPrim(&t->kappa, s, hint, &P1, &P2);
   return t->psi0 + P1;
 }
 
@@ -204,9 +204,9 @@ static int build_knots(feTrack *t) {
 }
 
 static int finish(feTrack *t, char *err, size_t errlen) {
-  if (fe_chan_finish(&t->kappa) || fe_chan_finish(&t->cant) || fe_chan_finish(&t->kappav) ||
-      fe_chan_finish(&t->gauge) || build_knots(t)) {
-    fe_track_free(t);
+  if (fe_chanFinish(&t->kappa) || fe_chanFinish(&t->cant) || fe_chanFinish(&t->kappav) ||
+      fe_chanFinish(&t->gauge) || build_knots(t)) {
+    fe_trackFree(t);
     return oom(err, errlen);
   }
   return FE_OK;
@@ -219,14 +219,14 @@ static void init(feTrack *t, double b0, double psi0, double grade0) {
   t->grade0 = grade0;
 }
 
-int fe_track_build(feTrack *t, const feTrackSpec *sp, char *err, size_t errlen) {
+int fe_trackBuild(feTrack *t, const feTrackSpec *sp, char *err, size_t errlen) {
   init(t, sp->b0, sp->psi0, sp->grade0);
   if (err && errlen) err[0] = 0;
   t->s0 = sp->s0;
   double gauge = sp->gauge > 0 ? sp->gauge : 1.435;
   if (build_horizontal(t, sp, err, errlen) || build_vertical(t, sp, err, errlen) ||
       build_gauge(t, sp, gauge, err, errlen)) {
-    fe_track_free(t);
+    fe_trackFree(t);
     return FE_ERROR;
   }
   return finish(t, err, errlen);
@@ -251,7 +251,7 @@ static int table_channel(feTrackChannel *ch, const double *s, const double *v, i
       c[2] = (3 * d - 2 * m0 - m1) / h;
       c[3] = (m0 + m1 - 2 * d) / (h * h);
     }
-    if (fe_chan_push(ch, s[i], s[i + 1], c)) return -1;
+    if (fe_chanPush(ch, s[i], s[i + 1], c)) return -1;
   }
   return 0;
 }
@@ -281,7 +281,7 @@ static int check_table(const feTrackTable *tb, double b0, char *err, size_t errl
   return FE_OK;
 }
 
-int fe_track_from_table(feTrack *t, const feTrackTable *tb, char *err, size_t errlen) {
+int fe_trackFromTable(feTrack *t, const feTrackTable *tb, char *err, size_t errlen) {
   init(t, tb->b0, tb->psi0, tb->grade0);
   if (err && errlen) err[0] = 0;
   if (check_table(tb, t->b0, err, errlen)) return FE_ERROR;
@@ -296,17 +296,17 @@ int fe_track_from_table(feTrack *t, const feTrackTable *tb, char *err, size_t er
   bad |= tb->gauge ? table_channel(&t->gauge, tb->s, tb->gauge, n, sm)
                    : const_channel(&t->gauge, t->s0, t->s1, g0);
   if (bad) {
-    fe_track_free(t);
+    fe_trackFree(t);
     return oom(err, errlen);
   }
   return finish(t, err, errlen);
 }
 
-void fe_track_free(feTrack *t) {
-  fe_chan_free(&t->kappa);
-  fe_chan_free(&t->cant);
-  fe_chan_free(&t->kappav);
-  fe_chan_free(&t->gauge);
+void fe_trackFree(feTrack *t) {
+  fe_chanFree(&t->kappa);
+  fe_chanFree(&t->cant);
+  fe_chanFree(&t->kappav);
+  fe_chanFree(&t->gauge);
   free(t->knot);
   t->knot = NULL;
   t->nknot = 0;
@@ -321,44 +321,44 @@ static void cant_roll(double b0, const double c[3], double phi[3]) {
   phi[2] = -(q2 * w + q1 * q1 * q * w * w * w);
 }
 
-void fe_track_at(const feTrack *t, double s, feTrackCursor *cur, feTrackPoint *p) {
+void fe_trackAt(const feTrack *t, double s, feTrackCursor *cur, feTrackPoint *p) {
   feTrackCursor local = { { 0 } };
   if (!cur) cur = &local;
   double v[3], phi[3], P1, P2;
   const feTrackChannel *ch = &t->kappa;
-  fe_chan_eval(ch, fe_chan_find(ch, s, &cur->i[0]), s, v);
+  fe_chanEval(ch, fe_chanFind(ch, s, &cur->i[0]), s, v);
   p->kappa = v[0];
   p->dkappa = v[1];
-  fe_chan_prim(ch, s, &cur->i[0], &P1, &P2);
+  fe_chanPrim(ch, s, &cur->i[0], &P1, &P2);
   p->psi = t->psi0 + P1;
   ch = &t->cant;
-  fe_chan_eval(ch, fe_chan_find(ch, s, &cur->i[1]), s, v);
+  fe_chanEval(ch, fe_chanFind(ch, s, &cur->i[1]), s, v);
   p->cant = v[0]; p->dcant = v[1]; p->d2cant = v[2];
   cant_roll(t->b0, v, phi);
   p->phi = phi[0]; p->dphi = phi[1]; p->d2phi = phi[2];
   ch = &t->kappav;
-  fe_chan_eval(ch, fe_chan_find(ch, s, &cur->i[2]), s, v);
+  fe_chanEval(ch, fe_chanFind(ch, s, &cur->i[2]), s, v);
   p->kappav = v[0];
   p->dkappav = v[1];
-  fe_chan_prim(ch, s, &cur->i[2], &P1, &P2);
+  fe_chanPrim(ch, s, &cur->i[2], &P1, &P2);
   p->grade = t->grade0 + P1;
   ch = &t->gauge;
-  fe_chan_eval(ch, fe_chan_find(ch, s, &cur->i[3]), s, v);
+  fe_chanEval(ch, fe_chanFind(ch, s, &cur->i[3]), s, v);
   p->gauge = v[0];
   p->dgauge = v[1];
 }
 
 /* channel value and slope at s */
 static void value_at(const feTrackChannel *ch, double s, int *hint, double v[3]) {
-  fe_chan_eval(ch, fe_chan_find(ch, s, hint), s, v);
+  fe_chanEval(ch, fe_chanFind(ch, s, hint), s, v);
 }
 
 /* terms of one channel: difference, its primitive difference, and their derivatives with s_c */
 static void channel_rel(const feTrackChannel *ch, double s_c, double r_ax, double r_bx, int *hint,
                         double *G, double *P, double *dG, double *dP) {
   double a0, a1, b0, b1, ka[3], kb[3];
-  fe_chan_moments(ch, s_c, r_ax, hint, &a0, &a1);
-  fe_chan_moments(ch, s_c, r_bx, hint, &b0, &b1);
+  fe_chanMoments(ch, s_c, r_ax, hint, &a0, &a1);
+  fe_chanMoments(ch, s_c, r_bx, hint, &b0, &b1);
   value_at(ch, s_c - r_ax, hint, ka);
   value_at(ch, s_c - r_bx, hint, kb);
   *G = a1 - b1;
@@ -367,7 +367,7 @@ static void channel_rel(const feTrackChannel *ch, double s_c, double r_ax, doubl
   *dP = kb[0] - ka[0];
 }
 
-void fe_track_geometric(const feTrack *t, double s_c, double r_ax, double r_bx, feTrackCursor *cur,
+void fe_trackGeometric(const feTrack *t, double s_c, double r_ax, double r_bx, feTrackCursor *cur,
                         feTrackRel *out) {
   feTrackCursor local = { { 0 } };
   if (!cur) cur = &local;
@@ -383,7 +383,7 @@ void fe_track_geometric(const feTrack *t, double s_c, double r_ax, double r_bx, 
   out->dphi = pb[1] - pa[1];
 }
 
-void fe_track_xy(const feTrack *t, double s, double *X, double *Y) {
+void fe_trackXy(const feTrack *t, double s, double *X, double *Y) {
   const double *q = t->knot;
   int n = t->nknot, lo = 0, hi = n - 1;
   if (s <= q[0]) {
@@ -403,10 +403,10 @@ void fe_track_xy(const feTrack *t, double s, double *X, double *Y) {
   *Y = y;
 }
 
-double fe_track_z(const feTrack *t, double s) {
+double fe_trackZ(const feTrack *t, double s) {
   double P1, P2;
-  fe_chan_prim(&t->kappav, s, NULL, &P1, &P2);
-  return t->grade0 * (s - fe_chan_start(&t->kappav)) + P2;
+  fe_chanPrim(&t->kappav, s, NULL, &P1, &P2);
+  return t->grade0 * (s - fe_chanStart(&t->kappav)) + P2;
 }
 
 /* a channel that is zero (or, with any_constant, constant) over all its pieces */
@@ -420,7 +420,7 @@ static int channel_constant(const feTrackChannel *ch, int any_constant) {
   return 1;
 }
 
-int fe_track_is_straight(const feTrack *t) {
+int fe_trackIsStraight(const feTrack *t) {
   return channel_constant(&t->kappa, 0) && channel_constant(&t->cant, 0) &&
          channel_constant(&t->kappav, 0) && channel_constant(&t->gauge, 1) && t->grade0 == 0;
 }

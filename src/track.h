@@ -107,25 +107,25 @@ typedef struct {          // geometry of the track between the two ends of a con
 
 // Builds a track (allocates). FE_OK, or FE_ERROR with a message naming the segment (1-based) and
 // field. On FE_OK err holds "" or a warning (cant above FE_TRACK_WARN_CANT).
-int fe_track_build(feTrack *t, const feTrackSpec *spec, char *err, size_t errlen);
-int fe_track_from_table(feTrack *t, const feTrackTable *tab, char *err, size_t errlen);
-void fe_track_free(feTrack *t);
+int fe_trackBuild(feTrack *t, const feTrackSpec *spec, char *err, size_t errlen);
+int fe_trackFromTable(feTrack *t, const feTrackTable *tab, char *err, size_t errlen);
+void fe_trackFree(feTrack *t);
 
 // Everything at s; cur may be NULL (binary search). No allocation.
-void fe_track_at(const feTrack *t, double s, feTrackCursor *cur, feTrackPoint *p);
+void fe_trackAt(const feTrack *t, double s, feTrackCursor *cur, feTrackPoint *p);
 
 // Geometric terms for a connection at s_c between body a (CoG at s_a = s_c - r_ax) and body b
 // (s_b = s_c - r_bx), from local integrals of kappa and kappa_v over [s_a, s_c] and [s_b, s_c],
 // with their derivatives along the track (velocity terms: V times them).
-void fe_track_geometric(const feTrack *t, double s_c, double r_ax, double r_bx, feTrackCursor *cur,
+void fe_trackGeometric(const feTrack *t, double s_c, double r_ax, double r_bx, feTrackCursor *cur,
                         feTrackRel *out);
 
 // 1 when the track is straight and level with a constant gauge everywhere (no frame terms at all)
-int fe_track_is_straight(const feTrack *t);
+int fe_trackIsStraight(const feTrack *t);
 
 // Global plane position of the centre line (plots, tests): X, Y [m] from (0, 0) at s0.
-void fe_track_xy(const feTrack *t, double s, double *X, double *Y);
+void fe_trackXy(const feTrack *t, double s, double *X, double *Y);
 // Elevation of the centre line [m] from 0 at s0 (small gradients: Z = int gradient ds).
-double fe_track_z(const feTrack *t, double s);
+double fe_trackZ(const feTrack *t, double s);
 
 #endif

@@ -73,8 +73,8 @@ static int append(feTrackChannel *ch, double s0, double s1, double org, const do
   return 0;
 }
 
-int fe_chan_push(feTrackChannel *ch, double s0, double s1, const double coef[FE_CH_NCOEF]) {
-  if (ch->n == 0) {  // placeholder for the extension before s0, filled by fe_chan_finish
+int fe_chanPush(feTrackChannel *ch, double s0, double s1, const double coef[FE_CH_NCOEF]) {
+  if (ch->n == 0) {  // placeholder for the extension before s0, filled by fe_chanFinish
     static const double zero[FE_CH_NCOEF];
     if (append(ch, -HUGE_VAL, s0, s0, zero)) return -1;
   }
@@ -83,7 +83,7 @@ int fe_chan_push(feTrackChannel *ch, double s0, double s1, const double coef[FE_
 
 static double constant_at(const feTrackChannel *ch, int i, double s) {
   double v[3];
-  fe_chan_eval(ch, i, s, v);
+  fe_chanEval(ch, i, s, v);
   return v[0];
 }
 
@@ -99,7 +99,7 @@ static void primitives(feTrackChannel *ch) {
   }
 }
 
-int fe_chan_finish(feTrackChannel *ch) {
+int fe_chanFinish(feTrackChannel *ch) {
   double c[FE_CH_NCOEF] = { 0 };
   if (ch->n == 0) {  // empty channel: zero everywhere
     if (append(ch, -HUGE_VAL, HUGE_VAL, 0, c)) return -1;
@@ -119,16 +119,16 @@ int fe_chan_finish(feTrackChannel *ch) {
   return 0;
 }
 
-void fe_chan_free(feTrackChannel *ch) {
+void fe_chanFree(feTrackChannel *ch) {
   free(ch->brk); free(ch->org); free(ch->coef); free(ch->p1); free(ch->p2);
   memset(ch, 0, sizeof *ch);
 }
 
-double fe_chan_start(const feTrackChannel *ch) {
+double fe_chanStart(const feTrackChannel *ch) {
   return ch->n > 1 ? ch->brk[1] : 0;
 }
 
-int fe_chan_find(const feTrackChannel *ch, double s, int *hint) {
+int fe_chanFind(const feTrackChannel *ch, double s, int *hint) {
   const double *b = ch->brk;
   int i = hint ? *hint : 0;
   if (i < 0 || i >= ch->n) i = 0;
@@ -150,7 +150,7 @@ int fe_chan_find(const feTrackChannel *ch, double s, int *hint) {
   return i;
 }
 
-void fe_chan_eval(const feTrackChannel *ch, int i, double s, double v[3]) {
+void fe_chanEval(const feTrackChannel *ch, int i, double s, double v[3]) {
   const double *c = piece(ch, i);
   double t = s - ch->org[i];
   v[0] = c[0] + t * (c[1] + t * (c[2] + t * c[3]));
@@ -165,9 +165,9 @@ void fe_chan_eval(const feTrackChannel *ch, int i, double s, double v[3]) {
   }
 }
 
-void fe_chan_moments(const feTrackChannel *ch, double s, double r, int *hint, double *m0, double *m1) {
+void fe_chanMoments(const feTrackChannel *ch, double s, double r, int *hint, double *m0, double *m1) {
   double p = s - r, lo = r > 0 ? p : s, hi = r > 0 ? s : p;
-  int i = fe_chan_find(ch, lo, hint);
+  int i = fe_chanFind(ch, lo, hint);
   if (hi <= ch->brk[i + 1]) {  // one piece: the length is r itself
     piece_int(piece(ch, i), p - ch->org[i], r, m0, m1);
     return;
@@ -191,8 +191,8 @@ void fe_chan_moments(const feTrackChannel *ch, double s, double r, int *hint, do
   *m1 = a1;
 }
 
-void fe_chan_prim(const feTrackChannel *ch, double s, int *hint, double *P1, double *P2) {
-  int i = fe_chan_find(ch, s, hint);
+void fe_chanPrim(const feTrackChannel *ch, double s, int *hint, double *P1, double *P2) {
+  int i = fe_chanFind(ch, s, hint);
   double t = s - ch->org[i], q0, q1;
   piece_int(piece(ch, i), 0, t, &q0, &q1);
   *P1 = ch->p1[i] + q0;

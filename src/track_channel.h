@@ -19,24 +19,24 @@ typedef struct {
 
 // building (allocates): pieces are appended in order of s; finish adds the extensions and primitives.
 // Returns 0, or -1 when out of memory.
-int fe_chan_push(feTrackChannel *ch, double s0, double s1, const double coef[FE_CH_NCOEF]);
-int fe_chan_finish(feTrackChannel *ch);
-void fe_chan_free(feTrackChannel *ch);
+int fe_chanPush(feTrackChannel *ch, double s0, double s1, const double coef[FE_CH_NCOEF]);
+int fe_chanFinish(feTrackChannel *ch);
+void fe_chanFree(feTrackChannel *ch);
 
 // start of the described range (the first finite break) [m]
-double fe_chan_start(const feTrackChannel *ch);
+double fe_chanStart(const feTrackChannel *ch);
 
 // index of the piece holding s; *hint (may be NULL) is the piece of the previous query, updated
-int fe_chan_find(const feTrackChannel *ch, double s, int *hint);
+int fe_chanFind(const feTrackChannel *ch, double s, int *hint);
 
 // value, first and second derivatives at s in piece i: v[0..2]
-void fe_chan_eval(const feTrackChannel *ch, int i, double s, double v[3]);
+void fe_chanEval(const feTrackChannel *ch, int i, double s, double v[3]);
 
 // local integrals from the point s - r to s (r of either sign):
 //   *m0 = integral of v(u) du, *m1 = integral of (s - u) v(u) du, both over [s - r, s] (oriented)
-void fe_chan_moments(const feTrackChannel *ch, double s, double r, int *hint, double *m0, double *m1);
+void fe_chanMoments(const feTrackChannel *ch, double s, double r, int *hint, double *m0, double *m1);
 
 // primitives from the first finite break: P1(s) = int v, P2(s) = int P1 (accumulated; plots, heading)
-void fe_chan_prim(const feTrackChannel *ch, double s, int *hint, double *P1, double *P2);
+void fe_chanPrim(const feTrackChannel *ch, double s, int *hint, double *P1, double *P2);
 
 #endif

@@ -1,5 +1,5 @@
 /* The track frame stage of the step (see track_frame.h and doc/track.md §6). Frames and geometric
-   terms are evaluated exactly (fe_track_at, fe_track_geometric) every track_refresh metres and
+   terms are evaluated exactly (fe_trackAt, fe_trackGeometric) every track_refresh metres and
    advanced by Taylor steps with their exact derivatives in between, so they cost a fraction of a
    step and stay continuous through segment joints. */
 #include <math.h>
@@ -17,7 +17,7 @@ static double body_s(const feModel *m, const feData *d, int i) {
 static void exact_frames(const feModel *m, feData *d) {
   for (int i = 1; i < m->nbody; i++) {
     feTrackPoint p;
-    fe_track_at(d->run.track, body_s(m, d, i), (feTrackCursor *)(void *)(d->body_cursor + 4 * i), &p);
+    fe_trackAt(d->run.track, body_s(m, d, i), (feTrackCursor *)(void *)(d->body_cursor + 4 * i), &p);
     double *f = d->body_frame0 + FE_NFRAME * i;
     f[FE_F_KAPPA] = p.kappa;
     f[FE_F_DKAPPA] = p.dkappa;
@@ -34,7 +34,7 @@ static void exact_frames(const feModel *m, feData *d) {
     int a = m->conn_body[2 * c];
     double s_c = d->run.s_start + d->dist + m->body_pos[3 * a] + m->conn_ra[3 * c];
     feTrackRel r;
-    fe_track_geometric(d->run.track, s_c, m->conn_ra[3 * c], m->conn_rb[3 * c],
+    fe_trackGeometric(d->run.track, s_c, m->conn_ra[3 * c], m->conn_rb[3 * c],
                        (feTrackCursor *)(void *)(d->conn_cursor + 4 * c), &r);
     double *g = d->conn_geo0 + FE_NGEO * c;
     g[FE_G_Y] = r.y; g[FE_G_Z] = r.z; g[FE_G_PSI] = r.psi; g[FE_G_GRADE] = r.grade; g[FE_G_PHI] = r.phi;
@@ -128,7 +128,7 @@ void fe_trackRails(const feModel *m, feData *d, int w, double rail[2][2], double
   }
   if (d->run.irr) {
     feIrrPoint p;
-    fe_irr_at(d->run.irr, body_s(m, d, b), &d->irr_hint[w], &p);
+    fe_irrAt(d->run.irr, body_s(m, d, b), &d->irr_hint[w], &p);
     double V = d->speed, f, df;
     fade_in(d, &f, &df);
     rail[0][0] += f * p.yl; rail[0][1] += f * p.zl;

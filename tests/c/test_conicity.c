@@ -32,26 +32,26 @@ static void cone_gives_its_conicity(void) {
   double y[201], dr[201];
   for (int i = 0; i < 201; i++) { y[i] = -0.01 + 1e-4 * i; dr[i] = 2 * 0.15 * y[i]; }
   feDeltaR d;
-  CHECK(fe_deltar_init(&d, y, dr, 201, err, sizeof err) == 0);
+  CHECK(fe_deltarInit(&d, y, dr, 201, err, sizeof err) == 0);
   for (double a = 0.001; a < 0.0095; a += 0.002) {
     double t;
-    CHECK(fe_conicity_en15302(&d, a, &t) == 0);
+    CHECK(fe_conicityEn15302(&d, a, &t) == 0);
     NEAR(t, 0.15, 1e-4);
   }
   double t;
-  CHECK(fe_conicity_en15302(&d, 0.0101, &t) == FE_ERROR);  /* cycle leaves the table */
-  fe_deltar_free(&d);
+  CHECK(fe_conicityEn15302(&d, 0.0101, &t) == FE_ERROR);  /* cycle leaves the table */
+  fe_deltarFree(&d);
 }
 
 static void flat_delta_r_has_zero_conicity(void) {
   double y[] = { -0.01, -0.002, 0.002, 0.01 }, dr[] = { -0.002, 0, 0, 0.002 }, t = 1;
   feDeltaR d;
-  CHECK(fe_deltar_init(&d, y, dr, 4, err, sizeof err) == 0);
-  CHECK(fe_conicity_en15302(&d, 0.0015, &t) == 0);
+  CHECK(fe_deltarInit(&d, y, dr, 4, err, sizeof err) == 0);
+  CHECK(fe_conicityEn15302(&d, 0.0015, &t) == 0);
   NEAR(t, 0, 1e-12);
-  CHECK(fe_conicity_en15302(&d, 0.004, &t) == 0);
+  CHECK(fe_conicityEn15302(&d, 0.004, &t) == 0);
   CHECK(t > 0);
-  fe_deltar_free(&d);
+  fe_deltarFree(&d);
 }
 
 /* the method on the standard's own Δr tables reproduces the reference conicity */
@@ -66,12 +66,12 @@ static void reference_delta_r_gives_reference_conicity(void) {
     if (!CHECK(n > 100 && na > 60)) return;
     for (int i = 0; i < n; i++) { c[0][i] *= 1e-3; c[1][i] *= 1e-3; }
     feDeltaR d;
-    CHECK(fe_deltar_init(&d, c[0], c[1], n, err, sizeof err) == 0);
+    CHECK(fe_deltarInit(&d, c[0], c[1], n, err, sizeof err) == 0);
     int tested = 0, worst = 0;
     double dev = 0;
     for (int i = 0; i < na; i++) {
       double t;
-      if (fe_conicity_en15302(&d, r[0][i] * 1e-3, &t)) continue;  /* the table ends at 6.8 / 7.1 mm */
+      if (fe_conicityEn15302(&d, r[0][i] * 1e-3, &t)) continue;  /* the table ends at 6.8 / 7.1 mm */
       tested++;
       if (fabs(t - r[1][i]) > dev) { dev = fabs(t - r[1][i]); worst = i; }
     }
@@ -79,7 +79,7 @@ static void reference_delta_r_gives_reference_conicity(void) {
            dev, r[0][worst]);
     CHECK(tested >= 58);
     CHECK(dev < 0.001);  /* the reference values are printed to 3 decimals */
-    fe_deltar_free(&d);
+    fe_deltarFree(&d);
   }
 }
 
@@ -91,13 +91,13 @@ static int build_case(int e, feProfile *w, feProfile *rail, feWheelRail *g) {
   const char *W = "ABHI";
   char f[64];
   snprintf(f, sizeof f, "en15302/profile_RUIC519%c.txt", W[e - 1]);
-  if (fe_profile_load(w, data_path(f), &(feProfileOpts){ .kind = FE_WHEEL, .unit_mm = 1 }, err, sizeof err)) return -1;
-  if (fe_profile_load(rail, data_path("en15302/profile_SUIC519A.txt"),
+  if (fe_profileLoad(w, data_path(f), &(feProfileOpts){ .kind = FE_WHEEL, .unit_mm = 1 }, err, sizeof err)) return -1;
+  if (fe_profileLoad(rail, data_path("en15302/profile_SUIC519A.txt"),
                       &(feProfileOpts){ .kind = FE_RAIL, .unit_mm = 1, .top_at_origin = 1 }, err, sizeof err)) return -1;
   feWheelRailSpec s = { .wheel = { w, w }, .rail = { rail, rail }, .gauge = 1.435, .flange_back = 1.360,
                         .r0 = { 0.46, 0.46 }, .dy_max = 0.0085, .ddy = 1e-5, .rigid_only = 1, .no_roll = 1,
                         .r_band = 1e-6 };
-  return fe_wheelrail_build(g, &s, err, sizeof err);
+  return fe_wheelrailBuild(g, &s, err, sizeof err);
 }
 
 /* the points that miss, measured and explained in doc/contact_geometry.md (|y| in mm; both signs miss) */
@@ -115,7 +115,7 @@ static void check_delta_r(int e, const feWheelRail *g, double c[4][200], int n) 
   int miss = 0, jumps = 0, jump_miss = 0, unknown = 0;
   double worst = 0, worst_jump = 0;
   for (int i = 0; i < n; i++) {
-    double d = fabs(fe_wheelrail_delta_r(g, c[0][i] * 1e-3) * 1e3 - c[1][i]);
+    double d = fabs(fe_wheelrailDeltaR(g, c[0][i] * 1e-3) * 1e3 - c[1][i]);
     int near_jump = (i > 0 && fabs(c[1][i] - c[1][i - 1]) > 0.5) || (i + 1 < n && fabs(c[1][i + 1] - c[1][i]) > 0.5);
     if (near_jump) {
       jumps++;
@@ -136,11 +136,11 @@ static void check_delta_r(int e, const feWheelRail *g, double c[4][200], int n) 
 
 static void check_conicity(int e, const feWheelRail *g, double r[4][200], int na) {
   feDeltaR d;
-  CHECK(fe_deltar_from_wheelrail(&d, g, err, sizeof err) == 0);
+  CHECK(fe_deltarFromWheelrail(&d, g, err, sizeof err) == 0);
   int out = 0, unknown = 0;
   for (int i = 0; i < na; i++) {
     double t = -1;
-    fe_conicity_en15302(&d, r[0][i] * 1e-3, &t);
+    fe_conicityEn15302(&d, r[0][i] * 1e-3, &t);
     if (t <= r[2][i] + 5e-4 && t >= r[3][i] - 5e-4) continue;  /* the band is printed to 3 decimals */
     out++;
     unknown += !known_band_miss(e, r[0][i]);
@@ -149,7 +149,7 @@ static void check_conicity(int e, const feWheelRail *g, double r[4][200], int na
   }
   printf("# E%d: tan ge inside the band at %d of %d amplitudes\n", e, na - out, na);
   CHECK(unknown == 0);
-  fe_deltar_free(&d);
+  fe_deltarFree(&d);
 }
 
 static void en15302_cases_from_profiles(void) {
@@ -168,9 +168,9 @@ static void en15302_cases_from_profiles(void) {
     CHECK(n > 100 && na > 60);
     check_delta_r(e, &g, c, n);
     check_conicity(e, &g, r, na);
-    fe_wheelrail_free(&g);
-    fe_profile_free(&w);
-    fe_profile_free(&rail);
+    fe_wheelrailFree(&g);
+    fe_profileFree(&w);
+    fe_profileFree(&rail);
   }
 }
 
@@ -186,55 +186,55 @@ static void e5_offset_cycle_and_the_table_reach(void) {
   feWheelRail g;
   NEED_DATA("en15302/profile_RUIC519A.txt");
   NEED_DATA("en15302/profile_SUIC519A.txt");
-  if (!CHECK(fe_profile_load(&w, data_path("en15302/profile_RUIC519A.txt"),
+  if (!CHECK(fe_profileLoad(&w, data_path("en15302/profile_RUIC519A.txt"),
                              &(feProfileOpts){ .kind = FE_WHEEL, .unit_mm = 1 }, err, sizeof err) == 0)) return;
-  if (!CHECK(fe_profile_load(&rail, data_path("en15302/profile_SUIC519A.txt"),
+  if (!CHECK(fe_profileLoad(&rail, data_path("en15302/profile_SUIC519A.txt"),
                              &(feProfileOpts){ .kind = FE_RAIL, .unit_mm = 1, .top_at_origin = 1 }, err, sizeof err) == 0)) return;
   feWheelRailSpec s = { .wheel = { &w, &w }, .rail = { &rail, &rail }, .gauge = 1.435, .flange_back = 1.360,
                         .r0 = { 0.459, 0.460 }, .dy_max = 0.0085, .ddy = 1e-5, .rigid_only = 1, .no_roll = 1,
                         .r_band = 1e-6 };
-  if (!CHECK(fe_wheelrail_build(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
+  if (!CHECK(fe_wheelrailBuild(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
   feDeltaR d;
-  CHECK(fe_deltar_from_wheelrail(&d, &g, err, sizeof err) == 0);
+  CHECK(fe_deltarFromWheelrail(&d, &g, err, sizeof err) == 0);
   NEAR(d.y[d.n / 2], 0, 1e-12);                 /* the centre node, y = 0: Δr = -1 mm there */
   NEAR(d.dr[d.n / 2], -1e-3, 1e-6);
   for (int i = 0; i < (int)(sizeof ref / sizeof ref[0]); i++) {
     double t = -1, tol = fmin(0.05, 0.5 * ref[i][1]);
-    CHECK(fe_conicity_en15302(&d, ref[i][0] * 1e-3, &t) == 0);
+    CHECK(fe_conicityEn15302(&d, ref[i][0] * 1e-3, &t) == 0);
     printf("# E5 amplitude %.1f mm: tan ge %.4f, reference %.3f\n", ref[i][0], t, ref[i][1]);
     NEAR(t, ref[i][1], tol);
   }
-  double t = -1, reach = fe_conicity_reach(&d);
+  double t = -1, reach = fe_conicityReach(&d);
   printf("# E5 with Δr over ±8.5 mm: cycles fit up to %.3f mm amplitude\n", reach * 1e3);
-  CHECK(fe_conicity_en15302(&d, 0.0082, &t) == FE_ERROR);   /* was 0 with tan ge = 0 */
+  CHECK(fe_conicityEn15302(&d, 0.0082, &t) == FE_ERROR);   /* was 0 with tan ge = 0 */
   CHECK(reach > 0.0075 && reach < 0.0082);
-  CHECK(fe_conicity_en15302(&d, reach * (1 - 1e-6), &t) == 0 && t > 0.6);
-  CHECK(fe_conicity_en15302(&d, reach * (1 + 1e-3), &t) == FE_ERROR);
-  fe_deltar_free(&d);
-  fe_wheelrail_free(&g);
-  fe_profile_free(&w);
-  fe_profile_free(&rail);
+  CHECK(fe_conicityEn15302(&d, reach * (1 - 1e-6), &t) == 0 && t > 0.6);
+  CHECK(fe_conicityEn15302(&d, reach * (1 + 1e-3), &t) == FE_ERROR);
+  fe_deltarFree(&d);
+  fe_wheelrailFree(&g);
+  fe_profileFree(&w);
+  fe_profileFree(&rail);
 }
 
 /* r_band: on a cone (z linear in y) the band mean of the radius is the radius at the rigid point */
 static void band_radius_on_a_cone_is_the_point_radius(void) {
   feProfile w, rail;
   feWheelRail g0, g1;
-  CHECK(fe_profile_cone(&w, 0.05, 0.46, -0.035, 1.2, err, sizeof err) == 0);
-  CHECK(fe_profile_uic60(&rail, 1.0 / 40, err, sizeof err) == 0);
+  CHECK(fe_profileCone(&w, 0.05, 0.46, -0.035, 1.2, err, sizeof err) == 0);
+  CHECK(fe_profileUic60(&rail, 1.0 / 40, err, sizeof err) == 0);
   feWheelRailSpec s = { .wheel = { &w, &w }, .rail = { &rail, &rail }, .dy_max = 0.004, .ddy = 5e-4,
                         .rigid_only = 1, .no_roll = 1 };
-  CHECK(fe_wheelrail_build(&g0, &s, err, sizeof err) == 0);
+  CHECK(fe_wheelrailBuild(&g0, &s, err, sizeof err) == 0);
   s.r_band = 1e-6;
-  CHECK(fe_wheelrail_build(&g1, &s, err, sizeof err) == 0);
+  CHECK(fe_wheelrailBuild(&g1, &s, err, sizeof err) == 0);
   double dev = 0;
   for (int i = 0; i < g0.ndy; i++) dev = fmax(dev, fabs(g1.rig[i].dr - g0.rig[i].dr));
   printf("# cone 1:20 on 60E1 1:40, |y| <= 4 mm: Δr with r_band 1 µm differs by %.2e mm at most\n", dev * 1e3);
   CHECK(dev < 1e-9);
-  fe_wheelrail_free(&g0);
-  fe_wheelrail_free(&g1);
-  fe_profile_free(&w);
-  fe_profile_free(&rail);
+  fe_wheelrailFree(&g0);
+  fe_wheelrailFree(&g1);
+  fe_profileFree(&w);
+  fe_profileFree(&rail);
 }
 
 int main(void) {

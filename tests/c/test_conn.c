@@ -365,7 +365,7 @@ static void test_tables(void) {
   drive(&r, q2, v); NEAR_REL(element_force(&r, 0, n, 0), -70e3, 1e-12);
   drive(&r, q3, v); NEAR_REL(element_force(&r, 0, n, 0), 130e3, 1e-12);
   double k6[6];
-  fe_conn_table_spring_stiffness(r.m.conn_par, k6);
+  fe_connTableSpringStiffness(r.m.conn_par, k6);
   NEAR_REL(k6[2], 3e6, 1e-12);                // largest slope
   rig_free(&r);
   c.type = FE_CONN_TABLE_DAMPER;              // same table read as force against velocity

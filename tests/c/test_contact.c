@@ -20,9 +20,9 @@ typedef struct {
 
 static int pair_build(Pair *p) {
   memset(p, 0, sizeof(*p));
-  if (fe_profile_s1002(&p->wheel, err, sizeof err) || fe_profile_uic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
+  if (fe_profileS1002(&p->wheel, err, sizeof err) || fe_profileUic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
   feWheelRailSpec s = { .wheel = { &p->wheel, &p->wheel }, .rail = { &p->rail, &p->rail }, .dy_max = 0.020 };
-  if (fe_wheelrail_build(&p->geo, &s, err, sizeof err)) return -1;
+  if (fe_wheelrailBuild(&p->geo, &s, err, sizeof err)) return -1;
   p->geop = &p->geo;
   fe_contactDefaults(&p->c);
   p->c.nwheelset = 1;
@@ -32,9 +32,9 @@ static int pair_build(Pair *p) {
 }
 
 static void pair_free(Pair *p) {
-  fe_wheelrail_free(&p->geo);
-  fe_profile_free(&p->wheel);
-  fe_profile_free(&p->rail);
+  fe_wheelrailFree(&p->geo);
+  fe_profileFree(&p->wheel);
+  fe_profileFree(&p->rail);
 }
 
 static void wheels(const Pair *p, const double q[6], feWheelResult r[2]) {
@@ -146,7 +146,7 @@ static void sweep_under_load_is_continuous(void) {
     double yaw = k ? 5e-3 : 0, worst = 0, worst_jump = 0, at = 0, at_jump = 0;
     double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
     feRigid rg;
-    fe_wheelrail_rigid_solve(&p.geo, q[1], &rg);
+    fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
     q[2] = rg.z - 1e-4;
     q[3] = rg.phi;
     feWheelResult prev[2], r[2];
@@ -183,7 +183,7 @@ static void normal_damping_is_bounded_by_the_elastic_force(void) {
   Pair p;
   if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
   feRigid rg;
-  fe_wheelrail_rigid_solve(&p.geo, 0, &rg);
+  fe_wheelrailRigidSolve(&p.geo, 0, &rg);
   double q[6] = { 0, 0, rg.z - 2e-6, rg.phi, 0, 0 };
   static const double still[6] = { 0 };
   feWheelsetKin k = { .q = q, .v = still, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
@@ -212,19 +212,19 @@ static void zone_indentation_limits(void) {
   z.pen = 5e-5;
   z.depth = z.depth2 = 0;
   z.share = z.share2 = 1;
-  NEAR(fe_zone_indentation(&z), 5e-5, 1e-18);          /* alone: the geometric indentation */
+  NEAR(fe_zoneIndentation(&z), 5e-5, 1e-18);          /* alone: the geometric indentation */
   z.share = 0;
-  NEAR(fe_zone_indentation(&z), 0, 1e-18);             /* born at its saddle */
+  NEAR(fe_zoneIndentation(&z), 0, 1e-18);             /* born at its saddle */
   z.depth = z.depth2 = 2e-5;
   z.share = 1;
-  NEAR(fe_zone_indentation(&z), 5e-5, 1e-18);          /* its neighbour gone */
+  NEAR(fe_zoneIndentation(&z), 5e-5, 1e-18);          /* its neighbour gone */
   z.share = 0.5;
-  double half = fe_zone_indentation(&z);
+  double half = fe_zoneIndentation(&z);
   CHECK(half > 2e-5 && half < 5e-5);
   z.pen = 1.5e-5;
-  NEAR(fe_zone_indentation(&z), 1.5e-5, 1e-18);        /* below the saddle: its own */
+  NEAR(fe_zoneIndentation(&z), 1.5e-5, 1e-18);        /* below the saddle: its own */
   z.weight = 0.25;
-  NEAR(fe_zone_indentation(&z), 0.25 * 1.5e-5, 1e-18); /* faded in a blend */
+  NEAR(fe_zoneIndentation(&z), 0.25 * 1.5e-5, 1e-18); /* faded in a blend */
 }
 
 int main(void) {

@@ -21,7 +21,7 @@ static void test_errors(void) {
   CHECK(fe_creep(FE_CREEP_POLACH, &in, &r) == FE_CREEP_EINPUT);
   in = base();
   CHECK(fe_creep((feCreepLaw)99, &in, &r) == FE_CREEP_ELAW);
-  CHECK(fe_creep_strerror(FE_CREEP_ELAW)[0] != 0);
+  CHECK(fe_creepStrerror(FE_CREEP_ELAW)[0] != 0);
   in.N = 0;   /* no contact: zero forces, coefficients still reported */
   in.xi = 0.01;
   CHECK(fe_creep(FE_CREEP_FASTSIM, &in, &r) == FE_CREEP_OK);
@@ -76,17 +76,17 @@ static void test_backward(void) {
 
 static void test_reference_speed(void) {
   double vm = 0.2;
-  NEAR(fe_creepage_reference_speed(0, vm), vm, 1e-15);
-  NEAR(fe_creepage_reference_speed(30, vm), 30, 1e-15);
-  NEAR(fe_creepage_reference_speed(-30, vm), 30, 1e-15);
-  NEAR(fe_creepage_reference_speed(2 * vm, vm), 2 * vm, 1e-15);
-  NEAR(fe_creepage_reference_speed(0, 0), FE_CREEP_VMIN, 1e-15);
+  NEAR(fe_creepageReferenceSpeed(0, vm), vm, 1e-15);
+  NEAR(fe_creepageReferenceSpeed(30, vm), 30, 1e-15);
+  NEAR(fe_creepageReferenceSpeed(-30, vm), 30, 1e-15);
+  NEAR(fe_creepageReferenceSpeed(2 * vm, vm), 2 * vm, 1e-15);
+  NEAR(fe_creepageReferenceSpeed(0, 0), FE_CREEP_VMIN, 1e-15);
   /* C1 at |V| = 2 vmin: the quadratic arrives with slope 1 */
-  double e = 1e-7, s1 = (fe_creepage_reference_speed(2 * vm, vm) - fe_creepage_reference_speed(2 * vm - e, vm)) / e;
+  double e = 1e-7, s1 = (fe_creepageReferenceSpeed(2 * vm, vm) - fe_creepageReferenceSpeed(2 * vm - e, vm)) / e;
   NEAR(s1, 1, 1e-6);
-  NEAR(fe_creepage_backward_weight(10, vm), 0, 1e-15);
-  NEAR(fe_creepage_backward_weight(-10, vm), 1, 1e-15);
-  NEAR(fe_creepage_backward_weight(0, vm), 0.5, 1e-15);
+  NEAR(fe_creepageBackwardWeight(10, vm), 0, 1e-15);
+  NEAR(fe_creepageBackwardWeight(-10, vm), 1, 1e-15);
+  NEAR(fe_creepageBackwardWeight(0, vm), 0.5, 1e-15);
   feCreepInput in = base();
   fe_creepages(0.01, -0.02, 0.5, -10, vm, &in);
   NEAR(in.xi, 1e-3, 1e-15);

@@ -31,7 +31,7 @@ static void test_table_nu028(void) {
   double worst = 0;
   for (int i = 0; i < 19; i++) {
     feKalkerCoef k;
-    CHECK(fe_kalker_coef(REF[i][0], 0.28, &k) == FE_CREEP_OK);
+    CHECK(fe_kalkerCoef(REF[i][0], 0.28, &k) == FE_CREEP_OK);
     double c[4] = {k.C11, k.C22, k.C23, k.C33};
     for (int j = 0; j < 4; j++) {
       NEAR_REL(c[j], REF[i][1 + j], 1e-3);   /* the reference is rounded to 4 digits */
@@ -44,7 +44,7 @@ static void test_table_nu028(void) {
 static void test_table_nu025(void) {
   for (int i = 0; i < 19; i++) {
     feKalkerCoef k;
-    fe_kalker_coef(REF[i][0], 0.25, &k);
+    fe_kalkerCoef(REF[i][0], 0.25, &k);
     NEAR_REL(k.C11, REF[i][5], 1e-9);
     NEAR_REL(k.C22, REF[i][6], 1e-9);
     NEAR_REL(k.C23, REF[i][7], 1e-9);
@@ -58,7 +58,7 @@ static void test_contact_runs(void) {
     {1.0, 4.251, 3.736, 1.482, 1.207}, {0.5, 3.770, 3.054, 0.942, 1.998}, {2.0, 5.251, 5.033, 2.662, 0.845}};
   for (int i = 0; i < 3; i++) {
     feKalkerCoef k;
-    fe_kalker_coef(run[i][0], 0.28, &k);
+    fe_kalkerCoef(run[i][0], 0.28, &k);
     NEAR_REL(k.C11, run[i][1], 0.013);
     NEAR_REL(k.C22, run[i][2], 0.013);
     NEAR_REL(k.C23, run[i][3], 0.013);
@@ -70,33 +70,33 @@ static void test_asymptotes(void) {
   const double nu = 0.28;
   feKalkerCoef k, lo, hi;
   /* a << b: C11 -> pi^2/(4(1-nu)), C22 -> pi^2/4 (Kalker) */
-  fe_kalker_coef(1e-4, nu, &k);
+  fe_kalkerCoef(1e-4, nu, &k);
   NEAR_REL(k.C11, M_PI * M_PI / (4 * (1 - nu)), 1e-3);
   NEAR_REL(k.C22, M_PI * M_PI / 4, 1e-3);
   /* a >> b: C23 -> 2 pi/(3 g^1.5 ((1-nu) L - 2 + 4 nu)), L = ln(16/g^2) */
   double g = 1e-4, L = log(16 / (g * g));
-  fe_kalker_coef(1 / g, nu, &k);
+  fe_kalkerCoef(1 / g, nu, &k);
   NEAR_REL(k.C23, 2 * M_PI / (3 * pow(g, 1.5) * ((1 - nu) * L - 2 + 4 * nu)), 2e-3);
   /* continuous where the table meets the asymptotes, on both sides */
   for (int side = 0; side < 2; side++) {
-    fe_kalker_coef(side ? 1 / 0.0999999 : 0.0999999, nu, &lo);
-    fe_kalker_coef(side ? 1 / 0.1000001 : 0.1000001, nu, &hi);
+    fe_kalkerCoef(side ? 1 / 0.0999999 : 0.0999999, nu, &lo);
+    fe_kalkerCoef(side ? 1 / 0.1000001 : 0.1000001, nu, &hi);
     NEAR_REL(lo.C11, hi.C11, 1e-5);
     NEAR_REL(lo.C22, hi.C22, 1e-5);
     NEAR_REL(lo.C23, hi.C23, 1e-5);
     NEAR_REL(lo.C33, hi.C33, 1e-5);
   }
-  CHECK(fe_kalker_coef(0, nu, &k) == FE_CREEP_EINPUT);
-  CHECK(fe_kalker_coef(1, 0.6, &k) == FE_CREEP_EINPUT);
+  CHECK(fe_kalkerCoef(0, nu, &k) == FE_CREEP_EINPUT);
+  CHECK(fe_kalkerCoef(1, 0.6, &k) == FE_CREEP_EINPUT);
 }
 
 static void test_smooth_between_nodes(void) {
   /* monotone in a/b between the nodes (C11, C22, C23 grow with a/b, C33 falls) */
   feKalkerCoef p, k;
-  fe_kalker_coef(0.05, 0.28, &p);
+  fe_kalkerCoef(0.05, 0.28, &p);
   int mono = 1;
   for (double r = 0.05; r < 20; r *= 1.01) {
-    fe_kalker_coef(r, 0.28, &k);
+    fe_kalkerCoef(r, 0.28, &k);
     mono &= k.C11 >= p.C11 && k.C22 >= p.C22 && k.C23 >= p.C23 && k.C33 <= p.C33;
     p = k;
   }

@@ -45,7 +45,7 @@ static void test_eps_one(void) {
   feCreepInput in = base();
   feCreepResult p;
   feKalkerCoef k;
-  fe_kalker_coef(in.a / in.b, in.nu, &k);
+  fe_kalkerCoef(in.a / in.b, in.nu, &k);
   in.kA = in.kS = 1.0;
   in.xi = 4 * in.N * in.mu / (in.G * M_PI * in.a * in.b * k.C11);
   fe_creep(FE_CREEP_POLACH, &in, &p);
@@ -76,9 +76,9 @@ static void test_saturation_monotonic(void) {
 
 static void test_friction(void) {
   /* mu = mu0 ((1 - A) e^{-B w} + A): mu0 at w = 0, A mu0 for large w (dry: 0.55, 0.40, 0.60) */
-  NEAR(fe_polach_friction(0.55, 0.4, 0.6, 0), 0.55, 1e-15);
-  NEAR(fe_polach_friction(0.55, 0.4, 0.6, 1e3), 0.22, 1e-15);
-  NEAR(fe_polach_friction(0.55, 0.4, 0.6, 1), 0.55 * (0.6 * exp(-0.6) + 0.4), 1e-15);
+  NEAR(fe_polachFriction(0.55, 0.4, 0.6, 0), 0.55, 1e-15);
+  NEAR(fe_polachFriction(0.55, 0.4, 0.6, 1e3), 0.22, 1e-15);
+  NEAR(fe_polachFriction(0.55, 0.4, 0.6, 1), 0.55 * (0.6 * exp(-0.6) + 0.4), 1e-15);
 }
 
 int main(void) {

@@ -29,9 +29,9 @@ static const char *write_tmp(const char *text) {
 static void test_conventions(void) {
   double s[2] = { 0, 1 }, v[8] = { 0.001, 0.002, 0.004, 0.006, 0.001, 0.002, 0.004, 0.006 };
   feIrregularity irr;
-  CHECK(fe_irr_make(&irr, 2, s, v, FE_IRR_COLS_COMBINED, 0, err, sizeof err) == FE_OK);
+  CHECK(fe_irrMake(&irr, 2, s, v, FE_IRR_COLS_COMBINED, 0, err, sizeof err) == FE_OK);
   feIrrPoint p;
-  fe_irr_at(&irr, 0.5, NULL, &p);
+  fe_irrAt(&irr, 0.5, NULL, &p);
   NEAR(p.yl, 0.001 + 0.003, 1e-15);
   NEAR(p.yr, 0.001 - 0.003, 1e-15);
   NEAR(p.zl, 0.002 - 0.002, 1e-15);
@@ -40,11 +40,11 @@ static void test_conventions(void) {
   NEAR(p.level, 0.002, 1e-15);
   NEAR(p.cross, 0.004, 1e-15);
   NEAR(p.gauge, 0.006, 1e-15);
-  fe_irr_at(&irr, -0.1, NULL, &p);    // outside: ideal track
+  fe_irrAt(&irr, -0.1, NULL, &p);    // outside: ideal track
   CHECK(p.yl == 0 && p.gauge == 0);
-  fe_irr_at(&irr, 1.1, NULL, &p);
+  fe_irrAt(&irr, 1.1, NULL, &p);
   CHECK(p.zr == 0 && p.level == 0);
-  fe_irr_free(&irr);
+  fe_irrFree(&irr);
 }
 
 /* linear: exact on linear data, slopes per interval; cubic: a sine to 1e-5 of its amplitude */
@@ -59,22 +59,22 @@ static void test_interpolation(void) {
     v[4 * i + 2] = v[4 * i + 3] = 0;
   }
   feIrregularity lin, cub;
-  CHECK(fe_irr_make(&lin, n, s, v, FE_IRR_COLS_RAILS, 0, err, sizeof err) == FE_OK);
-  CHECK(fe_irr_make(&cub, n, s, v, FE_IRR_COLS_RAILS, 1, err, sizeof err) == FE_OK);
+  CHECK(fe_irrMake(&lin, n, s, v, FE_IRR_COLS_RAILS, 0, err, sizeof err) == FE_OK);
+  CHECK(fe_irrMake(&cub, n, s, v, FE_IRR_COLS_RAILS, 1, err, sizeof err) == FE_OK);
   CHECK(lin.ds == 0);
   double worst = 0, worstd = 0;
   int hint = 0;
   for (double x = 1; x < 99; x += 0.377) {
     feIrrPoint p, q;
-    fe_irr_at(&lin, x, &hint, &p);
-    fe_irr_at(&cub, x, NULL, &q);
+    fe_irrAt(&lin, x, &hint, &p);
+    fe_irrAt(&cub, x, NULL, &q);
     CHECK(fabs(p.yr - 2e-3 * x) < 1e-15 && fabs(p.dyr - 2e-3) < 1e-12);
     worst = fmax(worst, fabs(q.yl - 1e-3 * sin(2 * M_PI / L * x)));
     worstd = fmax(worstd, fabs(q.dyl - 1e-3 * 2 * M_PI / L * cos(2 * M_PI / L * x)));
   }
   printf("# cubic on a 20 m sine sampled at 0.25 m: error %.3g m, slope %.3g\n", worst, worstd);
   CHECK(worst < 1e-3 * 1e-4 && worstd < 1e-3 * 1e-3);
-  fe_irr_free(&lin); fe_irr_free(&cub);
+  fe_irrFree(&lin); fe_irrFree(&cub);
   free(s); free(v);
 }
 
@@ -88,19 +88,19 @@ static void test_read(void) {
                             "# a remark\n"
                             "1.0 0 0 0 1e1\n");
   feIrregularity irr;
-  CHECK(fe_irr_read(&irr, p, NULL, err, sizeof err) == FE_OK);
+  CHECK(fe_irrRead(&irr, p, NULL, err, sizeof err) == FE_OK);
   CHECK(irr.n == 3 && irr.ds == 0.5);
   feIrrPoint q;
-  fe_irr_at(&irr, 0.25, NULL, &q);
+  fe_irrAt(&irr, 0.25, NULL, &q);
   NEAR(q.yl, 0, 1e-18);
-  fe_irr_at(&irr, 1.0, NULL, &q);
+  fe_irrAt(&irr, 1.0, NULL, &q);
   NEAR(q.zr, 0.010, 1e-18);
-  fe_irr_free(&irr);
+  fe_irrFree(&irr);
   feIrrOptions o = { .unit = FE_IRR_UNIT_M };     // the option wins over the header
-  CHECK(fe_irr_read(&irr, p, &o, err, sizeof err) == FE_OK);
-  fe_irr_at(&irr, 1.0, NULL, &q);
+  CHECK(fe_irrRead(&irr, p, &o, err, sizeof err) == FE_OK);
+  fe_irrAt(&irr, 1.0, NULL, &q);
   NEAR(q.zr, 10, 1e-15);
-  fe_irr_free(&irr);
+  fe_irrFree(&irr);
   unlink(p);
 }
 
@@ -109,7 +109,7 @@ static void read_error(const char *text, const char *what) {
   const char *p = write_tmp(text);
   feIrregularity irr;
   char where[96];
-  int st = fe_irr_read(&irr, p, NULL, err, sizeof err);
+  int st = fe_irrRead(&irr, p, NULL, err, sizeof err);
   snprintf(where, sizeof where, "%s:", p);
   if (!CHECK(st == FE_ERROR && strstr(err, where) && strstr(err, what))) printf("#   %s\n", err);
   unlink(p);
@@ -132,7 +132,7 @@ static void test_read_errors(void) {
   snprintf(t, sizeof t, "%s0 1 2 3 4\n", h);
   read_error(t, "1 data lines, at least 2");
   feIrregularity irr;
-  CHECK(fe_irr_read(&irr, "/nonexistent/irr.txt", NULL, err, sizeof err) == FE_ERROR &&
+  CHECK(fe_irrRead(&irr, "/nonexistent/irr.txt", NULL, err, sizeof err) == FE_ERROR &&
         strstr(err, "/nonexistent/irr.txt: cannot open"));
 }
 
@@ -140,28 +140,28 @@ static void test_read_errors(void) {
 static void test_round_trip(void) {
   feIrrSynth sy = { .spectrum = FE_PSD_GERMAN_HIGH, .seed = 5, .length = 300, .cubic = 1 };
   feIrregularity a, b;
-  CHECK(fe_irr_synth(&a, &sy, NULL, err, sizeof err) == FE_OK);
+  CHECK(fe_irrSynth(&a, &sy, NULL, err, sizeof err) == FE_OK);
   for (int layout = FE_IRR_COLS_COMBINED; layout <= FE_IRR_COLS_RAILS; layout++)
     for (int unit = FE_IRR_UNIT_M; unit <= FE_IRR_UNIT_MM; unit++) {
       strcpy(path, "/tmp/ferro_irr_XXXXXX");
       close(mkstemp(path));
-      CHECK(fe_irr_write(&a, path, layout, unit, err, sizeof err) == FE_OK);
+      CHECK(fe_irrWrite(&a, path, layout, unit, err, sizeof err) == FE_OK);
       feIrrOptions o = { .cubic = 1 };
-      CHECK(fe_irr_read(&b, path, &o, err, sizeof err) == FE_OK);
+      CHECK(fe_irrRead(&b, path, &o, err, sizeof err) == FE_OK);
       CHECK(b.n == a.n);
       double worst = 0;
       for (int i = 0; i < a.n * 4; i++) worst = fmax(worst, fabs(a.rail[i] - b.rail[i]));
       for (double x = 0.1; x < 300; x += 1.37) {
         feIrrPoint p, q;
-        fe_irr_at(&a, x, NULL, &p);
-        fe_irr_at(&b, x, NULL, &q);
+        fe_irrAt(&a, x, NULL, &p);
+        fe_irrAt(&b, x, NULL, &q);
         worst = fmax(worst, fabs(p.cross - q.cross) + fabs(p.dzl - q.dzl));
       }
       CHECK(worst < 1e-15);
-      fe_irr_free(&b);
+      fe_irrFree(&b);
       unlink(path);
     }
-  fe_irr_free(&a);
+  fe_irrFree(&a);
 }
 
 static double now(void) {
@@ -173,21 +173,21 @@ static double now(void) {
 static void test_cost(void) {
   feIrrSynth sy = { .spectrum = FE_PSD_GERMAN_LOW, .seed = 9, .length = 1000 };
   feIrregularity lin, cub;
-  CHECK(fe_irr_synth(&lin, &sy, NULL, err, sizeof err) == FE_OK);
+  CHECK(fe_irrSynth(&lin, &sy, NULL, err, sizeof err) == FE_OK);
   sy.cubic = 1;
-  CHECK(fe_irr_synth(&cub, &sy, NULL, err, sizeof err) == FE_OK);
+  CHECK(fe_irrSynth(&cub, &sy, NULL, err, sizeof err) == FE_OK);
   int n = 2000000;
   double sum = 0, ds = 25 * 2.5e-4;
   feIrrPoint p;
   double t0 = now();
-  for (int i = 0; i < n; i++) { fe_irr_at(&lin, fmod(i * ds, 1000), NULL, &p); sum += p.yl; }
+  for (int i = 0; i < n; i++) { fe_irrAt(&lin, fmod(i * ds, 1000), NULL, &p); sum += p.yl; }
   double t1 = now();
-  for (int i = 0; i < n; i++) { fe_irr_at(&cub, fmod(i * ds, 1000), NULL, &p); sum += p.yl; }
+  for (int i = 0; i < n; i++) { fe_irrAt(&cub, fmod(i * ds, 1000), NULL, &p); sum += p.yl; }
   double t2 = now();
-  printf("# cost: fe_irr_at linear %.1f ns, cubic %.1f ns per call (%g)\n", (t1 - t0) / n * 1e9,
+  printf("# cost: fe_irrAt linear %.1f ns, cubic %.1f ns per call (%g)\n", (t1 - t0) / n * 1e9,
          (t2 - t1) / n * 1e9, sum);
   CHECK((t2 - t1) / n < 2e-6);
-  fe_irr_free(&lin); fe_irr_free(&cub);
+  fe_irrFree(&lin); fe_irrFree(&cub);
 }
 
 int main(void) {

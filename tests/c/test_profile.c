@@ -18,7 +18,7 @@ static double max_normal_distance(const feProfile *p, const feProfile *q, double
   for (int i = 0; i < q->n; i++) {
     double y = q->y[i] + dy, z = q->z[i] + dz, s;
     if (y < ylo || y > yhi || z < zlo) continue;
-    double d = fabs(z - fe_profile_eval(p, y, &s, NULL)) / sqrt(1 + s * s);
+    double d = fabs(z - fe_profileEval(p, y, &s, NULL)) / sqrt(1 + s * s);
     if (d > worst) worst = d;
   }
   return worst;
@@ -28,17 +28,17 @@ static void spline_reproduces_smooth_data(void) {
   double y[41], z[41];
   for (int i = 0; i < 41; i++) { y[i] = 0.001 * i; z[i] = 0.001 * sin(100 * y[i]); }
   feProfile p;
-  CHECK(fe_profile_from_points(&p, FE_RAIL, y, z, 41, "sine", err, sizeof err) == 0);
+  CHECK(fe_profileFromPoints(&p, FE_RAIL, y, z, 41, "sine", err, sizeof err) == 0);
   double dz, d2z;
-  double v = fe_profile_eval(&p, 0.0205, &dz, &d2z);
+  double v = fe_profileEval(&p, 0.0205, &dz, &d2z);
   NEAR(v, 0.001 * sin(2.05), 1e-8);
   NEAR(dz, 0.1 * cos(2.05), 1e-4);
   NEAR(d2z, -10 * sin(2.05), 0.05);
   double a, b;  /* curvature continuous across a knot */
-  fe_profile_eval(&p, 0.02 - 1e-9, NULL, &a);
-  fe_profile_eval(&p, 0.02 + 1e-9, NULL, &b);
+  fe_profileEval(&p, 0.02 - 1e-9, NULL, &a);
+  fe_profileEval(&p, 0.02 + 1e-9, NULL, &b);
   NEAR(a, b, 1e-4);
-  fe_profile_free(&p);
+  fe_profileFree(&p);
 }
 
 static void s1002_analytic_spot_values(void) {
@@ -47,25 +47,25 @@ static void s1002_analytic_spot_values(void) {
   NEAR(fe_s1002_F_mm(60), -2.63568, 1e-4);
   NEAR(fe_s1002_F_mm(-70), 9.51926, 1e-4);
   feProfile p;
-  CHECK(fe_profile_s1002(&p, err, sizeof err) == 0);
-  NEAR(fe_profile_eval(&p, -0.055, NULL, NULL), -0.028, 1e-8);  /* flange tip 28 mm below tape circle */
+  CHECK(fe_profileS1002(&p, err, sizeof err) == 0);
+  NEAR(fe_profileEval(&p, -0.055, NULL, NULL), -0.028, 1e-8);  /* flange tip 28 mm below tape circle */
   NEAR(p.r0, 0.46, 0);
-  fe_profile_free(&p);
+  fe_profileFree(&p);
 }
 
 static void s1002_matches_manchester_point_list(void) {
   feProfile s, mb;
   NEED_DATA("profiles/MBench_S1002_v3_wheel.txt");
-  CHECK(fe_profile_s1002(&s, err, sizeof err) == 0);
-  int rc = fe_profile_load(&mb, data_path("profiles/MBench_S1002_v3_wheel.txt"),
+  CHECK(fe_profileS1002(&s, err, sizeof err) == 0);
+  int rc = fe_profileLoad(&mb, data_path("profiles/MBench_S1002_v3_wheel.txt"),
                            &(feProfileOpts){ .kind = FE_WHEEL }, err, sizeof err);
   if (!CHECK(rc == 0)) { printf("# %s\n", err); return; }
   CHECK(mb.n > 390);
   double d = max_normal_distance(&s, &mb, 0, 0, -0.0696, 0.060, -1);
   printf("# S1002 analytic vs MBench_S1002_v3: max normal distance %.2e mm\n", d * 1e3);
   CHECK(d < 1e-5);  /* < 0.01 mm */
-  fe_profile_free(&s);
-  fe_profile_free(&mb);
+  fe_profileFree(&s);
+  fe_profileFree(&mb);
 }
 
 /* best shift (dy by search, dz by midrange) of q onto p over the head region; returns the max distance */
@@ -76,7 +76,7 @@ static double best_fit_distance(const feProfile *p, const feProfile *q, double *
     for (int i = 0; i < q->n; i++) {
       double y = q->y[i] + dy;
       if (q->z[i] < -0.014 || y < p->y[0] || y > p->y[p->n - 1]) continue;
-      double r = q->z[i] - fe_profile_eval(p, y, NULL, NULL);
+      double r = q->z[i] - fe_profileEval(p, y, NULL, NULL);
       if (r < lo) lo = r;
       if (r > hi) hi = r;
     }
@@ -89,53 +89,53 @@ static double best_fit_distance(const feProfile *p, const feProfile *q, double *
 
 static void uic60_canted_matches_manchester_point_list(void) {
   feProfile r, mb;
-  CHECK(fe_profile_uic60(&r, 1.0 / 40, err, sizeof err) == 0);
-  NEAR(fe_profile_eval(&r, 0, NULL, NULL), 0, 1e-9);  /* origin at the highest point */
+  CHECK(fe_profileUic60(&r, 1.0 / 40, err, sizeof err) == 0);
+  NEAR(fe_profileEval(&r, 0, NULL, NULL), 0, 1e-9);  /* origin at the highest point */
   double s;
-  fe_profile_eval(&r, 0, &s, NULL);
+  fe_profileEval(&r, 0, &s, NULL);
   NEAR(s, 0, 1e-4);
-  if (!t_have_data("profiles/MBench_UIC60_v3_rail_canted1in40.txt")) { fe_profile_free(&r); return; }
-  int rc = fe_profile_load(&mb, data_path("profiles/MBench_UIC60_v3_rail_canted1in40.txt"),
+  if (!t_have_data("profiles/MBench_UIC60_v3_rail_canted1in40.txt")) { fe_profileFree(&r); return; }
+  int rc = fe_profileLoad(&mb, data_path("profiles/MBench_UIC60_v3_rail_canted1in40.txt"),
                            &(feProfileOpts){ .kind = FE_RAIL }, err, sizeof err);
   if (!CHECK(rc == 0)) { printf("# %s\n", err); return; }
   double dy = 0, dz = 0, d = best_fit_distance(&r, &mb, &dy, &dz);
   printf("# 60E1 1:40 arcs vs MBench_UIC60_v3: max normal distance %.4f mm over the head (top 14 mm),"
          " best shift dy %.3f mm dz %.3f mm\n", d * 1e3, dy * 1e3, dz * 1e3);
   CHECK(d <= 5e-5);
-  fe_profile_free(&r);
-  fe_profile_free(&mb);
+  fe_profileFree(&r);
+  fe_profileFree(&mb);
 }
 
 static void uic60_upright_is_symmetric(void) {
   feProfile r;
-  CHECK(fe_profile_uic60(&r, 0, err, sizeof err) == 0);
-  NEAR(fe_profile_eval(&r, 0.020, NULL, NULL), fe_profile_eval(&r, -0.020, NULL, NULL), 1e-9);
+  CHECK(fe_profileUic60(&r, 0, err, sizeof err) == 0);
+  NEAR(fe_profileEval(&r, 0.020, NULL, NULL), fe_profileEval(&r, -0.020, NULL, NULL), 1e-9);
   double k;
-  fe_profile_eval(&r, 0.002, NULL, &k);
+  fe_profileEval(&r, 0.002, NULL, &k);
   NEAR(k, -1 / 0.300, 0.01);  /* crown radius 300 mm */
-  fe_profile_eval(&r, 0.030, NULL, &k);
+  fe_profileEval(&r, 0.030, NULL, &k);
   CHECK(k < -1 / 0.014);      /* gauge corner R13 */
   feProfile r20;
-  CHECK(fe_profile_uic60(&r20, 1.0 / 20, err, sizeof err) == 0);
-  fe_profile_eval(&r20, 0, &k, NULL);
+  CHECK(fe_profileUic60(&r20, 1.0 / 20, err, sizeof err) == 0);
+  fe_profileEval(&r20, 0, &k, NULL);
   NEAR(k, 0, 1e-4);
-  fe_profile_free(&r);
-  fe_profile_free(&r20);
+  fe_profileFree(&r);
+  fe_profileFree(&r20);
 }
 
 static void cone_profile(void) {
   feProfile c;
-  CHECK(fe_profile_cone(&c, 0.05, 0.45, -0.03, 0, err, sizeof err) == 0);
+  CHECK(fe_profileCone(&c, 0.05, 0.45, -0.03, 0, err, sizeof err) == 0);
   double s, k;
-  NEAR(fe_profile_eval(&c, 0.01, &s, &k), 0.0005, 1e-12);
+  NEAR(fe_profileEval(&c, 0.01, &s, &k), 0.0005, 1e-12);
   NEAR(s, 0.05, 1e-9);
   NEAR(c.r0, 0.45, 0);
-  fe_profile_free(&c);
-  CHECK(fe_profile_cone(&c, 0.05, 0.45, -0.03, 1.2, err, sizeof err) == 0);
-  NEAR(fe_profile_eval(&c, 0.0, NULL, NULL), 0, 1e-8);        /* flange does not touch the tread */
-  fe_profile_eval(&c, -0.045, &s, NULL);
+  fe_profileFree(&c);
+  CHECK(fe_profileCone(&c, 0.05, 0.45, -0.03, 1.2, err, sizeof err) == 0);
+  NEAR(fe_profileEval(&c, 0.0, NULL, NULL), 0, 1e-8);        /* flange does not touch the tread */
+  fe_profileEval(&c, -0.045, &s, NULL);
   NEAR(s, 0.05 + tan(1.2), 5e-3);   /* flange flank: z falls towards the flange side */
-  fe_profile_free(&c);
+  fe_profileFree(&c);
 }
 
 static void en15302_profiles_load(void) {
@@ -143,10 +143,10 @@ static void en15302_profiles_load(void) {
   for (int i = 0; i < 3; i++) {
     feProfile p;
     if (!t_have_data(f[i])) continue;
-    int rc = fe_profile_load(&p, data_path(f[i]), &(feProfileOpts){ .kind = i < 2, .unit_mm = 1 }, err, sizeof err);
+    int rc = fe_profileLoad(&p, data_path(f[i]), &(feProfileOpts){ .kind = i < 2, .unit_mm = 1 }, err, sizeof err);
     if (!CHECK(rc == 0)) { printf("# %s\n", err); continue; }
     CHECK(p.n > 990);
-    fe_profile_free(&p);
+    fe_profileFree(&p);
   }
 }
 
@@ -157,8 +157,8 @@ static int load_text(const char *text, const char *path) {
   fputs(text, f);
   fclose(f);
   feProfile p;
-  int rc = fe_profile_load(&p, path, &(feProfileOpts){ .kind = FE_RAIL, .unit_mm = 1 }, err, sizeof err);
-  if (rc == 0) fe_profile_free(&p);
+  int rc = fe_profileLoad(&p, path, &(feProfileOpts){ .kind = FE_RAIL, .unit_mm = 1 }, err, sizeof err);
+  if (rc == 0) fe_profileFree(&p);
   remove(path);
   return rc;
 }
@@ -175,7 +175,7 @@ static void loader_reports_bad_files(void) {
   CHECK(strstr(err, "bad_profile.txt:5:") && strstr(err, "gap"));
   CHECK(load_text("% ok\n0, 0\n1, 0\n2, 0\n3, 0\n4, 0\n", path) == 0);
   feProfile p;
-  CHECK(fe_profile_load(&p, "no/such/file.txt", NULL, err, sizeof err) == FE_ERROR);
+  CHECK(fe_profileLoad(&p, "no/such/file.txt", NULL, err, sizeof err) == FE_ERROR);
   CHECK(strstr(err, "no/such/file.txt") != NULL);
 }
 

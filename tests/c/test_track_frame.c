@@ -35,7 +35,7 @@ static int sine_irregularities(feIrregularity *irr) {
     v[4 * i + 2] = 3e-3 * cos(w / 57);           // z_l
     v[4 * i + 3] = -2.5e-3 * sin(w / 25 + 2);    // z_r
   }
-  return fe_irr_make(irr, N, s, v, FE_IRR_COLS_RAILS, 1, err, sizeof(err));
+  return fe_irrMake(irr, N, s, v, FE_IRR_COLS_RAILS, 1, err, sizeof(err));
 }
 
 static void rails_at(const feModel *m, feData *d, double dist, double rail[2][2], double rate[2][2]) {
@@ -58,13 +58,13 @@ static void test_fade_in(void) {
   CHECK(rail[0][0] == 0 && rail[0][1] == 0 && rail[1][0] == 0 && rail[1][1] == 0);
   CHECK(rate[0][0] == 0 && rate[1][1] == 0);
   rails_at(&m, &d, 10, rail, rate);                    // a quarter of the fade-in
-  fe_irr_at(&irr, 130, NULL, &p);
+  fe_irrAt(&irr, 130, NULL, &p);
   NEAR(rail[0][0], 0.103515625 * p.yl, 1e-15);
   NEAR(rail[1][0], 0.103515625 * p.yr, 1e-15);
   NEAR(rail[0][1], 0.103515625 * p.zl, 1e-15);
   NEAR(rail[1][1], 0.103515625 * p.zr, 1e-15);
   rails_at(&m, &d, 40, rail, rate);                    // full amplitude from there on
-  fe_irr_at(&irr, 160, NULL, &p);
+  fe_irrAt(&irr, 160, NULL, &p);
   CHECK(rail[0][0] == p.yl && rail[1][1] == p.zr);
   for (int k = 0; k < 3; k++) {                        // rates: d/dt of what the wheelset sees
     double dist = (double[]){ 7, 23, 39.9 }[k], h = 1e-4, up[2][2], dn[2][2], r[2][2];
@@ -76,11 +76,11 @@ static void test_fade_in(void) {
   }
   d.run.irr_fade_in = 0;                                 // no fade-in: the irregularities at once
   rails_at(&m, &d, 0, rail, rate);
-  fe_irr_at(&irr, 120, NULL, &p);
+  fe_irrAt(&irr, 120, NULL, &p);
   CHECK(rail[0][0] == p.yl && rail[1][1] == p.zr && rate[0][1] == d.speed * p.dzl);
   fe_freeData(&d);
   fe_freeModel(&m);
-  fe_irr_free(&irr);
+  fe_irrFree(&irr);
 }
 
 int main(void) {
