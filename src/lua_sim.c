@@ -14,7 +14,9 @@
 #include "lua_track.h"
 #include "lua_util.h"
 #include "model.h"
+#include "command.h"
 #include "output.h"
+#include "pace.h"
 #include "run.h"
 #include "speed.h"
 #include "step.h"
@@ -145,9 +147,8 @@ static int sim_set(lua_State *L) {
   double v = luaL_checknumber(L, 3);
   if (!isfinite(v)) return luaL_error(L, "set: value of '%s' is not finite", name);
   feChannel ch = check_channel(L, h, name, NULL);
-  if (ch.kind == FE_CH_QPOS) h->d.qpos[ch.index] = v;
-  else if (ch.kind == FE_CH_QVEL) h->d.qvel[ch.index] = v;
-  else return luaL_error(L, "set: '%s' is not a position or a velocity", name);
+  if (fe_channelSet(&h->d, ch, v) != FE_OK)   // the setter of commands during a paced run too
+    return luaL_error(L, "set: '%s' is not a position or a velocity", name);
   return 0;
 }
 
@@ -221,6 +222,8 @@ static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
   lua_pushinteger(L, (lua_Integer)h->rec.rows); lua_setfield(L, -2, "rows");
 }
 
+static int push_run(lua_State *L, SimHandle *h, const feRunStats *st, int status);
+
 /* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
    "interrupted", "diverged", "off_track"), msg. dist_end is a distance run (|d->dist|) */
 static int sim_run(lua_State *L) {
@@ -233,6 +236,11 @@ static int sim_run(lua_State *L) {
     return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
   feRunStats st;
   int status = fe_run(h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
+  return push_run(L, h, &st, status);
+}
+
+static int push_run(lua_State *L, SimHandle *h, const feRunStats *stp, int status) {
+  feRunStats st = *stp;
   feRunStats *tot = &h->total;
   tot->steps += st.steps;
   tot->wall += st.wall;
@@ -245,6 +253,92 @@ static int sim_run(lua_State *L) {
                     status == FE_OFF_TRACK ? "off_track" : "diverged");
   lua_pushstring(L, h->d.message);
   return 3;
+}
+
+/* stream channels (names at index i of the options table's list) resolved on the stack; returns the
+   number of channels, arrays in *ch, *names, *units */
+static int stream_channels(lua_State *L, SimHandle *h, int list, feChannel **ch, const char ***names,
+                           const char ***units) {
+  int n = (int)luaL_len(L, list);
+  *ch = lua_newuserdatauv(L, sizeof(feChannel) * (size_t)(n + 1), 0);
+  *names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
+  *units = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
+  for (int i = 0; i < n; i++) {
+    lua_geti(L, list, i + 1);
+    (*names)[i] = lua_tostring(L, -1);
+    if (!(*names)[i]) return luaL_error(L, "stream: channel %d is not a string", i + 1);
+    (*ch)[i] = check_channel(L, h, (*names)[i], &(*units)[i]);
+    lua_pop(L, 1);
+  }
+  return n;
+}
+
+static void push_pace(lua_State *L, const fePaceStats *ps, const feStream *s, const feCommands *c) {
+  lua_createtable(L, 0, 12);
+  lua_pushinteger(L, (lua_Integer)ps->frames); lua_setfield(L, -2, "frames");
+  lua_pushinteger(L, (lua_Integer)ps->misses); lua_setfield(L, -2, "misses");
+  lua_pushnumber(L, ps->jitter_min); lua_setfield(L, -2, "jitter_min");
+  lua_pushnumber(L, ps->jitter_median); lua_setfield(L, -2, "jitter_median");
+  lua_pushnumber(L, ps->jitter_p99); lua_setfield(L, -2, "jitter_p99");
+  lua_pushnumber(L, ps->jitter_max); lua_setfield(L, -2, "jitter_max");
+  lua_pushnumber(L, ps->load_mean); lua_setfield(L, -2, "load");
+  lua_pushnumber(L, ps->load_max); lua_setfield(L, -2, "load_max");
+  lua_pushnumber(L, ps->frame_wall); lua_setfield(L, -2, "frame_wall");
+  if (s) { lua_pushinteger(L, (lua_Integer)s->sent); lua_setfield(L, -2, "datagrams");
+           lua_pushinteger(L, (lua_Integer)s->errors); lua_setfield(L, -2, "send_errors"); }
+  lua_createtable(L, c ? c->nlog : 0, 0);
+  for (int i = 0; c && i < c->nlog; i++) {
+    lua_createtable(L, 0, 4);
+    lua_pushinteger(L, (lua_Integer)c->log[i].frame); lua_setfield(L, -2, "frame");
+    lua_pushboolean(L, c->log[i].accepted); lua_setfield(L, -2, "accepted");
+    lua_pushstring(L, c->log[i].text); lua_setfield(L, -2, "command");
+    lua_pushstring(L, c->log[i].why); lua_setfield(L, -2, "result");
+    lua_rawseti(L, -2, i + 1);
+  }
+  lua_setfield(L, -2, "commands");
+}
+
+/* sim:run_paced(time_end, dist_end, { factor, rate, host, port, channels, file, commands, quiet })
+   -> as sim:run, then the paced statistics (with the command log) */
+static int sim_run_paced(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL), 0 };
+  if (!isfinite(o.time_end) && !isfinite(o.dist_end)) return luaL_error(L, "run: give a time or a distance");
+  luaL_checktype(L, 4, LUA_TTABLE);
+  fePaceOption p = { fe_luaNumber(L, 4, "factor", 1, "run"), fe_luaNumber(L, 4, "rate", 200, "run"), NULL, NULL };
+  char err[FE_ERRLEN];
+  feStream *s = NULL;
+  feCommands *c = NULL;
+  if (lua_getfield(L, 4, "commands") == LUA_TSTRING) {
+    c = lua_newuserdatauv(L, sizeof(feCommands), 0);   // collected with the stack
+    if (fe_commandsOpen(c, lua_tostring(L, -2), err, sizeof(err)) != FE_OK) return luaL_error(L, "run: %s", err);
+    lua_getfield(L, 4, "quiet");
+    c->quiet = lua_toboolean(L, -1);
+  }
+  if (lua_getfield(L, 4, "channels") == LUA_TTABLE) {
+    feChannel *ch;
+    const char **names, **units;
+    int n = stream_channels(L, h, lua_absindex(L, -1), &ch, &names, &units);
+    lua_getfield(L, 4, "host");
+    lua_getfield(L, 4, "file");
+    s = lua_newuserdatauv(L, sizeof(feStream), 0);
+    if (fe_streamOpen(s, luaL_optstring(L, -3, "127.0.0.1"), (int)fe_luaNumber(L, 4, "port", 0, "run: stream"), ch, names,
+                      units, n, luaL_optstring(L, -2, NULL), err, sizeof(err)) != FE_OK) {
+      if (c) fe_commandsClose(c);
+      return luaL_error(L, "run: %s", err);
+    }
+  }
+  p.stream = s;
+  p.commands = c;
+  feRunStats st;
+  fePaceStats ps;
+  int status = fe_runPaced(h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &p, &st, &ps);
+  if (s) fe_streamClose(s);
+  if (c) fe_commandsClose(c);
+  if (status == FE_ERROR) return luaL_error(L, "run: %s", h->d.message);
+  push_run(L, h, &st, status);
+  push_pace(L, &ps, s, c);
+  return 4;
 }
 
 /* sim:settle(tmax) -> report: the vehicle settled where it stands (fe_settle) */
@@ -294,7 +388,7 @@ static int sim_reset(lua_State *L) {
 void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
-    { "close_record", sim_close_record }, { "run", sim_run }, { "clock", sim_clock },
+    { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
     { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_free }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);

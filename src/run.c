@@ -32,7 +32,7 @@ static void show_progress(const feData *d, double frac, double sim, double wall)
 }
 
 /* the leading and trailing bodies: largest and smallest x in the vehicle */
-static void vehicle_ends(const feModel *m, int *lead, int *trail) {
+void fe_runEnds(const feModel *m, int *lead, int *trail) {
   *lead = *trail = 1;
   for (int i = 2; i < m->nbody; i++) {
     if (m->body_pos[3 * i] > m->body_pos[3 * *lead]) *lead = i;
@@ -42,7 +42,7 @@ static void vehicle_ends(const feModel *m, int *lead, int *trail) {
 
 /* FE_OFF_TRACK when the vehicle runs forward with its leading body past the end of the described
    track, or backward with its trailing body before its start; the message says where */
-static int on_track(const feModel *m, feData *d, int lead, int trail) {
+int fe_runOnTrack(const feModel *m, feData *d, int lead, int trail) {
   if (!d->run.track_ends || m->nbody < 2) return FE_OK;
   double s = d->run.s_start + d->dist, s_lead = s + m->body_pos[3 * lead], s_trail = s + m->body_pos[3 * trail];
   int past_end = d->speed > 0 && s_lead > d->run.track_s1, past_start = d->speed < 0 && s_trail < d->run.track_s0;
@@ -55,7 +55,7 @@ static int on_track(const feModel *m, feData *d, int lead, int trail) {
 }
 
 /* end reached, within half a step (so 40 s at dt = 2.5e-4 s is exactly 160000 steps) */
-static int done(const feData *d, const feRunOption *o) {
+int fe_runDone(const feData *d, const feRunOption *o) {
   double half = 0.5 * d->run.dt;
   return d->time >= o->time_end - half || fabs(d->dist) >= o->dist_end - half * fabs(d->speed);
 }
@@ -64,8 +64,8 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
   double wall0 = fe_wallclock(), t0 = d->time, s0 = d->dist, last_draw = wall0;
   long long n0 = d->nstep;
   int lead, trail, drawn = 0;
-  vehicle_ends(m, &lead, &trail);
-  int status = on_track(m, d, lead, trail);
+  fe_runEnds(m, &lead, &trail);
+  int status = fe_runOnTrack(m, d, lead, trail);
   fe_interrupt = 0;
   fe_running = 1;
   if (rec && rec->file && rec->rows == 0) {
@@ -73,9 +73,9 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     rec->origin = rec->by_distance ? d->dist : d->time;
     fe_recorderSample(rec, m, d);
   }
-  while (status == FE_OK && !done(d, o)) {
+  while (status == FE_OK && !fe_runDone(d, o)) {
     status = fe_step(m, d);
-    if (status == FE_OK) status = on_track(m, d, lead, trail);   // no row off the track
+    if (status == FE_OK) status = fe_runOnTrack(m, d, lead, trail);   // no row off the track
     if (status != FE_OK) break;
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) break;   // never write a diverged row

@@ -26,4 +26,10 @@ double fe_wallclock(void);
 // d->run.track_s1, one running backward when its trailing body passes d->run.track_s0.
 int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, feRunStats *st);
 
+// pieces of the loop shared with the paced loop (pace.c): the leading and trailing bodies; FE_OFF_TRACK
+// past an end of a bounded track (d->message); the run's end reached (within half a step)
+void fe_runEnds(const feModel *m, int *lead, int *trail);
+int fe_runOnTrack(const feModel *m, feData *d, int lead, int trail);
+int fe_runDone(const feData *d, const feRunOption *o);
+
 #endif

@@ -200,7 +200,35 @@ function Sim:record(t)
   return self
 end
 
-local RUN_FIELDS = util.set { "time", "distance", "progress" }
+local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet" }
+local STREAM_FIELDS = util.set { "host", "port", "channels", "file" }
+
+-- the paced options of sim:run (realtime = factor, rate, stream = {...}, commands = "stdin" | "udp:PORT")
+local function paced_options(self, t)
+  local o = { factor = util.number(t, "realtime", "run", { positive = true }),
+              rate = util.number(t, "rate", "run", { default = 200, positive = true }), quiet = t.quiet and true or false }
+  if t.commands ~= nil then
+    if type(t.commands) ~= "string" then fail("run: field 'commands' must be \"stdin\", \"udp:PORT\" or \"udp:HOST:PORT\"") end
+    o.commands = t.commands
+  end
+  local st = t.stream
+  if st ~= nil then
+    if type(st) ~= "table" then fail("run: field 'stream' must be a table { port = N, channels = {...} }") end
+    util.check_fields(st, STREAM_FIELDS, "run: stream")
+    o.port = util.number(st, "port", "run: stream")
+    if o.port ~= math.floor(o.port) or o.port < 1 or o.port > 65535 then fail("run: stream: field 'port' must be an integer 1 to 65535") end
+    if st.host ~= nil and type(st.host) ~= "string" then fail("run: stream: field 'host' must be a numeric address such as \"127.0.0.1\"") end
+    if st.file ~= nil and type(st.file) ~= "string" then fail("run: stream: field 'file' must be a file name") end
+    if st.channels ~= nil and type(st.channels) ~= "table" then fail("run: stream: field 'channels' must be a list of names") end
+    o.host, o.file = st.host, st.file
+    local ch = st.channels and expand_channels(self.vehicle, st.channels) or default_channels(self.vehicle)
+    o.channels = {}
+    for i = 3, #ch do o.channels[#o.channels + 1] = ch[i] end   -- time and s are in the header
+  elseif t.commands == nil and t.realtime == nil then
+    return nil
+  end
+  return o
+end
 
 -- sim:run{ time = 40 } or { distance = 1000 } (from the current state); sim:run() resumes the
 -- last interrupted run up to its end
@@ -223,7 +251,15 @@ function Sim:run(t)
   self._target = { time_end, dist_end }
   local progress = t and t.progress
   if progress == nil then progress = core.isatty(2) end
-  local stats, status, msg = h:run(time_end, dist_end, progress)
+  local paced = t and t.realtime ~= nil and paced_options(self, t)
+  if t and not paced and (t.rate or t.stream or t.commands) then fail("run: 'rate', 'stream' and 'commands' need 'realtime' (a factor: 1 is real time)") end
+  local stats, status, msg, pace
+  if paced then
+    stats, status, msg, pace = h:run_paced(time_end, dist_end, paced)
+    stats.last.realtime = pace
+  else
+    stats, status, msg = h:run(time_end, dist_end, progress)
+  end
   self.time, self.distance, _, self.distance_run = h:clock()
   self.stats = stats                  -- every run so far; stats.last: this one
   if status == "interrupted" then
