@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "listen.h"
 #include "lua_ferro.h"
 #include "repl.h"
 
@@ -36,8 +37,10 @@ static void print_usage(FILE *f, const char *badoption) {
           "  -         stop handling options and execute stdin\n"
           "  --help    show this help\n"
           "  --version show version information\n"
+          "or: %s listen PORT [--host ADDR] [--out FILE] [--frames N] [--timeout S]\n"
+          "  receives a ferro state stream (binds 127.0.0.1 unless --host is given)\n"
           "With no script, ferro opens the prompt when stdin is a terminal, else runs stdin.\n",
-          progname);
+          progname, progname);
   fflush(f);
 }
 
@@ -212,6 +215,7 @@ static int pmain(lua_State *L) {
 }
 
 int main(int argc, char **argv) {
+  if (argc >= 2 && strcmp(argv[1], "listen") == 0) return fe_listenMain(argc - 1, argv + 1);
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     fprintf(stderr, "%s: cannot create state: not enough memory\n", progname);
