@@ -27,7 +27,7 @@ static int parse_args(int argc, char **argv, ListenArgs *a) {
   if (argc < 2) return 0;
   char *end;
   a->port = (int)strtol(argv[1], &end, 10);
-  if (*end || a->port < 1 || a->port > 65535) { fprintf(stderr, "ferro listen: PORT must be 1 to 65535, got '%s'\n", argv[1]); return 0; }
+  if (*end || a->port < 0 || a->port > 65535) { fprintf(stderr, "ferro listen: PORT must be 0 (any free port) to 65535, got '%s'\n", argv[1]); return 0; }
   for (int i = 2; i < argc; i++) {
     if (i + 1 >= argc) { fprintf(stderr, "ferro listen: '%s' needs a value\n", argv[i]); return 0; }
     const char *v = argv[++i];
@@ -61,7 +61,7 @@ int fe_listenMain(int argc, char **argv) {
   if (fd < 0) { fprintf(stderr, "ferro listen: %s\n", err); return 1; }
   FILE *f = a.out ? fopen(a.out, "w") : stdout;
   if (!f) { fprintf(stderr, "ferro listen: cannot write '%s'\n", a.out); return 1; }
-  printf("listening on %s:%d\n", a.host, a.port);
+  printf("listening on %s:%d\n", a.host, fe_socketPort(fd));
   fflush(stdout);
   static unsigned char buf[65536];
   static double val[FE_STREAM_MAXCH];

@@ -40,10 +40,11 @@ static double get_f64(const unsigned char *p) {
   return x;
 }
 
-static int make_addr(struct sockaddr_in *a, const char *host, int port, char *err, size_t errlen) {
+/* port 0 only for a socket to bind (the system picks a free port) */
+static int make_addr(struct sockaddr_in *a, const char *host, int port, int bind0, char *err, size_t errlen) {
   memset(a, 0, sizeof(*a));
   a->sin_family = AF_INET;
-  if (!(port > 0 && port < 65536)) return fe_fail(FE_ERROR, err, errlen, "port must be 1 to 65535, got %d", port);
+  if (!(port >= 0 && port < 65536) || (port == 0 && !bind0)) return fe_fail(FE_ERROR, err, errlen, "port must be 1 to 65535%s, got %d", bind0 ? " (or 0: any free port)" : "", port);
   a->sin_port = htons((uint16_t)port);
   if (inet_pton(AF_INET, host, &a->sin_addr) != 1)
     return fe_fail(FE_ERROR, err, errlen, "host '%s' is not a numeric IPv4 address (e.g. 127.0.0.1)", host);
@@ -69,7 +70,7 @@ int fe_streamOpen(feStream *s, const char *host, int port, const feChannel *ch, 
   if (n < 0 || n > FE_STREAM_MAXCH)
     return fe_fail(FE_ERROR, err, errlen, "stream: %d channels, expected 0 to %d", n, FE_STREAM_MAXCH);
   struct sockaddr_in a;
-  if (make_addr(&a, host, port, err, errlen) != FE_OK) return FE_ERROR;
+  if (make_addr(&a, host, port, 0, err, errlen) != FE_OK) return FE_ERROR;
   memcpy(s->addr, &a, sizeof(a));
   s->addrlen = (int)sizeof(a);
   size_t textlen = 64;
@@ -124,7 +125,7 @@ void fe_streamClose(feStream *s) {
 
 int fe_listenOpen(const char *host, int port, char *err, size_t errlen) {
   struct sockaddr_in a;
-  if (make_addr(&a, host, port, err, errlen) != FE_OK) return -1;
+  if (make_addr(&a, host, port, 1, err, errlen) != FE_OK) return -1;
   int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) { fe_fail(FE_ERROR, err, errlen, "cannot open a UDP socket: %s", strerror(errno)); return -1; }
   int big = 4 << 20;
@@ -135,6 +136,13 @@ int fe_listenOpen(const char *host, int port, char *err, size_t errlen) {
     return -1;
   }
   return fd;
+}
+
+int fe_socketPort(int fd) {
+  struct sockaddr_in a;
+  socklen_t n = sizeof(a);
+  if (getsockname(fd, (struct sockaddr *)&a, &n) < 0) return -1;
+  return ntohs(a.sin_port);
 }
 
 long fe_streamRecv(int fd, unsigned char *buf, size_t cap, double timeout) {
@@ -160,7 +168,7 @@ int fe_streamDecode(const unsigned char *buf, size_t len, uint64_t *frame, doubl
 
 int fe_udpSend(const char *host, int port, const char *text, char *err, size_t errlen) {
   struct sockaddr_in a;
-  if (make_addr(&a, host, port, err, errlen) != FE_OK) return FE_ERROR;
+  if (make_addr(&a, host, port, 0, err, errlen) != FE_OK) return FE_ERROR;
   int fd = socket(AF_INET, SOCK_DGRAM, 0);
   if (fd < 0) return fe_fail(FE_ERROR, err, errlen, "cannot open a UDP socket: %s", strerror(errno));
   long r = (long)sendto(fd, text, strlen(text), 0, (struct sockaddr *)&a, sizeof(a));

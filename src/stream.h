@@ -37,8 +37,9 @@ void fe_streamFrame(feStream *s, const feModel *m, const feData *d, long long fr
 // the closing text datagram "FERRO-END <frames>"
 void fe_streamClose(feStream *s);
 
-// the receiving side: binds host:port (UDP); fe_streamRecv waits up to timeout s for a datagram
+// the receiving side: binds host:port (UDP; port 0: a free port, fe_socketPort tells which); fe_streamRecv waits up to timeout s for a datagram
 int fe_listenOpen(const char *host, int port, char *err, size_t errlen);
+int fe_socketPort(int fd);
 long fe_streamRecv(int fd, unsigned char *buf, size_t cap, double timeout);
 // decodes a binary frame; FE_ERROR if it is not one (wrong magic, version or length)
 int fe_streamDecode(const unsigned char *buf, size_t len, uint64_t *frame, double *time, double *dist,
