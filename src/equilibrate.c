@@ -146,6 +146,7 @@ int fe_equilibrate(feModel *m, const feEquilOption *o, feEquilReport *r, char *e
     }
   }
   fe_running = 0;
+  fe_interruptTerminate();   // SIGTERM, SIGHUP: nothing to write, the process ends
   r->steps = d.nstep;
   r->time = d.time;
   r->dt = d.run.dt;
@@ -221,6 +222,7 @@ int fe_settle(const feModel *m, feData *d, double tmax, feEquilReport *r, char *
     if ((d->nstep & 63) == 0 && settled(m, d, tol)) { r->converged = 1; break; }
   }
   fe_running = 0;
+  fe_interruptTerminate();
   d->frozen = d->settling = 0;
   r->steps = d->nstep - n0;
   r->time = d->time - t0;

@@ -266,7 +266,9 @@ int fe_irrWrite(const feIrregularity *irr, const char *path, int columns, int un
     fprintf(f, "%.17g %.17g %.17g %.17g %.17g\n", irr->s[i], c[0] * scale, c[1] * scale,
             c[2] * scale, c[3] * scale);
   }
-  if (fclose(f)) return fail(err, errlen, "%s: write error: %s", path, strerror(errno));
+  int bad = ferror(f), errnum = bad ? errno : 0;   // an earlier write failed, or the last one
+  if (fclose(f) != 0 || bad)
+    return fail(err, errlen, "%s: write error: %s", path, strerror(errnum ? errnum : errno));
   return FE_OK;
 }
 

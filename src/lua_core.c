@@ -13,6 +13,7 @@
 #include "lua_profile.h"
 #include "lua_sim.h"
 #include "lua_track.h"
+#include "model.h"
 #include "run.h"
 
 static int l_isatty(lua_State *L) {
@@ -25,8 +26,15 @@ static int l_clock(lua_State *L) {
   return 1;
 }
 
+/* core.state_bytes() -> bytes held by the simulations' states not yet freed (fe_dataBytes) */
+static int l_state_bytes(lua_State *L) {
+  lua_pushinteger(L, (lua_Integer)fe_dataBytes());
+  return 1;
+}
+
 int luaopen_ferro_core(lua_State *L) {
-  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { NULL, NULL } };
+  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock },
+                                    { "state_bytes", l_state_bytes }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

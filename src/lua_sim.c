@@ -108,14 +108,34 @@ static int l_simulation(lua_State *L) {
   return 1;
 }
 
-static int sim_free(lua_State *L) {
-  SimHandle *h = luaL_checkudata(L, 1, SIM_MT);
+/* frees the state and the recorder, lets go of the model: FE_ERROR (err) when the recorder's file
+   could not be written to its end */
+static int sim_release(lua_State *L, SimHandle *h, char *err, size_t errlen) {
+  int status = FE_OK;
   if (h->valid) {
-    fe_recorderClose(&h->rec);
+    status = fe_recorderFinish(&h->rec, err, errlen);
     fe_freeData(&h->d);
     fe_luaModeluse(h->model, -1);
+    h->valid = 0;
+    for (int i = 1; i <= 3; i++) {   // the model, contact set-up and track may be collected now
+      lua_pushnil(L);
+      lua_setiuservalue(L, 1, i);
+    }
   }
-  h->valid = 0;
+  return status;
+}
+
+static int sim_free(lua_State *L) {   // __gc, __close: errors dropped
+  sim_release(L, luaL_checkudata(L, 1, SIM_MT), NULL, 0);
+  return 0;
+}
+
+/* sim:close(): everything freed; later calls raise "the simulation was closed"; an error when the
+   recorder's file could not be written to its end (the memory is freed all the same) */
+static int sim_close(lua_State *L) {
+  char err[FE_ERRLEN];
+  if (sim_release(L, luaL_checkudata(L, 1, SIM_MT), err, sizeof(err)) != FE_OK)
+    return luaL_error(L, "%s", err);
   return 0;
 }
 
@@ -203,9 +223,11 @@ static int sim_record(lua_State *L) {
   return 2;
 }
 
+/* sim:close_record(): an error naming the file when its rows could not all be written */
 static int sim_close_record(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
-  fe_recorderClose(&h->rec);
+  char err[FE_ERRLEN];
+  if (fe_recorderFinish(&h->rec, err, sizeof(err)) != FE_OK) return luaL_error(L, "%s", err);
   return 0;
 }
 
@@ -218,7 +240,7 @@ static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
   lua_pushnumber(L, st->wall > 0 ? (double)st->steps / st->wall : 0);
   lua_setfield(L, -2, "steps_per_second");
   lua_pushnumber(L, h->d.min_substep); lua_setfield(L, -2, "min_substep");
-  lua_pushinteger(L, (lua_Integer)h->rec.rows); lua_setfield(L, -2, "rows");
+  lua_pushinteger(L, (lua_Integer)h->rec.rows_written); lua_setfield(L, -2, "rows");
 }
 
 /* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
@@ -242,7 +264,7 @@ static int sim_run(lua_State *L) {
   push_stats(L, h, &st);
   lua_setfield(L, -2, "last");
   lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" :
-                    status == FE_OFF_TRACK ? "off_track" : "diverged");
+                    status == FE_OFF_TRACK ? "off_track" : status == FE_WRITE_ERROR ? "write_error" : "diverged");
   lua_pushstring(L, h->d.message);
   return 3;
 }
@@ -295,7 +317,7 @@ void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_free }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

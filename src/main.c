@@ -9,6 +9,7 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "interrupt.h"
 #include "lua_ferro.h"
 #include "repl.h"
 
@@ -212,6 +213,7 @@ static int pmain(lua_State *L) {
 }
 
 int main(int argc, char **argv) {
+  fe_interruptInstall();   // SIGTERM, SIGHUP: a run writes its rows out before the process ends
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     fprintf(stderr, "%s: cannot create state: not enough memory\n", progname);

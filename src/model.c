@@ -58,6 +58,8 @@ void fe_defaultRun(const feModel *m, feRun *r) {
   r->track_gauge = 1.435;
 }
 
+static size_t data_bytes;   // fe_dataBytes
+
 int fe_makeData(const feModel *m, feData *d) {
   memset(d, 0, sizeof(*d));
   fe_defaultRun(m, &d->run);
@@ -68,6 +70,8 @@ int fe_makeData(const feModel *m, feData *d) {
   char *p = calloc(1, bytes ? bytes : 8);
   if (!p) return FE_ERROR;
   d->buffer = p;
+  d->nbuffer = bytes;
+  data_bytes += bytes;
 #define X(type, name, rows, cols, comment) \
   d->name = (type *)(void *)p; p += ALIGNED(sizeof(type) * COUNT(m, rows, cols));
   FE_DATA_ARRAYS(X)
@@ -76,7 +80,10 @@ int fe_makeData(const feModel *m, feData *d) {
   return FE_OK;
 }
 
+size_t fe_dataBytes(void) { return data_bytes; }
+
 void fe_freeData(feData *d) {
+  if (d->buffer) data_bytes -= d->nbuffer;
   free(d->buffer);
   memset(d, 0, sizeof(*d));
 }

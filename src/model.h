@@ -165,6 +165,7 @@ typedef struct feData {
   FE_DATA_ARRAYS(X)
 #undef X
   void *buffer;
+  size_t nbuffer;         // its size [bytes]
 } feData;
 
 // sizes for the model: fill nbody, nconn, nstate, nnames, then call fe_allocModel
@@ -190,6 +191,8 @@ void fe_defaultRun(const feModel *m, feRun *r);
 int fe_makeData(const feModel *m, feData *d);
 void fe_freeData(feData *d);
 void fe_resetData(const feModel *m, feData *d);
+// bytes held by the states made and not yet freed, all simulations together (a leak check)
+size_t fe_dataBytes(void);
 
 // names
 const char *fe_bodyName(const feModel *m, int body);

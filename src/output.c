@@ -1,9 +1,11 @@
-/* Channel names and the CSV recorder (see output.h). Rows are written from the time loop through
-   a 1 MiB stdio buffer; nothing is allocated after fe_recorderOpen. */
+/* Channel names and the CSV recorder (see output.h). Rows are formatted from the time loop into a
+   1 MiB buffer written with write(2), so every failure is seen and the rows that reached the file
+   are known; nothing is allocated after fe_recorderOpen. */
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "contact.h"
 #include "error.h"
@@ -127,6 +129,55 @@ double fe_recorderGrid(double interval, double step, long long *nsteps) {
   return n * step;
 }
 
+/* a failed write: the message, the file cut after its last complete row, later rows dropped */
+static int write_failed(feRecorder *r, int errnum) {
+  if (!r->failed) {
+    r->failed = 1;
+    if (ftruncate(fileno(r->file), (off_t)r->bytes_written) != 0) { /* a device: nothing to cut */ }
+    fe_fail(FE_ERROR, r->message, sizeof(r->message),
+            "record: writing '%s' failed: %s (the file holds the header and %lld complete rows)",
+            r->path, strerror(errnum), r->rows_written);
+  }
+  r->used = 0;
+  return FE_ERROR;
+}
+
+/* the rows that reached the file: line ends in buffer[from, to); the first line is the header */
+static void count_lines(feRecorder *r, size_t from, size_t to, size_t *line_start) {
+  for (size_t i = from; i < to; i++) {
+    if (r->buffer[i] != '\n') continue;
+    r->bytes_written += (long long)(i + 1 - *line_start);
+    *line_start = i + 1;
+    if (r->header_done) r->rows_written++;
+    r->header_done = 1;
+  }
+}
+
+int fe_recorderFlush(feRecorder *r) {
+  if (!r || !r->file) return FE_OK;
+  if (r->failed) return FE_ERROR;
+  int fd = fileno(r->file);
+  size_t done = 0, line_start = 0;
+  while (done < r->used) {
+    ssize_t k = write(fd, r->buffer + done, r->used - done);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return write_failed(r, k < 0 ? errno : ENOSPC);   // 0 bytes written: no room
+    count_lines(r, done, done + (size_t)k, &line_start);
+    done += (size_t)k;
+  }
+  r->used = 0;
+  return FE_OK;
+}
+
+/* appends n bytes; writes the buffer out first when they do not fit */
+static int put(feRecorder *r, const char *s, size_t n) {
+  if (r->failed) return FE_ERROR;
+  if (r->used + n > FE_RECBUF && fe_recorderFlush(r) != FE_OK) return FE_ERROR;
+  memcpy(r->buffer + r->used, s, n);
+  r->used += n;
+  return FE_OK;
+}
+
 int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const char *const *names,
                     const char *const *units, int n, int by_distance, double interval,
                     char *err, size_t errlen) {
@@ -138,29 +189,38 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
   if (!r->file) {
     return fe_fail(FE_ERROR, err, errlen, "record: cannot open '%s' for writing: %s", path, strerror(errno));
   }
-  r->buffer = malloc(1 << 20);
+  r->buffer = malloc(FE_RECBUF);
   r->channel = malloc(sizeof(feChannel) * (size_t)(n ? n : 1));
-  if (!r->buffer || !r->channel) {
+  r->path = strdup(path);
+  if (!r->buffer || !r->channel || !r->path) {
     fe_recorderClose(r);
     return fe_fail(FE_ERROR, err, errlen, "record: out of memory");
   }
-  setvbuf(r->file, r->buffer, _IOFBF, 1 << 20);
   memcpy(r->channel, ch, sizeof(feChannel) * (size_t)n);
   r->nchannel = n;
   r->by_distance = by_distance;
   r->interval = interval;
-  for (int i = 0; i < n; i++) fprintf(r->file, "%s%s [%s]", i ? "," : "", names[i], units[i]);
-  fputc('\n', r->file);
+  int status = FE_OK;
+  for (int i = 0; i < n && status == FE_OK; i++) {
+    char cell[FE_ERRLEN + 64];
+    int k = snprintf(cell, sizeof(cell), "%s%s [%s]", i ? "," : "", names[i], units[i]);
+    status = put(r, cell, (size_t)k < sizeof(cell) ? (size_t)k : sizeof(cell) - 1);
+  }
+  if (status == FE_OK) status = put(r, "\n", 1);
+  if (status == FE_OK) status = fe_recorderFlush(r);   // an unwritable file shows at once
+  if (status != FE_OK) return fe_recorderFinish(r, err, errlen);
   return FE_OK;
 }
 
-void fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d) {
+int fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d) {
+  char cell[40];
   for (int i = 0; i < r->nchannel; i++) {
-    if (i) putc(',', r->file);
-    fprintf(r->file, "%.10g", fe_channelValue(m, d, r->channel[i]));
+    int k = snprintf(cell, sizeof(cell), "%s%.10g", i ? "," : "", fe_channelValue(m, d, r->channel[i]));
+    if (put(r, cell, (size_t)k) != FE_OK) return FE_ERROR;
   }
-  putc('\n', r->file);
+  if (put(r, "\n", 1) != FE_OK) return FE_ERROR;
   r->rows++;
+  return FE_OK;
 }
 
 int fe_recorderDue(const feRecorder *r, const feData *d) {
@@ -169,20 +229,28 @@ int fe_recorderDue(const feRecorder *r, const feData *d) {
   return x + 1e-9 * r->interval >= r->next * r->interval;
 }
 
-void fe_recorderSample(feRecorder *r, const feModel *m, const feData *d) {
-  if (!fe_recorderDue(r, d)) return;
+int fe_recorderSample(feRecorder *r, const feModel *m, const feData *d) {
+  if (!fe_recorderDue(r, d)) return FE_OK;
   double x = r->by_distance ? fabs(d->dist - r->origin) : d->time - r->origin;
-  fe_recorderWrite(r, m, d);
   r->next = (long long)floor(x / r->interval + 1e-9) + 1;
+  return fe_recorderWrite(r, m, d);
 }
 
-void fe_recorderFlush(feRecorder *r) {
-  if (r && r->file) fflush(r->file);
+int fe_recorderFinish(feRecorder *r, char *err, size_t errlen) {
+  int status = FE_OK;
+  if (r->file) {
+    status = fe_recorderFlush(r);
+    if (status != FE_OK) fe_fail(FE_ERROR, err, errlen, "%s", r->message);
+    if (fclose(r->file) != 0 && status == FE_OK)
+      status = fe_fail(FE_ERROR, err, errlen, "record: closing '%s' failed: %s", r->path, strerror(errno));
+  }
+  free(r->buffer);
+  free(r->channel);
+  free(r->path);
+  memset(r, 0, sizeof(*r));
+  return status;
 }
 
 void fe_recorderClose(feRecorder *r) {
-  if (r->file) fclose(r->file);
-  free(r->buffer);
-  free(r->channel);
-  memset(r, 0, sizeof(*r));
+  fe_recorderFinish(r, NULL, 0);
 }

@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "error.h"
 #include "model.h"
 
 typedef enum {
@@ -18,16 +19,25 @@ typedef struct {
 } feChannel;
 
 typedef struct {
-  FILE *file;
-  char *buffer;           // stdio buffer of the file
+  FILE *file;             // the open file (NULL: closed), written through its descriptor
+  char *path;             // its name, for messages
+  char *buffer;           // rows not yet written (FE_RECBUF bytes)
+  size_t used;            // bytes in buffer
   feChannel *channel;
   int nchannel;
   int by_distance;        // 1: every `interval` metres; 0: every `interval` seconds
   double interval;
   double origin;          // time or distance of the first sample
   long long next;         // index of the next sample
-  long long rows;         // samples written
+  long long rows;         // samples taken (in the file or in the buffer)
+  long long rows_written; // complete rows in the file
+  long long bytes_written;// size of the file up to the end of its last complete row [bytes]
+  int header_done;        // the header is in the file
+  int failed;             // a write failed: message says where; later rows are dropped
+  char message[FE_ERRLEN];
 } feRecorder;
+
+#define FE_RECBUF (1 << 20)   // recorder buffer [bytes]
 
 // parse "time", "s", "<body>.<dof>", "<body>.d<dof>", "<body>.dd<dof>", "<conn>.<Fx|Fy|Fz|Mx|My|Mz>",
 // "<conn>.<dx|...>" (conn displacement), "<body>.<ax|ay|az>" (acceleration felt in the track frame:
@@ -41,14 +51,18 @@ double fe_channelValue(const feModel *m, const feData *d, feChannel ch);
 // written to *nsteps; step <= 0 (speed not constant): the interval as asked, *nsteps = 0
 double fe_recorderGrid(double interval, double step, long long *nsteps);
 
-// opens the file and writes the header; names[i] labels channel i
+// opens the file and writes the header to it (an error if it cannot); names[i] labels channel i
 int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const char *const *names,
                     const char *const *units, int n, int by_distance, double interval,
                     char *err, size_t errlen);
+// Writes: FE_OK, or FE_ERROR once a write failed (r->message names the file and the rows in it; the
+// file is cut after its last complete row; later rows are dropped and fail too)
 int fe_recorderDue(const feRecorder *r, const feData *d);                  // a sample is due
-void fe_recorderSample(feRecorder *r, const feModel *m, const feData *d);  // due samples only
-void fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d);   // one row now
-void fe_recorderFlush(feRecorder *r);
-void fe_recorderClose(feRecorder *r);
+int fe_recorderSample(feRecorder *r, const feModel *m, const feData *d);   // due samples only
+int fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d);    // one row now
+int fe_recorderFlush(feRecorder *r);                                       // buffer to the file
+// flushes and closes: FE_ERROR (message in err) when a write or the close failed
+int fe_recorderFinish(feRecorder *r, char *err, size_t errlen);
+void fe_recorderClose(feRecorder *r);   // fe_recorderFinish, errors dropped (cleanup paths)
 
 #endif

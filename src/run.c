@@ -1,5 +1,6 @@
-/* fe_run (see run.h). The loop calls only the engine; the progress line is checked every 1024
-   steps against the wall clock and drawn at most four times a second. */
+/* fe_run (see run.h). The loop calls only the engine; every 1024 steps it reads the wall clock to
+   draw the progress line (at most four times a second) and write the recorded rows out (at least
+   once a second, so a killed run keeps nearly all it computed). */
 #include <math.h>
 #include <stdio.h>
 #include <time.h>
@@ -60,8 +61,15 @@ static int done(const feData *d, const feRunOption *o) {
   return d->time >= o->time_end - half || fabs(d->dist) >= o->dist_end - half * fabs(d->speed);
 }
 
+/* a recorder's write error as the run's status, its message in d->message */
+static int recorded(feData *d, const feRecorder *rec, int status) {
+  if (status == FE_OK) return FE_OK;
+  snprintf(d->message, sizeof(d->message), "%s", rec->message);
+  return FE_WRITE_ERROR;
+}
+
 int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, feRunStats *st) {
-  double wall0 = fe_wallclock(), t0 = d->time, s0 = d->dist, last_draw = wall0;
+  double wall0 = fe_wallclock(), t0 = d->time, s0 = d->dist, last_draw = wall0, last_flush = wall0;
   long long n0 = d->nstep;
   int lead, trail, drawn = 0;
   vehicle_ends(m, &lead, &trail);
@@ -71,7 +79,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
   if (rec && rec->file && rec->rows == 0) {
     if (d->nstep == 0) fe_forward(m, d);   // forces and contact outputs of the first row
     rec->origin = rec->by_distance ? d->dist : d->time;
-    fe_recorderSample(rec, m, d);
+    if (status == FE_OK) status = recorded(d, rec, fe_recorderSample(rec, m, d));
   }
   while (status == FE_OK && !done(d, o)) {
     status = fe_step(m, d);
@@ -79,12 +87,16 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     if (status != FE_OK) break;
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) break;   // never write a diverged row
-      fe_recorderSample(rec, m, d);
+      if ((status = recorded(d, rec, fe_recorderSample(rec, m, d))) != FE_OK) break;
     }
     if (fe_interrupt) { status = FE_INTERRUPTED; break; }
-    if (o->progress && (d->nstep & 1023) == 0) {
+    if ((d->nstep & 1023) == 0 && (rec || o->progress)) {
       double now = fe_wallclock();
-      if (now - last_draw > 0.25) {
+      if (rec && now - last_flush >= 1.0) {
+        if ((status = recorded(d, rec, fe_recorderFlush(rec))) != FE_OK) break;
+        last_flush = now;
+      }
+      if (o->progress && now - last_draw > 0.25) {
         show_progress(d, run_fraction(d, o, t0, s0), d->time - t0, now - wall0);
         last_draw = now;
         drawn = 1;
@@ -92,9 +104,18 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     }
   }
   if (status == FE_OK) status = fe_checkState(m, d);
+  if (rec && status != FE_WRITE_ERROR) {   // before fe_running drops: SIGTERM waits for it
+    int flushed = recorded(d, rec, fe_recorderFlush(rec));
+    if (flushed != FE_OK) status = flushed;
+  }
   fe_running = 0;
   fe_interrupt = 0;
-  if (rec) fe_recorderFlush(rec);
+  if (fe_terminate) {
+    fprintf(stderr, "\nferro: terminated by signal %d at t = %.6g s, s = %.6g m%s%s%s\n", (int)fe_terminate,
+            d->time, d->run.s_start + d->dist, rec && rec->file ? "; recorded rows written to '" : "",
+            rec && rec->file ? rec->path : "", rec && rec->file ? "'" : "");
+    fe_interruptTerminate();
+  }
   if (drawn) fprintf(stderr, "\r%*s\r", 78, "");
   st->steps = d->nstep - n0;
   st->wall = fe_wallclock() - wall0;

@@ -155,19 +155,24 @@ function Geometry:export(path)
   local t = self._h:table()
   local f, err = io.open(path, "w")
   if not f then fail("export: %s", err) end
+  local function put(...)   -- every write checked: a full disk is an error naming the file
+    local ok, werr = f:write(...)
+    if not ok then f:close(); fail("export: writing '%s' failed: %s", path, werr) end
+  end
   local cols = { "y", "z", "phi", "dr", "ddelta", "r_left", "r_right", "delta_left", "delta_right",
                  "u_left", "u_right", "s_left", "s_right", "zones_left", "zones_right" }
   local mm = { y = true, z = true, dr = true, r_left = true, r_right = true, u_left = true, u_right = true,
                s_left = true, s_right = true }
   local head = {}
   for i, c in ipairs(cols) do head[i] = c .. (mm[c] and " [mm]" or (c:find("zones") and " [-]" or " [rad]")) end
-  f:write(table.concat(head, ","), "\n")
+  put(table.concat(head, ","), "\n")
   for i = 1, #t.y do
     local row = {}
     for k, c in ipairs(cols) do row[k] = string.format("%.8g", mm[c] and 1e3 * t[c][i] or t[c][i]) end
-    f:write(table.concat(row, ","), "\n")
+    put(table.concat(row, ","), "\n")
   end
-  f:close()
+  local ok, cerr = f:close()
+  if not ok then fail("export: writing '%s' failed: %s", path, cerr) end
   return path
 end
 

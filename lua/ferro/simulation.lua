@@ -235,6 +235,8 @@ function Sim:run(t)
   elseif status == "off_track" then
     local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
     error("simulation " .. msg .. where, 2)
+  elseif status == "write_error" then
+    error(string.format("%s; the run stopped at t = %.6g s", msg, self.time), 2)
   end
   self._target = nil
   return stats.last
@@ -252,9 +254,19 @@ function Sim:settle(t)
   return r
 end
 
+-- sim:close(): the recorder's file closed (an error naming it when its rows could not all be
+-- written), the engine's memory freed; the simulation cannot be used afterwards
 function Sim:close()
-  self._h:close_record()
   self.recording = nil
+  local ok, err = pcall(self._h.close, self._h)
+  if not ok then fail("%s", err) end
+end
+
+-- sim:close_record(): the recorder's file closed, the simulation kept
+function Sim:close_record()
+  self.recording = nil
+  local ok, err = pcall(self._h.close_record, self._h)
+  if not ok then fail("%s", err) end
 end
 
 function Sim:reset()

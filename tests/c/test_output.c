@@ -1,8 +1,11 @@
 /* Tests of output.c: channel names resolved to (kind, index) with their SI units, the sampling
    interval put on the step grid, the recorder's header, its rows on that grid (a mass on a spring
    recorded against its analytic motion) and a flush that puts every row on disk while the file
-   stays open. */
+   stays open; write errors (a full device, a file size limit) reported with the file named and the
+   rows actually in the file. */
 #include <math.h>
+#include <signal.h>
+#include <sys/resource.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -154,10 +157,75 @@ static void test_rows_on_the_grid_and_flush(void) {
   fe_freeModel(&m);
 }
 
+/* /dev/full: the header cannot be written, open says so with the file named */
+static void test_full_device(void) {
+  feRecorder r;
+  feChannel ch = { FE_CH_TIME, 0 };
+  const char *names[1] = { "time" }, *units[1] = { "s" };
+  CHECK(fe_recorderOpen(&r, "/dev/full", &ch, names, units, 1, 0, 0.1, err, sizeof(err)) == FE_ERROR);
+  printf("# %s\n", err);
+  CHECK(strstr(err, "'/dev/full'") != NULL);
+  CHECK(strstr(err, "No space left on device") != NULL);
+  CHECK(r.file == NULL);
+}
+
+/* a file size limit of 1000 bytes (RLIMIT_FSIZE: writes past it fail with EFBIG, the one that crosses
+   it is short): 20000 rows asked, the write fails, the recorder counts the complete rows in the file
+   and cuts the partial one off */
+static void test_size_limit(void) {
+  feModel m;
+  feData d;
+  feRecorder r;
+  if (!CHECK(one_mass(&m, 1e-3) == FE_OK)) return;
+  fe_makeData(&m, &d);
+  const char *spec[2] = { "time", "1.z" }, *units[2];
+  feChannel ch[2];
+  for (int i = 0; i < 2; i++) CHECK(fe_channelParse(&m, &d, spec[i], &ch[i], &units[i]) == FE_OK);
+  char path[512];
+  snprintf(path, sizeof(path), "%s", tmp_path("test_output_limit.csv"));
+  struct rlimit old, lim;
+  getrlimit(RLIMIT_FSIZE, &old);
+  lim = old;
+  lim.rlim_cur = 1000;
+  void (*oldsig)(int) = signal(SIGXFSZ, SIG_IGN);
+  setrlimit(RLIMIT_FSIZE, &lim);
+  int st = fe_recorderOpen(&r, path, ch, spec, units, 2, 0, 1e-3, err, sizeof(err));
+  CHECK(st == FE_OK);
+  int failed = 0;
+  for (int i = 0; i < 20000 && st == FE_OK && !failed; i++) {
+    d.time = 1e-3 * i;
+    failed = fe_recorderWrite(&r, &m, &d) != FE_OK;
+  }
+  if (!failed) failed = fe_recorderFlush(&r) != FE_OK;
+  CHECK(failed);
+  long long in_file = r.rows_written;
+  CHECK(fe_recorderFinish(&r, err, sizeof(err)) == FE_ERROR);
+  setrlimit(RLIMIT_FSIZE, &old);
+  signal(SIGXFSZ, oldsig);
+  printf("# %s\n", err);
+  CHECK(strstr(err, path) != NULL);
+  CHECK(strstr(err, "File too large") != NULL);
+  char want[64];
+  snprintf(want, sizeof(want), "%lld complete rows", in_file);
+  CHECK(strstr(err, want) != NULL);
+  char first[256] = "";
+  int lines = read_back(path, first, sizeof(first), NULL, 0);
+  printf("# %d lines in the file, %lld rows counted\n", lines, in_file);
+  CHECK(in_file > 0 && lines == in_file + 1);
+  FILE *f = fopen(path, "rb");
+  int last = -1;
+  if (f) { fseek(f, -1, SEEK_END); last = fgetc(f); fclose(f); }
+  CHECK(last == '\n');                         // no partial row at the end
+  fe_freeData(&d);
+  fe_freeModel(&m);
+}
+
 int main(void) {
   T_RUN(test_channel_names);
   T_RUN(test_grid);
   T_RUN(test_open_errors);
   T_RUN(test_rows_on_the_grid_and_flush);
+  T_RUN(test_full_device);
+  T_RUN(test_size_limit);
   return t_done();
 }
