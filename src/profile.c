@@ -291,24 +291,51 @@ static int is_comment(const char *s) {
   return *s == 0 || *s == '#' || *s == '%' || *s == '!';
 }
 
-/* "# header: key = value" lines of the SIMPACK-derived files */
-static void read_header(const char *line, double *unit, int *mirror, int *simpack) {
+/* "# header: key = value" lines of the SIMPACK-derived files: units.len.f > 0 (length units a
+   metre), mirror.y 0 or 1; anything else an error */
+static int read_header(const char *line, double *unit, int *mirror, int *simpack, char *msg, size_t cap) {
   const char *h = strstr(line, "header:");
-  if (!h) return;
+  if (!h) return 0;
   const char *v = strchr(h, '=');
-  if (!v) return;
-  if (strstr(h, "units.len.f")) { *unit = 1 / strtod(v + 1, NULL); *simpack = 1; }
-  if (strstr(h, "mirror.y")) { *mirror = (int)strtod(v + 1, NULL); *simpack = 1; }
+  if (!v) return 0;
+  char *e;
+  double x = strtod(v + 1, &e);
+  int number = e != v + 1;
+  if (strstr(h, "units.len.f")) {
+    if (!number || !(x > 0) || !isfinite(x))
+      return fail(msg, cap, "units.len.f must be a positive number of length units a metre");
+    *unit = 1 / x; *simpack = 1;
+  }
+  if (strstr(h, "mirror.y")) {
+    if (!number || (x != 0 && x != 1)) return fail(msg, cap, "mirror.y must be 0 or 1");
+    *mirror = x == 1; *simpack = 1;
+  }
+  return 0;
 }
 
-static int parse_point(const char *s, double *a, double *b) {
+/* exactly two numbers, separated by blanks, a comma or a semicolon, then nothing but blanks or a
+   comment; msg says what is wrong otherwise */
+static int parse_point(const char *s, double *a, double *b, char *msg, size_t cap) {
   char *e;
+  const char *start = s;
   *a = strtod(s, &e);
-  if (e == s) return 0;
+  if (e == s) return fail(msg, cap, "expected two numbers");
   s = e;
-  while (isspace((unsigned char)*s) || *s == ',' || *s == ';') s++;
+  int commas = 0;
+  while (isspace((unsigned char)*s) || *s == ',' || *s == ';') commas += *s++ == ',';
   *b = strtod(s, &e);
-  return e != s;
+  if (e == s) return fail(msg, cap, "expected two numbers");
+  s = e;
+  while (isspace((unsigned char)*s)) s++;
+  if (*s == 0 || is_comment(s)) return 0;
+  double c = strtod(s, &e);
+  (void)c;
+  if (e != s) {
+    if (commas || strchr(s, ','))
+      return fail(msg, cap, "more than two numbers in '%.40s' (decimal commas? write 10.5, not 10,5)", start);
+    return fail(msg, cap, "more than two numbers (expected two numbers: y z)");
+  }
+  return fail(msg, cap, "unexpected text '%.20s' after two numbers", s);
 }
 
 typedef struct { double *y, *z; int *line; int n, cap; } rawpts;
@@ -356,15 +383,36 @@ static int check_points(const rawpts *r, const char *path, double gap_factor, ch
   return 0;
 }
 
+/* the rest of a line longer than the buffer: 1 if it was only blanks */
+static int skip_rest(FILE *f) {
+  int c, blank = 1;
+  while ((c = fgetc(f)) != EOF && c != '\n') blank &= isspace(c) != 0;
+  return blank;
+}
+
 static int read_points(FILE *f, const char *path, rawpts *r, double *unit, int *mirror, int *simpack,
                        char *err, size_t errlen) {
-  char line[512];
+  char line[1024], msg[FE_ERRLEN];
   int ln = 0;
   while (fgets(line, sizeof line, f)) {
     ln++;
-    if (is_comment(line)) { read_header(line, unit, mirror, simpack); continue; }
+    size_t len = strlen(line);
+    int whole = len < sizeof line - 1 || line[len - 1] == '\n' || feof(f);
+    if (!whole) {   // a comment of any length is skipped; a data line that long is no point
+      int blank_rest = skip_rest(f);
+      const char *t = line + strspn(line, " \t\r\n\f\v");
+      int comment = *t == '#' || *t == '%' || *t == '!';
+      if (!comment && !(*t == 0 && blank_rest))
+        return fail(err, errlen, "%s:%d: line longer than %d bytes (expected two numbers)", path, ln,
+                    (int)sizeof line - 2);
+    }
+    while (len > 0 && (line[len - 1] == '\n' || line[len - 1] == '\r')) line[--len] = 0;
+    if (is_comment(line)) {
+      if (read_header(line, unit, mirror, simpack, msg, sizeof msg)) return fail(err, errlen, "%s:%d: %s", path, ln, msg);
+      continue;
+    }
     double a, b;
-    if (!parse_point(line, &a, &b)) return fail(err, errlen, "%s:%d: expected two numbers", path, ln);
+    if (parse_point(line, &a, &b, msg, sizeof msg)) return fail(err, errlen, "%s:%d: %s", path, ln, msg);
     if (!isfinite(a) || !isfinite(b)) return fail(err, errlen, "%s:%d: not a finite number", path, ln);
     if (raw_push(r, a, b, ln)) return fail(err, errlen, "%s: out of memory", path);
   }

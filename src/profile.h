@@ -64,9 +64,10 @@ int fe_profileUic60(feProfile *p, double incline, char *err, size_t errlen);
 int fe_profileCone(feProfile *p, double conicity, double r0, double y_flange, double flange_angle,
                     char *err, size_t errlen);
 
-/* Read a point file: two numbers a line (blank, comma or semicolon separated), '#' '%' '!' comments.
-   Lines "# header: units.len.f = 1000" / "mirror.y = 1" (SIMPACK) are honoured and imply z down.
-   Points may be in increasing or decreasing y. Errors name the file and line. */
+/* Read a point file: exactly two numbers a line (blank, comma or semicolon separated; decimal
+   points), then nothing or a comment; '#' '%' '!' comments of any length. Lines
+   "# header: units.len.f = 1000" (> 0) / "mirror.y = 1" (0 or 1) (SIMPACK) are honoured and imply
+   z down. Points may be in increasing or decreasing y. Errors name the file and line. */
 int fe_profileLoad(feProfile *p, const char *path, const feProfileOpts *opt, char *err, size_t errlen);
 
 #endif

@@ -179,6 +179,42 @@ static void loader_reports_bad_files(void) {
   CHECK(strstr(err, "no/such/file.txt") != NULL);
 }
 
+/* silent misreads of a point file, each now an error naming the file and the line */
+static void loader_rejects_misreads(void) {
+  const char *path = "build/tests/bad_profile.txt";
+  char text[2048];
+  CHECK(load_text("0 0\n1 0\n-10,5 0,25\n3 0\n4 0\n5 0\n", path) == FE_ERROR);   // decimal commas
+  printf("# %s\n", err);
+  CHECK(strstr(err, "bad_profile.txt:3:") && strstr(err, "decimal comma"));
+  CHECK(load_text("0 0\n1 0\n2 0abc\n3 0\n4 0\n5 0\n", path) == FE_ERROR);       // trailing garbage
+  printf("# %s\n", err);
+  CHECK(strstr(err, "bad_profile.txt:3:") && strstr(err, "'abc'"));
+  CHECK(load_text("0 0\n1 0 7\n2 0\n3 0\n4 0\n5 0\n", path) == FE_ERROR);       // an extra column
+  printf("# %s\n", err);
+  CHECK(strstr(err, "bad_profile.txt:2:") && strstr(err, "two numbers"));
+  CHECK(load_text("# header: units.len.f = -1000\n0 0\n1 0\n2 0\n3 0\n4 0\n", path) == FE_ERROR);
+  printf("# %s\n", err);
+  CHECK(strstr(err, "bad_profile.txt:1:") && strstr(err, "units.len.f"));
+  CHECK(load_text("# header: units.len.f = 0\n0 0\n1 0\n2 0\n3 0\n4 0\n", path) == FE_ERROR);
+  CHECK(strstr(err, "bad_profile.txt:1:") && strstr(err, "units.len.f"));
+  CHECK(load_text("# header: mirror.y = 1e300\n0 0\n1 0\n2 0\n3 0\n4 0\n", path) == FE_ERROR);
+  CHECK(strstr(err, "bad_profile.txt:1:") && strstr(err, "mirror.y"));
+  // a comment line of 600 bytes ending in "7 7": one comment, not a point at its tail
+  int k = snprintf(text, sizeof text, "#");
+  for (int i = 0; i < 596; i++) text[k++] = 'x';
+  snprintf(text + k, sizeof text - (size_t)k, " 7 7\n0 0\n1 0\n2 0\n3 0\n4 0\n");
+  CHECK(load_text(text, path) == FE_OK);
+  if (err[0] && !strstr(err, "bad")) printf("# %s\n", err);
+  // a data line too long to be two numbers is an error, not split
+  k = 0;
+  for (int i = 0; i < 1500; i++) text[k++] = ' ';
+  snprintf(text + k, sizeof text - (size_t)k, "8 8\n0 0\n1 0\n2 0\n3 0\n4 0\n");
+  CHECK(load_text(text, path) == FE_ERROR);
+  printf("# %s\n", err);
+  CHECK(strstr(err, "bad_profile.txt:1:") && strstr(err, "long"));
+  CHECK(load_text("0 0 # tip\n1 0\n2 0\n3 0\n4 0\n", path) == FE_OK);   // a comment after the point
+}
+
 int main(void) {
   T_RUN(spline_reproduces_smooth_data);
   T_RUN(s1002_analytic_spot_values);
@@ -188,5 +224,6 @@ int main(void) {
   T_RUN(cone_profile);
   T_RUN(en15302_profiles_load);
   T_RUN(loader_reports_bad_files);
+  T_RUN(loader_rejects_misreads);
   return t_done();
 }
