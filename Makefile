@@ -1,5 +1,5 @@
 # ferro — build, test and benchmark. One flat Makefile; objects in $(BUILD)/ with dependency files.
-# Targets: all demo test bench asan clean deps
+# Targets: all demo test bench asan fuzz clean deps
 
 CC      ?= cc
 BUILD   ?= build
@@ -35,7 +35,7 @@ MODULE   := $(BUILD)/ferro.so
 endif
 
 Q := @
-.PHONY: all demo test bench asan clean deps ctests
+.PHONY: all demo test bench asan fuzz fuzzers clean deps ctests
 all: $(FERRO) $(MODULE)
 
 $(BUILD)/%.o: src/%.c | $(BUILD)
@@ -92,7 +92,33 @@ asan: deps
 	  $(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
 	  SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
 
+# libFuzzer harnesses (tests/fuzz) of the file readers, built with clang under ASan and UBSan, each
+# run FUZZ_TIME seconds from the committed seed corpus (tests/fuzz/corpus/<name>); new inputs go to
+# build-fuzz/corpus/<name>, a crash to build-fuzz/crash-<name>-* and fails the target.
+FUZZ_TIME ?= 60
+FUZZERS   := profile irregularity track_table
+FUZZ_SAN  := -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+fuzz:
+	$(Q)command -v clang >/dev/null || { echo "make fuzz needs clang (apt-get install clang)"; exit 1; }
+	$(Q)$(MAKE) --no-print-directory BUILD=build-fuzz CC=clang OPT=-O1 \
+	  SAN="$(FUZZ_SAN) -fsanitize=fuzzer-no-link" fuzzers
+	$(Q)for f in $(FUZZERS); do mkdir -p build-fuzz/corpus/$$f; \
+	  echo "FUZZ $$f for $(FUZZ_TIME) s"; \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 ASAN_OPTIONS=detect_leaks=1 \
+	  build-fuzz/fuzz/fuzz_$$f -max_total_time=$(FUZZ_TIME) -max_len=65536 -timeout=10 -rss_limit_mb=2048 \
+	    -print_final_stats=1 -artifact_prefix=build-fuzz/crash-$$f- \
+	    build-fuzz/corpus/$$f tests/fuzz/corpus/$$f > build-fuzz/fuzz_$$f.log 2>&1 \
+	    || { tail -60 build-fuzz/fuzz_$$f.log; exit 1; }; \
+	  grep -E "stat::number_of_executed_units|cov:" build-fuzz/fuzz_$$f.log | tail -2; done
+
+fuzzers: $(FUZZERS:%=$(BUILD)/fuzz/fuzz_%)
+
+$(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(CORE_OBJ) | $(BUILD)
+	@mkdir -p $(BUILD)/fuzz
+	@echo "CC $<"
+	$(Q)$(CC) $(CFLAGS) -fsanitize=fuzzer -Isrc $< $(CORE_OBJ) -o $@ $(LDLIBS) -llapack
+
 clean:
-	rm -rf build build-asan ferro ferro.so
+	rm -rf build build-asan build-fuzz ferro ferro.so
 
 -include $(wildcard $(BUILD)/*.d $(BUILD)/tests/*.d)

@@ -92,6 +92,7 @@ function Sim:_zero_stats()
 end
 
 function Sim:__tostring()
+  if self.closed then return string.format("simulation of %q (closed)", self.vehicle.name) end
   local _, _, _, _, V = self._h:clock()
   return string.format("simulation of %q: t = %.6g s, s = %.6g m, V = %.6g m/s%s, dt = %g s", self.vehicle.name,
                        self.time, self.distance, V, self.speed == "profile" and " (profile)" or "", self.dt)
@@ -257,7 +258,7 @@ end
 -- sim:close(): the recorder's file closed (an error naming it when its rows could not all be
 -- written), the engine's memory freed; the simulation cannot be used afterwards
 function Sim:close()
-  self.recording = nil
+  self.recording, self.closed = nil, true
   local ok, err = pcall(self._h.close, self._h)
   if not ok then fail("%s", err) end
 end

@@ -223,7 +223,7 @@ function T.manchester_runs_straight_track_at_30_m_s(t)
   local file = t.tmpdir .. "/manchester_30.csv"
   sim:record { file = file, rate = 50, channels = { "1.1.1.y" }, contact = { "1.1.1" } }
   sim:run { time = 6 }
-  sim:close()
+  sim:close_record()
   t.check(math.abs(sim:get("1.1.1.y")) < 1e-4, "the 3 mm kick has died out: y = " .. sim:get("1.1.1.y"))
   t.near_rel(sim:get("1.1.1.L.Q"), 54.6e3, 0.01, "wheel load back to its static value")
   local header = io.lines(file)()

@@ -45,7 +45,7 @@ function T.s_and_distance_are_positions_on_the_track(t)
   local file = t.tmpdir .. "/position.csv"
   sim:record { file = file, rate = 100, channels = { "1.z" } }
   local st = sim:run { distance = 10 }
-  sim:close()
+  sim:close_record()
   t.equal(st.steps, 4000, "run{ distance = 10 } runs 10 m more (10 m at 10 m/s, dt = 2.5e-4 s)")
   t.near(sim.distance, 130, 1e-9, "sim.distance after 10 m: 130 m")
   t.near(sim.distance_run, 10, 1e-9, "sim.distance_run: 10 m")
@@ -142,7 +142,7 @@ function T.rows_fall_on_the_step_grid(t)
   t.check(used.warning and used.warning:find("rate = 300 Hz", 1, true) and used.warning:find("307.692 Hz", 1, true),
           "a message says which rate is used: " .. tostring(used.warning))
   sim:run { time = 0.1 }
-  sim:close()
+  sim:close_record()
   local r = rows(file)
   local worst = 0
   for k, row in ipairs(r) do worst = math.max(worst, math.abs(row[1] - (k - 1) * 13 * 2.5e-4)) end

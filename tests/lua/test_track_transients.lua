@@ -91,7 +91,7 @@ function T.rail_profile_change_along_the_track(t)
   local file = t.tmpdir .. "/rail_change.csv"
   sim:record { file = file, every = 0.05, channels = { "1.1.1.L.delta", "1.1.1.L.Q" } }
   sim:run { distance = 150 }
-  sim:close()
+  sim:close_record()
   local only = ferro.simulation { vehicle = vehicle(), track = ferro.track { gauge = 1.435, rail = r20, ferro.straight { length = 300 } },
                                   speed = 20, contact = "multi-hertz" }
   only:run { distance = 150 }
