@@ -122,11 +122,14 @@ end
 ---------------------------------------------------------------- connections
 
 local function unique_name(v, base)
-  local name, n = base, 1
+  v._name_n = v._name_n or {}   -- the last suffix used for base: n copies cost n, not n^2
+  local name, n = base, v._name_n[base] or 1
+  if v.conn_by_name[name] then name = base .. "#" .. n end
   while v.conn_by_name[name] do
     n = n + 1
     name = base .. "#" .. n
   end
+  v._name_n[base] = n
   return name
 end
 
@@ -229,16 +232,59 @@ end
 
 ---------------------------------------------------------------- duplication
 
--- all bodies of the subtree of root (root first, in creation order)
-local function subtree(v, root)
-  local inside, list = { [root] = true }, { root }
-  for _, b in ipairs(v.bodies) do
-    local p = b.parent
-    while p and not inside[b] do
-      if inside[p] then inside[b] = true; list[#list + 1] = b end
-      p = p.parent
+-- lookup tables kept up to date with v.bodies and v.conns (appended to only), so that duplicating
+-- costs the size of the copy, not of the vehicle: children by parent (the track for carbodies),
+-- the connections of each body, the largest number by parent and level, creation order
+local function index(v)
+  local ix = v._index
+  if not ix then
+    ix = { nb = 0, nc = 0, children = {}, conns_of = {}, maxnum = {}, seq = {} }
+    v._index = ix
+  end
+  for i = ix.nb + 1, #v.bodies do
+    local b = v.bodies[i]
+    ix.seq[b] = i
+    if b.level > 0 then
+      local p = b.parent or v.track
+      local kids = ix.children[p] or {}
+      ix.children[p] = kids
+      kids[#kids + 1] = b
+      local m = ix.maxnum[p] or {}
+      ix.maxnum[p] = m
+      m[b.level] = math.max(m[b.level] or 0, b.number or 0)
     end
   end
+  ix.nb = #v.bodies
+  for i = ix.nc + 1, #v.conns do
+    local c = v.conns[i]
+    ix.seq[c] = i
+    for _, b in ipairs { c.a, c.b } do
+      local l = ix.conns_of[b] or {}
+      ix.conns_of[b] = l
+      if l[#l] ~= c then l[#l + 1] = c end
+    end
+  end
+  ix.nc = #v.conns
+  return ix
+end
+
+local function by_creation(ix, list)
+  table.sort(list, function(p, q) return ix.seq[p] < ix.seq[q] end)
+  return list
+end
+
+-- all bodies of the subtree of root (root first, in creation order)
+local function subtree(v, root)
+  local ix = index(v)
+  local inside, list, stack = { [root] = true }, {}, { root }
+  while #stack > 0 do
+    local b = table.remove(stack)
+    for _, c in ipairs(ix.children[b] or {}) do
+      if not inside[c] then inside[c] = true; list[#list + 1] = c; stack[#stack + 1] = c end
+    end
+  end
+  by_creation(ix, list)
+  table.insert(list, 1, root)
   return inside, list
 end
 
@@ -264,8 +310,13 @@ local function duplicate(v, root, x, make_root)
   end
   local outside_ok = { [v.track] = true }
   if root.parent then outside_ok[root.parent] = true end
-  local conns = {}
-  for _, c in ipairs(v.conns) do conns[#conns + 1] = c end
+  local conns, seen, ix = {}, {}, index(v)
+  for _, b in ipairs(list) do
+    for _, c in ipairs(ix.conns_of[b] or {}) do
+      if not seen[c] then seen[c] = true; conns[#conns + 1] = c end
+    end
+  end
+  by_creation(ix, conns)
   local cmap = {}
   for _, c in ipairs(conns) do
     local ia, ib = inside[c.a], inside[c.b]
@@ -294,7 +345,8 @@ function Body:duplicate(t)
   util.check_fields(t, DUP_FIELDS, "duplicate")
   local x = util.number(t, "x", "duplicate", { hint = "position of the copy" })
   -- the copy may not stand where a body of the same kind under the same parent already is
-  for _, b in ipairs(v.bodies) do
+  local ix = index(v)
+  for _, b in ipairs(self.level > 0 and ix.children[self.parent or v.track] or {}) do
     if self.level > 0 and b.level > 0 and b.parent == self.parent and math.abs(b.x - x) < EPS and
        (b.level == self.level or self.level == LEVEL.wheelset) then
       fail("duplicate: the copy of %s would collide with %s at x = %g", tostring(self), tostring(b), x)
@@ -302,21 +354,21 @@ function Body:duplicate(t)
   end
   if self.level == LEVEL.bogie then
     return duplicate(v, self, x, function()
-      local J = next_number(v, function(b) return b.level == LEVEL.bogie and b.parent == self.parent end)
+      local J = (ix.maxnum[self.parent] or {})[LEVEL.bogie] + 1
       return add_body(v, { level = LEVEL.bogie, parent = self.parent, number = J, I = self.I, J = J, K = 0,
         name = self.I .. "." .. J, mass = self.mass, inertia = { table.unpack(self.inertia) },
         x = x, h = self.h })
     end)
   elseif self.level == LEVEL.carbody then
     return duplicate(v, self, x, function()
-      local I = next_number(v, function(b) return b.level == LEVEL.carbody end)
+      local I = (ix.maxnum[v.track] or {})[LEVEL.carbody] + 1
       return add_body(v, { level = LEVEL.carbody, number = I, I = I, J = 0, K = 0, name = tostring(I),
         mass = self.mass, inertia = { table.unpack(self.inertia) }, x = x, h = self.h })
     end)
   elseif self.level == LEVEL.wheelset then
     return duplicate(v, self, x, function()
       local p = self.parent
-      local K = next_number(v, function(b) return b.level == LEVEL.wheelset and b.parent == p end)
+      local K = (ix.maxnum[p or v.track] or {})[LEVEL.wheelset] + 1
       return add_body(v, { level = LEVEL.wheelset, parent = p, number = K, I = self.I, J = self.J, K = K,
         name = self.I .. "." .. self.J .. "." .. K, mass = self.mass,
         inertia = { table.unpack(self.inertia) }, x = x, r0 = self.r0, wheel = self.wheel,
