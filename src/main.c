@@ -10,6 +10,7 @@
 #include <unistd.h>
 
 #include "listen.h"
+#include "interrupt.h"
 #include "lua_ferro.h"
 #include "repl.h"
 
@@ -216,6 +217,7 @@ static int pmain(lua_State *L) {
 
 int main(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "listen") == 0) return fe_listenMain(argc - 1, argv + 1);
+  fe_interruptInstall();   // SIGTERM, SIGHUP: a run writes its rows out before the process ends
   lua_State *L = luaL_newstate();
   if (L == NULL) {
     fprintf(stderr, "%s: cannot create state: not enough memory\n", progname);

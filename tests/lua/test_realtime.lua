@@ -58,7 +58,7 @@ function M.stream_to_listener_matches_record_and_unpaced(t)
   local sim, v = vehicle_sim()
   sim:record{ file = rec, rate = 200, channels = CH }
   local r = sim:run{ time = 5, realtime = 1, rate = 200, stream = { port = port, channels = CH } }
-  sim:close()
+  sim:close_record()
   local summary = l:read("a")
   l:close()
   local rt = r.realtime
