@@ -14,6 +14,7 @@
 #include "lua_sim.h"
 #include "lua_track.h"
 #include "run.h"
+#include "savefile.h"
 
 static int l_isatty(lua_State *L) {
   lua_pushboolean(L, isatty((int)luaL_optinteger(L, 1, 2)));
@@ -25,8 +26,18 @@ static int l_clock(lua_State *L) {
   return 1;
 }
 
+/* core.save_file(path, text): text written whole or not at all (savefile.h); raises naming the file */
+static int l_save_file(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  size_t len;
+  const char *text = luaL_checklstring(L, 2, &len);
+  char err[FE_ERRLEN];
+  if (fe_saveFile(path, text, len, err, sizeof(err)) != FE_OK) return luaL_error(L, "%s", err);
+  return 0;
+}
+
 int luaopen_ferro_core(lua_State *L) {
-  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { NULL, NULL } };
+  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "save_file", l_save_file }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

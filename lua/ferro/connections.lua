@@ -96,6 +96,7 @@ local function direction(t, key, where, default)
   local v = util.vector(t, key, 3, where, { default = default })
   local l = math.sqrt(v[1] ^ 2 + v[2] ^ 2 + v[3] ^ 2)
   if l == 0 then util.fail("%s: field '%s' must not be the zero vector", where, key) end
+  if l == 1 then return v end    -- already unit: kept bit for bit (a saved model reads back as it was)
   return { v[1] / l, v[2] / l, v[3] / l }
 end
 
@@ -499,5 +500,42 @@ connections.coupler = connections.define("coupler", {
                          fmt(p.slack), fmt(p.k_draw), fmt(p.buffer_gap), fmt(p.k_buffer))
   end,
 })
+
+---------------------------------------------------------------- saved connections
+
+-- the constructor fields of saved parameters (Conn.params) that differ from the params themselves
+local FROM_SAVED = {}
+local LOADED = { is_connection = true }   -- stands for the loading connection while checking
+local function friction_fields(t, has_load)
+  if has_load then t.load_from = LOADED
+  elseif t.gain == 0 or t.gain == nil then t.load, t.gain = nil, nil end
+end
+FROM_SAVED.friction, FROM_SAVED.friction_rotational, FROM_SAVED.friction_plane = friction_fields, friction_fields, friction_fields
+function FROM_SAVED.damper(t)
+  if (t.blowoff == 0 or t.blowoff == nil) and t.c2 == 0 then t.c2 = nil end
+end
+function FROM_SAVED.antiroll(t)
+  if t.torsion == 0 or t.torsion == nil then
+    for _, k in ipairs { "torsion", "arm", "span", "k_link" } do if t[k] == 0 then t[k] = nil end end
+  else
+    t.k_roll = nil
+  end
+end
+function FROM_SAVED.rod(t) t.length = nil end
+
+-- the parameters of a connection read from a model file, checked by the type's own constructor
+-- (the same checks, and the same messages, as building it in Lua): raises naming the field
+function connections.from_saved(kind, params, has_load)
+  local where = "ferro." .. kind
+  if type(params) ~= "table" then util.fail("%s: field 'params' must be a table, got %s", where, type(params)) end
+  local t = {}
+  for k, v in pairs(params) do t[k] = v end
+  if FROM_SAVED[kind] then FROM_SAVED[kind](t, has_load) end
+  local p = connections[kind](t).params
+  if kind == "rod" then
+    p.length = util.number(params, "length", where, { nonneg = true, default = 0, hint = "rod length, m" })
+  end
+  return p
+end
 
 return connections

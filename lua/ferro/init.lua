@@ -7,6 +7,7 @@ local connections = require "ferro.connections"
 local simulation = require "ferro.simulation"
 local contact = require "ferro.contact"
 local track = require "ferro.track"
+local datafile = require "ferro.datafile"
 
 local ferro = { version = core.version, core = core }
 
@@ -26,21 +27,17 @@ end
 ferro.util = util
 ferro.pretty = require "ferro.pretty"
 
--- ferro.load(path): a saved model file, read as text in an empty environment (it cannot run code)
-function ferro.load(path)
+-- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
+-- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other
+-- files (wheel = { file = ... }) are refused unless allow_files is true.
+local LOAD_OPTS = util.set { "allow_files" }
+function ferro.load(path, opts)
   if type(path) ~= "string" then util.fail("ferro.load: expected a file name") end
-  local f, err = io.open(path, "r")
-  if not f then util.fail("ferro.load: %s", err) end
-  local text = f:read("a")
-  f:close()
-  local chunk, perr = load(text, "@" .. path, "t", {})
-  if not chunk then util.fail("ferro.load: %s", perr) end
-  -- a model file is data: stop it if it loops instead of returning its table
-  local co = coroutine.create(chunk)
-  debug.sethook(co, function() error(path .. ": a model file must only return data", 2) end, "", 1e7)
-  local ok, data = coroutine.resume(co)
-  if not ok then util.fail("ferro.load: %s", tostring(data)) end
-  return vehicle.from_data(data, path)
+  opts = opts or {}
+  util.check_fields(opts, LOAD_OPTS, "ferro.load")
+  local ok, data = pcall(datafile.load, path)
+  if not ok then util.fail("ferro.load: %s", type(data) == "table" and data.msg or tostring(data)) end
+  return vehicle.from_data(data, path, { allow_files = opts.allow_files == true })
 end
 
 -- environment of model scripts: the standard globals and ferro, undefined names are errors

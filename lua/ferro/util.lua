@@ -41,7 +41,15 @@ function util.number(t, key, where, opts)
     if opts.default ~= nil then return opts.default end
     util.fail("%s: missing field '%s'%s", where, key, opts.hint and (" (" .. opts.hint .. ")") or "")
   end
+  if type(v) ~= "number" then
+    util.fail("%s: field '%s' must be a number, got %s%s", where, key, type(v) == "string" and "the string " or "",
+              type(v) == "string" and util.show(v) or type(v))
+  end
   if not finite(v) then util.fail("%s: field '%s' must be a finite number, got %s", where, key, tostring(v)) end
+  if opts.max and math.abs(v) > opts.max then
+    util.fail("%s: field '%s' = %s is beyond the plausible %s%s", where, key, tostring(v), tostring(opts.max),
+              opts.hint and (" (" .. opts.hint .. ")") or "")
+  end
   if opts.positive and not (v > 0) then
     util.fail("%s: field '%s' must be > 0, got %s", where, key, tostring(v))
   end
@@ -80,6 +88,18 @@ function util.vector(t, key, n, where, opts)
     out[i] = x
   end
   return out
+end
+
+-- a string with its control characters escaped (\ddd, as Lua writes them): safe to print
+function util.printable(s)
+  s = tostring(s)
+  return (s:gsub("[%c\\]", function(c) return c == "\\" and "\\\\" or ("\\" .. c:byte()) end))
+end
+
+-- a value for a message: strings quoted and escaped, others as tostring
+function util.show(v)
+  if type(v) == "string" then return '"' .. util.printable(v):gsub('"', '\\"') .. '"' end
+  return tostring(v)
 end
 
 function util.set(list)

@@ -52,6 +52,23 @@ local function read_inertial(t, where)
          util.vector(t, "inertia", 3, where, { positive = true })
 end
 
+-- the checked physical fields of a body of the level (the constructor's table t, or a body read
+-- from a model file): mass, inertia, h, x, r0, flange_back; bare: a wheelset with no parent
+local function body_fields(level, t, where, bare)
+  local f = {}
+  f.mass, f.inertia = read_inertial(t, where)
+  if level == LEVEL.wheelset then
+    f.x = util.number(t, "x", where, { default = bare and 0 or nil, hint = "position from the parent CoG, m" })
+    f.r0 = util.number(t, "r0", where, { positive = true, hint = "nominal rolling radius, m" })
+    f.flange_back = t.flange_back ~= nil and util.number(t, "flange_back", where, { positive = true }) or nil
+  else
+    f.h = util.number(t, "h", where, { hint = "CoG height above rail, m" })
+    f.x = util.number(t, "x", where, { default = level == LEVEL.carbody and 0 or nil,
+                                       hint = "position from the carbody CoG, m" })
+  end
+  return f
+end
+
 local CARBODY_FIELDS = util.set { "mass", "inertia", "h", "x" }
 local BOGIE_FIELDS = util.set { "mass", "inertia", "h", "x" }
 local WHEELSET_FIELDS = util.set { "mass", "inertia", "x", "r0", "wheel", "flange_back" }
@@ -65,20 +82,18 @@ end
 function Vehicle:carbody(t)
   local where = "carbody"
   util.check_fields(t, CARBODY_FIELDS, where)
-  local mass, inertia = read_inertial(t, where)
+  local f = body_fields(LEVEL.carbody, t, where)
   local I = next_number(self, function(b) return b.level == LEVEL.carbody end)
   return add_body(self, { level = LEVEL.carbody, number = I, I = I, J = 0, K = 0, name = tostring(I),
-    mass = mass, inertia = inertia, h = util.number(t, "h", where, { hint = "CoG height above rail, m" }),
-    x = util.number(t, "x", where, { default = 0 }) })
+    mass = f.mass, inertia = f.inertia, h = f.h, x = f.x })
 end
 
 function Body:bogie(t)
   local where = "bogie"
   if self.level ~= LEVEL.carbody then fail("bogie: only a carbody carries bogies (%s)", tostring(self)) end
   util.check_fields(t, BOGIE_FIELDS, where)
-  local mass, inertia = read_inertial(t, where)
-  local v = self.vehicle
-  local x = util.number(t, "x", where, { hint = "position from the carbody CoG, m" })
+  local f = body_fields(LEVEL.bogie, t, where)
+  local v, x = self.vehicle, f.x
   for _, b in ipairs(v.bodies) do
     if b.parent == self and b.level == LEVEL.bogie and math.abs(b.x - x) < EPS then
       fail("bogie: bogie %s already stands at x = %g", b.name, x)
@@ -86,8 +101,7 @@ function Body:bogie(t)
   end
   local J = next_number(v, function(b) return b.level == LEVEL.bogie and b.parent == self end)
   return add_body(v, { level = LEVEL.bogie, parent = self, number = J, I = self.I, J = J, K = 0,
-    name = self.I .. "." .. J, mass = mass, inertia = inertia, x = x,
-    h = util.number(t, "h", where, { hint = "CoG height above rail, m" }) })
+    name = self.I .. "." .. J, mass = f.mass, inertia = f.inertia, x = x, h = f.h })
 end
 
 -- a bare wheelset (no carbody, no bogie) is wheelset 0.0.K of the vehicle
@@ -101,9 +115,8 @@ function Body:wheelset(t)
     fail("wheelset: only a bogie or a carbody carries wheelsets (%s)", tostring(self))
   end
   util.check_fields(t, WHEELSET_FIELDS, where)
-  local mass, inertia = read_inertial(t, where)
-  local v = self.vehicle
-  local x = util.number(t, "x", where, { default = self.level == 0 and 0 or nil, hint = "position from the parent CoG, m" })
+  local f = body_fields(LEVEL.wheelset, t, where, self.level == 0)
+  local v, x = self.vehicle, f.x
   for _, b in ipairs(v.bodies) do
     if b.level > 0 and b.parent == (self.level > 0 and self or nil) and math.abs(b.x - x) < EPS then
       fail("wheelset: wheelset %s already stands at x = %g", b.name, x)
@@ -114,9 +127,8 @@ function Body:wheelset(t)
   local J = self.level == LEVEL.bogie and self.J or 0
   local I = parent and self.I or 0
   return add_body(v, { level = LEVEL.wheelset, parent = parent, number = K, I = I, J = J, K = K,
-    name = I .. "." .. J .. "." .. K, mass = mass, inertia = inertia, x = x,
-    r0 = util.number(t, "r0", where, { positive = true, hint = "nominal rolling radius, m" }),
-    wheel = t.wheel, flange_back = t.flange_back and util.number(t, "flange_back", where, { positive = true }) })
+    name = I .. "." .. J .. "." .. K, mass = f.mass, inertia = f.inertia, x = x,
+    r0 = f.r0, wheel = t.wheel, flange_back = f.flange_back })
 end
 
 ---------------------------------------------------------------- connections
@@ -481,13 +493,14 @@ function Vehicle:data()
            equilibrium = self.equilibrium, option = self.option }
 end
 
+-- the model written whole to a temporary file beside path, then renamed over it (core.save_file):
+-- a full disk or a refused write raises an error naming the file and leaves any earlier file whole
 function Vehicle:save(path)
   if type(path) ~= "string" then fail("save: expected a file name") end
-  local f, err = io.open(path, "w")
-  if not f then fail("save: %s", err) end
-  f:write("-- ferro model file: plain data, read by ferro.load without running any code\n")
-  f:write("return ", util.serialise(self:data()), "\n")
-  f:close()
+  local text = "-- ferro model file: plain data, read by ferro.load without running any code\n" ..
+               "return " .. util.serialise(self:data()) .. "\n"
+  local ok, err = pcall(core.save_file, path, text)
+  if not ok then fail("save: %s", tostring(err)) end
   return path
 end
 
@@ -503,31 +516,155 @@ function vehicle.new(t)
   return v
 end
 
--- rebuilds a vehicle from the data of Vehicle:data (a loaded model file)
-function vehicle.from_data(d, where)
-  where = where or "model"
+-- the message of an error raised by util.fail, without the position it points at
+local function bare(msg)
+  return (tostring(msg):gsub("^[^\n:]+:%d+: ", "", 1))
+end
+
+-- t[key] as an integer in [lo, hi] (a model file's index or count)
+local function integer(t, key, where, lo, hi, what)
+  local v = t[key]
+  if math.type(v) ~= "integer" and not (util.finite(v) and v == math.floor(v)) then
+    fail("%s: field '%s' must be an integer%s, got %s", where, key, what and (" (" .. what .. ")") or "", util.show(v))
+  end
+  if v < lo or v > hi then
+    fail("%s: field '%s' = %s is out of range: %s between %d and %d", where, key, util.show(v), what or "expected", lo, hi)
+  end
+  return math.tointeger(v)
+end
+
+local SAVED_FIELDS = util.set { "format", "version", "name", "bodies", "conns", "equilibrium", "option" }
+local SAVED_BODY = util.set { "name", "level", "parent", "number", "I", "J", "K", "mass", "inertia", "x", "h", "r0",
+                              "flange_back", "wheel" }
+local SAVED_CONN = util.set { "name", "kind", "a", "b", "at", "params", "load_from" }
+local SAVED_OPTION = util.set { "dt", "gravity", "max_disp", "max_angle" }
+local SAVED_EQUIL = util.set { "qpos0", "rail0", "d0", "f0", "contact" }
+-- the parent level a body of each level may have (nil: none)
+local PARENT_OK = { [LEVEL.carbody] = { [-1] = true }, [LEVEL.bogie] = { [LEVEL.carbody] = true },
+                    [LEVEL.wheelset] = { [-1] = true, [LEVEL.carbody] = true, [LEVEL.bogie] = true } }
+
+local function list(t, key, where)
+  local v = t[key]
+  if v == nil then return {} end
+  if type(v) ~= "table" then fail("%s: field '%s' must be a list of tables, got %s", where, key, type(v)) end
+  for k in pairs(v) do
+    if math.type(k) ~= "integer" or k < 1 or k > #v then fail("%s: field '%s' must be a list (key %s)", where, key, util.show(k)) end
+  end
+  return v
+end
+
+local function load_body(v, i, b, byindex, where, opts)
+  local w = string.format("%s: body %d", where, i)
+  util.check_fields(b, SAVED_BODY, w)
+  if type(b.name) ~= "string" or b.name == "" then fail("%s: field 'name' must be a non-empty string, got %s", w, util.show(b.name)) end
+  w = string.format("%s: body %s", where, util.printable(b.name))
+  if v.by_name[b.name] then fail("%s: field 'name': a body of this name already exists", w) end
+  local level = integer(b, "level", w, LEVEL.carbody, LEVEL.wheelset, "1 carbody, 2 bogie, 3 wheelset")
+  local pi = integer(b, "parent", w, -1, i - 1, "an earlier body, or -1")
+  local parent = pi >= 0 and byindex[pi] or nil
+  if pi == 0 or not PARENT_OK[level][parent and parent.level or -1] then
+    fail("%s: field 'parent': a %s cannot hang from %s", w, LEVEL_NAME[level], parent and tostring(parent) or "the track")
+  end
+  local f = body_fields(level, b, w, parent == nil)
+  local wheel
+  if b.wheel ~= nil then
+    if level ~= LEVEL.wheelset then fail("%s: field 'wheel': only a wheelset has a wheel profile", w) end
+    if type(b.wheel) ~= "table" then fail("%s: field 'wheel' must be a profile description", w) end
+    if b.wheel.file ~= nil and not opts.allow_files then
+      fail("%s: field 'wheel' reads the profile file %s: a model file opens no other file unless "
+           .. "ferro.load(path, { allow_files = true })", w, util.show(b.wheel.file))
+    end
+    local ok, p = pcall(contact.profile.from_spec, b.wheel)
+    if not ok then fail("%s: field 'wheel': %s", w, bare(p)) end
+    wheel = p
+  end
+  return add_body(v, { level = level, parent = parent,
+    number = integer(b, "number", w, 0, 1e6), I = integer(b, "I", w, 0, 1e6), J = integer(b, "J", w, 0, 1e6),
+    K = integer(b, "K", w, 0, 1e6), name = b.name, mass = f.mass, inertia = f.inertia, x = f.x, h = f.h, r0 = f.r0,
+    flange_back = f.flange_back, wheel = wheel })
+end
+
+local function load_conn(v, i, c, byindex, nconn, where)
+  local w = string.format("%s: connection %d", where, i)
+  util.check_fields(c, SAVED_CONN, w)
+  if type(c.name) ~= "string" or c.name == "" then fail("%s: field 'name' must be a non-empty string, got %s", w, util.show(c.name)) end
+  w = string.format("%s: connection %s", where, util.printable(c.name))
+  if v.conn_by_name[c.name] then fail("%s: field 'name': a connection of this name already exists", w) end
+  if type(c.kind) ~= "string" or not connections.types[c.kind] then
+    fail("%s: field 'kind' must be a connection type, got %s", w, util.show(c.kind))
+  end
+  local nb = #v.bodies - 1
+  local a = byindex[integer(c, "a", w, 0, nb, "a body index")]
+  local b = byindex[integer(c, "b", w, 1, nb, "a body index other than the track")]
+  if a == b then fail("%s: fields 'a' and 'b' name the same body %s", w, b.name) end
+  if c.load_from ~= nil then
+    local lf = integer(c, "load_from", w, 1, nconn, "another connection")
+    if lf == i then fail("%s: field 'load_from' names the connection itself", w) end
+  end
+  local ok, params = pcall(connections.from_saved, c.kind, c.params, c.load_from ~= nil, util.vector(c, "at", 3, w))
+  if not ok then fail("%s: %s", w, bare(params)) end
+  local conn = add_conn(v, { kind = c.kind, a = a, b = b, at = util.vector(c, "at", 3, w), params = params,
+                             name = c.name })
+  if conn.name ~= c.name then fail("%s: field 'name': a connection of this name already exists", w) end
+  return conn
+end
+
+local function load_option(d, where)
+  if d.option == nil then return nil end
+  local w = where .. ": option"
+  util.check_fields(d.option, SAVED_OPTION, w)
+  local o = {}
+  for k in pairs(SAVED_OPTION) do
+    if d.option[k] ~= nil then o[k] = util.number(d.option, k, w, { positive = k ~= "gravity", nonneg = true }) end
+  end
+  return o
+end
+
+local function load_equilibrium(d, where)
+  if d.equilibrium == nil then return nil end
+  local w = where .. ": equilibrium"
+  util.check_fields(d.equilibrium, SAVED_EQUIL, w)
+  local e = {}
+  for k in pairs(SAVED_EQUIL) do
+    local x = d.equilibrium[k]
+    if k == "contact" then
+      if x ~= nil and type(x) ~= "string" then fail("%s: field 'contact' must be a string", w) end
+      e.contact = x
+    elseif x ~= nil then
+      local l = list(d.equilibrium, k, w)
+      e[k] = util.vector(d.equilibrium, k, #l, w)
+    end
+  end
+  return e
+end
+
+-- rebuilds a vehicle from the data of Vehicle:data (a loaded model file), checking each field as
+-- the DSL's constructors do; opts.allow_files: profiles may be read from the files they name
+function vehicle.from_data(d, where, opts)
+  where, opts = where or "model", opts or {}
   if type(d) ~= "table" or d.format ~= FORMAT then fail("%s: not a ferro model (format field missing)", where) end
+  util.check_fields(d, SAVED_FIELDS, where)
+  if d.version ~= nil and d.version ~= 1 then fail("%s: field 'version' = %s: this ferro reads version 1", where, util.show(d.version)) end
+  if d.name ~= nil and type(d.name) ~= "string" then fail("%s: field 'name' must be a string", where) end
   local v = vehicle.new { name = d.name }
-  v.option = d.option
+  v.option = load_option(d, where)
   local byindex = { [0] = v.track }
-  for i, b in ipairs(d.bodies or {}) do
-    local parent = b.parent >= 0 and byindex[b.parent] or nil
-    if b.parent >= 0 and not parent then fail("%s: body %s names parent %s that does not exist", where, b.name, b.parent) end
-    byindex[i] = add_body(v, { level = b.level, parent = parent, number = b.number, I = b.I, J = b.J, K = b.K,
-      name = b.name, mass = b.mass, inertia = b.inertia, x = b.x, h = b.h, r0 = b.r0,
-      flange_back = b.flange_back, wheel = b.wheel and contact.profile.from_spec(b.wheel) })
+  for i, b in ipairs(list(d, "bodies", where)) do
+    if type(b) ~= "table" then fail("%s: body %d is not a table", where, i) end
+    byindex[i] = load_body(v, i, b, byindex, where, opts)
   end
+  local conns = list(d, "conns", where)
   local made = {}
-  for i, c in ipairs(d.conns or {}) do
-    if not connections.types[c.kind] then fail("%s: connection %s has unknown kind %s", where, c.name, tostring(c.kind)) end
-    local a, b = byindex[c.a], byindex[c.b]
-    if not a or not b then fail("%s: connection %s joins a body that does not exist", where, c.name) end
-    made[i] = add_conn(v, { kind = c.kind, a = a, b = b, at = c.at, params = c.params, name = c.name })
+  for i, c in ipairs(conns) do
+    if type(c) ~= "table" then fail("%s: connection %d is not a table", where, i) end
+    made[i] = load_conn(v, i, c, byindex, #conns, where)
   end
-  for i, c in ipairs(d.conns or {}) do
+  for i, c in ipairs(conns) do
     if c.load_from then made[i].load_from = made[c.load_from] end
   end
-  v.equilibrium = d.equilibrium
+  v.equilibrium = load_equilibrium(d, where)
+  local ok, msg = pcall(v.model, v)          -- the engine's own checks, with the file named
+  if not ok then fail("%s: %s", where, bare(msg)) end
   return v
 end
 
