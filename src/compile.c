@@ -17,7 +17,23 @@ void fe_defaultOption(feOption *opt) {
   opt->max_angle = 0.35;
 }
 
-static int check_body(const feBodySpec *b, int i, int nbody, char *err, size_t errlen) {
+/* the parent a body of its level may have: a carbody none, a bogie a carbody, a wheelset none,
+   a carbody or a bogie; always an earlier body (so the hierarchy has no cycle) */
+static int check_parent(const feBodySpec *body, int i, char *err, size_t errlen) {
+  const feBodySpec *b = &body[i];
+  int p = b->parent, plevel = p >= 0 ? body[p].level : -1;
+  int ok = b->level == FE_CARBODY ? p == -1
+         : b->level == FE_BOGIE ? plevel == FE_CARBODY
+         : p == -1 || plevel == FE_CARBODY || plevel == FE_BOGIE;
+  if (p >= i) ok = 0;
+  if (!ok)
+    return fail(err, errlen, "body %s: parent %d (%s) cannot carry a body of level %d", b->name ? b->name : "?",
+                p, p < 0 ? "none" : p == 0 ? "the track" : body[p].name ? body[p].name : "?", b->level);
+  return FE_OK;
+}
+
+static int check_body(const feBodySpec *body, int i, int nbody, char *err, size_t errlen) {
+  const feBodySpec *b = &body[i];
   const char *name = b->name ? b->name : "?";
   if (i == 0) return b->level == FE_TRACK ? FE_OK : fail(err, errlen, "body 0 must be the track");
   if (b->level < FE_CARBODY || b->level > FE_WHEELSET)
@@ -35,6 +51,38 @@ static int check_body(const feBodySpec *b, int i, int nbody, char *err, size_t e
     return fail(err, errlen, "body %s: parent %d does not exist", name, b->parent);
   if (b->level == FE_WHEELSET && (!(b->r0 > 0) || !isfinite(b->r0)))
     return fail(err, errlen, "body %s: field 'r0' must be a finite number > 0, got %g", name, b->r0);
+  return check_parent(body, i, err, errlen);
+}
+
+/* a parameter that holds a count or an index: a whole number in [lo, hi] */
+static int check_index(const feConnSpec *c, int k, const char *what, int lo, int hi, char *err, size_t errlen) {
+  double v = c->par[k];
+  if (!(v >= lo && v <= hi) || v != floor(v))
+    return fail(err, errlen, "connection %s: %s (parameter %d) must be a whole number from %d to %d, got %g",
+                c->name ? c->name : "?", what, k + 1, lo, hi, v);
+  return FE_OK;
+}
+
+/* the counts and indices among a connection's parameters, and the loads they need */
+static int check_conn_par(const feConnSpec *c, char *err, size_t errlen) {
+  int loadc = -1, gain = -1;
+  switch (c->type) {
+    case FE_CONN_BUMPSTOP:
+      if (check_index(c, FE_BUMP_NTAB, "the number of table points", 2, FE_TAB_MAX, err, errlen)) return FE_ERROR;
+      return check_index(c, FE_BUMP_SIDES, "sides", -1, 1, err, errlen);
+    case FE_CONN_TABLE_SPRING:
+    case FE_CONN_TABLE_DAMPER:
+      if (check_index(c, FE_TAB_NTAB, "the number of table points", 2, FE_TAB_MAX, err, errlen)) return FE_ERROR;
+      return check_index(c, FE_TAB_SYM, "symmetric", 0, 1, err, errlen);
+    case FE_CONN_FRICTION:
+    case FE_CONN_FRICTION_ROT: loadc = FE_FRIC_LOADC; gain = FE_FRIC_GAIN; break;
+    case FE_CONN_FRICTION_PLANE: loadc = FE_FPL_LOADC; gain = FE_FPL_GAIN; break;
+    default: return FE_OK;
+  }
+  if (check_index(c, loadc, "the load component", 0, 7, err, errlen)) return FE_ERROR;
+  if (c->par[gain] != 0 && c->load < 0)
+    return fail(err, errlen, "connection %s: a load gain of %g needs a loading connection (load_from)",
+                c->name ? c->name : "?", c->par[gain]);
   return FE_OK;
 }
 
@@ -55,6 +103,19 @@ static int check_conn(const feConnSpec *c, int i, int nbody, int nconn, char *er
   for (int k = 0; k < FE_NPAR; k++)
     if (!isfinite(c->par[k]))
       return fail(err, errlen, "connection %s: parameter %d is not finite", name, k + 1);
+  return check_conn_par(c, err, errlen);
+}
+
+/* the run options: finite and in their ranges */
+static int check_option(const feOption *o, char *err, size_t errlen) {
+  if (!(o->dt > 0) || !(o->dt <= FE_DT_MAX))
+    return fail(err, errlen, "option 'dt' must be a number > 0 and at most %g s, got %g", FE_DT_MAX, o->dt);
+  if (!(o->gravity >= 0) || !(o->gravity <= 1e3))
+    return fail(err, errlen, "option 'gravity' must be a number from 0 to 1000 m/s2, got %g", o->gravity);
+  if (!(o->max_disp > 0) || !isfinite(o->max_disp))
+    return fail(err, errlen, "option 'max_disp' must be a finite number > 0 (m), got %g", o->max_disp);
+  if (!(o->max_angle > 0) || !isfinite(o->max_angle))
+    return fail(err, errlen, "option 'max_angle' must be a finite number > 0 (rad), got %g", o->max_angle);
   return FE_OK;
 }
 
@@ -169,7 +230,7 @@ int fe_compile(feModel *m, const feBodySpec *body, int nbody, const feConnSpec *
   memset(m, 0, sizeof(*m));
   if (nbody < 2) return fail(err, errlen, "a vehicle needs at least one body besides the track");
   for (int i = 0; i < nbody; i++)
-    if (check_body(&body[i], i, nbody, err, errlen)) return FE_ERROR;
+    if (check_body(body, i, nbody, err, errlen)) return FE_ERROR;
   for (int i = 0; i < nconn; i++)
     if (check_conn(&conn[i], i, nbody, nconn, err, errlen)) return FE_ERROR;
   for (int i = 0; i < nconn; i++)
@@ -183,8 +244,7 @@ int fe_compile(feModel *m, const feBodySpec *body, int nbody, const feConnSpec *
   for (int i = 0; i < nbody; i++) m->nwheelset += body[i].level == FE_WHEELSET;
   m->nwheel = 2 * m->nwheelset;
   if (opt) m->opt = *opt; else fe_defaultOption(&m->opt);
-  if (!(m->opt.dt > 0) || !isfinite(m->opt.dt))
-    return fail(err, errlen, "option 'dt' must be a finite number > 0, got %g", m->opt.dt);
+  if (check_option(&m->opt, err, errlen)) return FE_ERROR;
   if (fe_allocModel(m) != FE_OK) return fail(err, errlen, "out of memory");
   int used = 0, w = 0;
   fill_bodies(m, body, &used);

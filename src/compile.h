@@ -26,6 +26,8 @@ typedef struct {
   double par[FE_NPAR];    // type parameters
 } feConnSpec;
 
+#define FE_DT_MAX 0.1   // largest time step accepted [s] (the explicit scheme is stable to about 1e-3 s)
+
 void fe_defaultOption(feOption *opt);
 
 // bodies[0] must be the track. On error returns FE_ERROR with a message in err.

@@ -2,6 +2,7 @@
    feConnSpec rows for fe_compile, and the X-macro views of the model's arrays. No numerics here. */
 #include <lauxlib.h>
 #include <lua.h>
+#include <math.h>
 #include <stdio.h>
 #include <string.h>
 
@@ -23,16 +24,37 @@ typedef struct {
 
 /* ---------- reading the spec (lua_util.h readers) ---------- */
 
+#define ANCHOR 5   // stack index of l_compile's table that keeps the names read alive until compiled
+
+/* t[key] as a string (never a number converted in place), kept referenced by the ANCHOR table:
+   a string handed out by an __index function has no other reference once popped */
+static const char *name_field(lua_State *L, int t, const char *key, const char *where) {
+  const char *s = fe_luaString(L, t, key, NULL, where);   // checks the type, raises naming the field
+  lua_getfield(L, t, key);
+  if (lua_type(L, -1) != LUA_TSTRING)
+    luaL_error(L, "%s: field '%s' changed between two reads", where, key);
+  s = lua_tostring(L, -1);
+  lua_rawseti(L, ANCHOR, (lua_Integer)lua_rawlen(L, ANCHOR) + 1);
+  return s;
+}
+
+/* a double to an int, range-checked first (a cast of 1e300 or NaN is undefined) */
+static int to_int(lua_State *L, double v, const char *where, const char *key) {
+  if (!(v >= -2e9 && v <= 2e9) || v != floor(v))
+    luaL_error(L, "%s: field '%s' must be an integer, got %f", where, key, v);
+  return (int)v;
+}
+
 static void read_body(lua_State *L, int t, int i, feBodySpec *b) {
   char where[64];
   snprintf(where, sizeof(where), "body %d", i);
-  b->name = fe_luaString(L, t, "name", NULL, where);
+  b->name = name_field(L, t, "name", where);
   snprintf(where, sizeof(where), "body %s", b->name);
   b->level = fe_luaInteger(L, t, "level", 0, where);
   b->parent = fe_luaInteger(L, t, "parent", -1, where);
   double ijk[3] = { 0, 0, 0 };
   fe_luaVector(L, t, "ijk", ijk, 3, where);
-  for (int k = 0; k < 3; k++) b->ijk[k] = (int)ijk[k];
+  for (int k = 0; k < 3; k++) b->ijk[k] = to_int(L, ijk[k], where, "ijk");
   b->mass = fe_luaNumber(L, t, "mass", 0, where);
   fe_luaVector(L, t, "inertia", b->inertia, 3, where);
   fe_luaVector(L, t, "pos", b->pos, 3, where);
@@ -42,9 +64,9 @@ static void read_body(lua_State *L, int t, int i, feBodySpec *b) {
 static void read_conn(lua_State *L, int t, int i, feConnSpec *c) {
   char where[96];
   snprintf(where, sizeof(where), "connection %d", i + 1);
-  c->name = fe_luaString(L, t, "name", NULL, where);
+  c->name = name_field(L, t, "name", where);
   snprintf(where, sizeof(where), "connection %s", c->name);
-  const char *type = fe_luaString(L, t, "type", NULL, where);
+  const char *type = name_field(L, t, "type", where);
   c->type = fe_connKind(type);
   if (c->type < 0) luaL_error(L, "%s: unknown connection type '%s'", where, type);
   c->a = fe_luaInteger(L, t, "a", -1, where);
@@ -108,6 +130,7 @@ static int l_compile(lua_State *L) {
   feConnSpec *conn = lua_newuserdatauv(L, sizeof(feConnSpec) * (size_t)(nconn + 1), 0);
   memset(body, 0, sizeof(feBodySpec) * (size_t)(nbody + 1));
   memset(conn, 0, sizeof(feConnSpec) * (size_t)(nconn + 1));
+  lua_newtable(L);                      // ANCHOR
   lua_getfield(L, 1, "bodies");
   for (int i = 0; i < nbody; i++) {
     lua_geti(L, -1, i + 1);
@@ -131,7 +154,7 @@ static int l_compile(lua_State *L) {
     return luaL_error(L, "%s", err);
   h->valid = 1;
   read_equilibrium(L, 1, &h->m);
-  lua_pop(L, 2);
+  lua_pop(L, 3);
   return 1;
 }
 

@@ -275,6 +275,12 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   opts = opts or {}
   check_names(model, creep, where)
   util.check_fields(opts, CONTACT_OPTS, where .. ": contact_options")
+  for k, val in pairs(opts) do   -- types checked here, so the message names contact_options (ranges: the engine)
+    if k ~= "fastsim_flex" and k ~= "implicit" and type(val) ~= "number" then
+      fail("%s: contact_options: field '%s' must be a number, got %s", where, k,
+           type(val) == "string" and ("the string " .. util.show(val)) or type(val))
+    end
+  end
   local wheelsets, changes = {}, nil
   local weight = 0
   for _, b in ipairs(v.bodies) do if b.level > 0 then weight = weight + b.mass * 9.81 end end

@@ -16,12 +16,15 @@ local SIM_FIELDS = util.set { "vehicle", "track", "speed", "dt", "contact", "cre
 -- irregularities rise from 0 over the first this many metres of a simulation (smoothstep5 of the
 -- distance run): the vehicle, equilibrated on smooth rails, starts at its static loads
 local FADE_IN = 50
+-- plausible bounds: no railway vehicle runs at 300 m/s (1080 km/h), and 1e8 m of track keeps
+-- the abscissa resolved to better than 0.1 um in double precision
+local MAX_SPEED, MAX_START = 300, 1e8
 
 -- speed = 30, or a profile { time = { ... }, v = { ... } } / { distance = { ... }, v = { ... } }
 local function read_speed(t)
   local sp = t.speed
   if sp == nil or type(sp) == "number" then
-    return util.number(t, "speed", "ferro.simulation", { default = 0 }), nil
+    return util.number(t, "speed", "ferro.simulation", { default = 0, max = MAX_SPEED, hint = "m/s" }), nil
   end
   local where = "ferro.simulation: speed profile"
   if type(sp) ~= "table" then fail("%s: expected a number or { time = {...}, v = {...} }", where) end
@@ -52,7 +55,7 @@ function simulation.new(t)
     fail("ferro.simulation: field 'track' must be a ferro.track{...}")
   end
   local speed, profile = read_speed(t)
-  local dt = util.number(t, "dt", "ferro.simulation", { default = 2.5e-4, positive = true })
+  local dt = util.number(t, "dt", "ferro.simulation", { default = 2.5e-4, positive = true, max = 0.1, hint = "s" })
   local setup
   if t.contact ~= nil then
     setup = contact.for_vehicle(v, t.track or contact.track {}, t.contact, t.creep, t.mu, t.contact_options,
@@ -61,7 +64,7 @@ function simulation.new(t)
     fail("ferro.simulation: 'creep' and 'mu' need a wheel-rail contact (contact = \"multi-hertz\" or \"cone\")")
   end
   local model = v:model()
-  local opts = { dt = dt, speed = speed, start = util.number(t, "start", "ferro.simulation", { default = 0 }),
+  local opts = { dt = dt, speed = speed, start = util.number(t, "start", "ferro.simulation", { default = 0, max = MAX_START, hint = "m" }),
                  track_refresh = util.number(t, "track_refresh", "ferro.simulation", { default = 0.2, positive = true }),
                  gauge = t.track and t.track.gauge or 1.435,
                  -- traction: carbodies held at the running speed (curving resistance, creep forces

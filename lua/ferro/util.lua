@@ -46,14 +46,14 @@ function util.number(t, key, where, opts)
               type(v) == "string" and util.show(v) or type(v))
   end
   if not finite(v) then util.fail("%s: field '%s' must be a finite number, got %s", where, key, tostring(v)) end
-  if opts.max and math.abs(v) > opts.max then
-    util.fail("%s: field '%s' = %s is beyond the plausible %s%s", where, key, tostring(v), tostring(opts.max),
-              opts.hint and (" (" .. opts.hint .. ")") or "")
-  end
   if opts.positive and not (v > 0) then
     util.fail("%s: field '%s' must be > 0, got %s", where, key, tostring(v))
   end
   if opts.nonneg and v < 0 then util.fail("%s: field '%s' must be >= 0, got %s", where, key, tostring(v)) end
+  if opts.max and math.abs(v) > opts.max then
+    util.fail("%s: field '%s' = %s is beyond the plausible bound %s%s", where, key, tostring(v), tostring(opts.max),
+              opts.hint and (" (" .. opts.hint .. ")") or "")
+  end
   return v
 end
 

@@ -30,7 +30,7 @@ function Body:pos() return body_pos(self) end
 
 function Body:__tostring()
   if self.level == 0 then return "track (body 0)" end
-  return string.format("%s %s", LEVEL_NAME[self.level], self.name)
+  return string.format("%s %s", LEVEL_NAME[self.level], util.printable(self.name))
 end
 
 local function changed(v)
@@ -153,7 +153,8 @@ local function add_conn(v, c)
 end
 
 function Conn:__tostring()
-  return string.format("%s %s (%s -> %s)", self.kind, self.name, self.a.name, self.b.name)
+  local p = util.printable
+  return string.format("%s %s (%s -> %s)", self.kind, p(self.name), p(self.a.name), p(self.b.name))
 end
 
 -- the body mirrored in x about a: same level and parent, at the mirrored x
@@ -380,6 +381,9 @@ function Report:__tostring()
                        self.iterations, self.time, self.dt, self.residual, self.kinetic)
 end
 
+-- plausible bounds of the equilibration options [s, s, s, -]
+local EQUIL_MAX = { tau = 100, tmax = 3600, dt = 0.1, tol = 1 }
+
 -- static equilibrium (doc/theory.md, "Equilibration"); stored in the vehicle and saved with it
 -- with contact = "multi-hertz" | "cone" the wheelsets stand on their rails (track = ferro.track{},
 -- creep, mu, contact_options as for ferro.simulation) instead of only on their connections
@@ -387,6 +391,9 @@ function Vehicle:equilibrate(opts)
   opts = opts or {}
   util.check_fields(opts, util.set { "tau", "tmax", "dt", "tol", "contact", "track", "creep", "mu",
                                      "contact_options" }, "equilibrate")
+  for key, max in pairs(EQUIL_MAX) do   -- nil: the engine's default
+    if opts[key] ~= nil then util.number(opts, key, "equilibrate", { positive = true, max = max }) end
+  end
   local setup
   if opts.contact then
     local track = opts.track or contact.track {}
@@ -442,14 +449,14 @@ end
 function Vehicle:__tostring()
   local out = {}
   local nb = #self.bodies - 1
-  out[1] = string.format("vehicle %q: %d bodies, %d DOF, %d connections%s", self.name, nb, 6 * nb,
+  out[1] = string.format("vehicle %s: %d bodies, %d DOF, %d connections%s", util.show(self.name), nb, 6 * nb,
                          #self.conns, self.equilibrium and ", equilibrated" or "")
   local function walk(parent, indent)
     for _, b in ipairs(self.bodies) do
       if b.parent == parent and b.level > 0 then
         local p = body_pos(b)
         out[#out + 1] = string.format("%s%-8s %-8s x = %-7.4g z = %-6.4g m = %-7.6g kg  I = %s%s", indent,
-          b.name, LEVEL_NAME[b.level], p[1], p[3], b.mass, util.fmtvec(b.inertia),
+          util.printable(b.name), LEVEL_NAME[b.level], p[1], p[3], b.mass, util.fmtvec(b.inertia),
           b.r0 and string.format("  r0 = %g", b.r0) or "")
         walk(b, indent .. "  ")
       end
@@ -460,7 +467,8 @@ function Vehicle:__tostring()
   if #self.conns > 0 then out[#out + 1] = "  connections:" end
   for _, c in ipairs(self.conns) do
     local def = connections.types[c.kind]
-    out[#out + 1] = string.format("    %-28s %-7s %s -> %s at %s  %s", c.name, c.kind, c.a.name, c.b.name,
+    local p = util.printable
+    out[#out + 1] = string.format("    %-28s %-7s %s -> %s at %s  %s", p(c.name), c.kind, p(c.a.name), p(c.b.name),
       util.fmtvec(c.at), def.describe and def.describe(c.params) or "")
   end
   return table.concat(out, "\n")

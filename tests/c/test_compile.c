@@ -163,11 +163,70 @@ static void test_refused_with_the_field_named(void) {
   CHECK(refused(b, 1, NULL, 0, "at least one body besides the track"));
 }
 
+/* counts and indices among the parameters are checked before any force reads them: a table of
+   more points than FE_TAB_MAX would read past the connection's row into the next ones */
+static void test_counts_and_indices_checked(void) {
+  feBodySpec b[3] = {
+    { .name = "track", .level = FE_TRACK, .parent = -1 },
+    { .name = "1", .level = FE_CARBODY, .parent = -1, .mass = 1e4, .inertia = { 1, 1, 1 }, .pos = { 0, 0, 1 } },
+    { .name = "1.1", .level = FE_BOGIE, .parent = 1, .mass = 1e3, .inertia = { 1, 1, 1 }, .pos = { 5, 0, 0.6 } } };
+  feConnSpec c = { .name = "tab", .type = FE_CONN_TABLE_SPRING, .a = 0, .b = 1, .load = -1, .par = { 0, 0, 1 } };
+  feModel m;
+  const double counts[] = { 2 * FE_TAB_MAX, FE_TAB_MAX + 1, 1, 2.5, 1e300, -1, NAN };
+  for (size_t i = 0; i < sizeof(counts) / sizeof(*counts); i++) {
+    c.par[FE_TAB_NTAB] = counts[i];
+    CHECK(fe_compile(&m, b, 3, &c, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "connection tab") &&
+          strstr(err, "table points"));
+  }
+  c.par[FE_TAB_NTAB] = FE_TAB_MAX;
+  for (int k = 0; k < FE_TAB_MAX; k++) c.par[FE_TAB_TAB + 2 * k] = k;
+  CHECK(fe_compile(&m, b, 3, &c, 1, NULL, err, sizeof(err)) == FE_OK);
+  fe_freeModel(&m);
+  feConnSpec s = { .name = "stop", .type = FE_CONN_BUMPSTOP, .a = 1, .b = 2, .load = -1, .par = { 0, 1, 0 } };
+  s.par[FE_BUMP_NTAB] = 4800;
+  CHECK(fe_compile(&m, b, 3, &s, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "connection stop"));
+  s.par[FE_BUMP_NTAB] = 2;
+  s.par[FE_BUMP_SIDES] = 7;
+  CHECK(fe_compile(&m, b, 3, &s, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "sides"));
+  feConnSpec f = { .name = "fric", .type = FE_CONN_FRICTION, .a = 1, .b = 2, .load = -1, .par = { 1, 0, 0 } };
+  f.par[FE_FRIC_KS] = 1e6; f.par[FE_FRIC_MU] = 0.3; f.par[FE_FRIC_F0] = 1e3;
+  f.par[FE_FRIC_LOADC] = 99;
+  CHECK(fe_compile(&m, b, 3, &f, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "load component"));
+  f.par[FE_FRIC_LOADC] = 2; f.par[FE_FRIC_GAIN] = 1;
+  CHECK(fe_compile(&m, b, 3, &f, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "load_from"));
+}
+
+/* a bogie hangs from a carbody, never from the track or from a later body; options are bounded */
+static void test_parents_and_options_checked(void) {
+  feBodySpec b[3] = {
+    { .name = "track", .level = FE_TRACK, .parent = -1 },
+    { .name = "1", .level = FE_CARBODY, .parent = -1, .mass = 1e4, .inertia = { 1, 1, 1 }, .pos = { 0, 0, 1 } },
+    { .name = "1.1", .level = FE_BOGIE, .parent = 0, .mass = 1e3, .inertia = { 1, 1, 1 }, .pos = { 5, 0, 0.6 } } };
+  feModel m;
+  CHECK(fe_compile(&m, b, 3, NULL, 0, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "body 1.1: parent"));
+  b[2].parent = 1;
+  b[1].parent = 2;
+  CHECK(fe_compile(&m, b, 3, NULL, 0, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "body 1: parent"));
+  b[1].parent = -1;
+  feOption o;
+  fe_defaultOption(&o);
+  o.max_disp = NAN;
+  CHECK(fe_compile(&m, b, 3, NULL, 0, &o, err, sizeof(err)) == FE_ERROR && strstr(err, "max_disp"));
+  fe_defaultOption(&o);
+  o.dt = 1e300;
+  CHECK(fe_compile(&m, b, 3, NULL, 0, &o, err, sizeof(err)) == FE_ERROR && strstr(err, "'dt'"));
+  fe_defaultOption(&o);
+  CHECK(fe_compile(&m, b, 3, NULL, 0, &o, err, sizeof(err)) == FE_OK);
+  fe_freeModel(&m);
+}
+
 int main(void) {
   T_RUN(test_sizes_and_bodies);
   T_RUN(test_arms_and_pitch);
   T_RUN(test_diagonal_stiffness);
   T_RUN(test_shared_terms_and_order);
   T_RUN(test_refused_with_the_field_named);
+  T_RUN(test_counts_and_indices_checked);
+  T_RUN(test_parents_and_options_checked);
   return t_done();
 }
