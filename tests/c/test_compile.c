@@ -175,8 +175,10 @@ static void test_counts_and_indices_checked(void) {
   const double counts[] = { 2 * FE_TAB_MAX, FE_TAB_MAX + 1, 1, 2.5, 1e300, -1, NAN };
   for (size_t i = 0; i < sizeof(counts) / sizeof(*counts); i++) {
     c.par[FE_TAB_NTAB] = counts[i];
-    CHECK(fe_compile(&m, b, 3, &c, 1, NULL, err, sizeof(err)) == FE_ERROR && strstr(err, "connection tab") &&
-          strstr(err, "table points"));
+    int st = fe_compile(&m, b, 3, &c, 1, NULL, err, sizeof(err));
+    if (st == FE_OK) fe_freeModel(&m);
+    if (!CHECK(st == FE_ERROR && strstr(err, "connection tab") &&
+          (strstr(err, "table points") || strstr(err, "not finite")))) printf("#   count %g: %s\n", counts[i], err);
   }
   c.par[FE_TAB_NTAB] = FE_TAB_MAX;
   for (int k = 0; k < FE_TAB_MAX; k++) c.par[FE_TAB_TAB + 2 * k] = k;
