@@ -292,9 +292,8 @@ static int interval(const feIrregularity *irr, double s, int *hint) {
   const double *x = irr->s;
   int n = irr->n, i;
   if (irr->ds > 0) {
-    i = (int)((s - x[0]) / irr->ds);
-    if (i > n - 2) i = n - 2;
-    if (i < 0) i = 0;
+    double r = (s - x[0]) / irr->ds;      // range-checked before the cast (s may be NaN or huge)
+    i = r >= 0 ? (r < n - 2 ? (int)r : n - 2) : 0;
     if (s < x[i] && i > 0) i--;            // rounding at the breaks
     else if (s >= x[i + 1] && i < n - 2) i++;
     return i;

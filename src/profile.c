@@ -208,7 +208,8 @@ static void pts_add(pts *q, double y, double z) {
 
 /* arc centre (cy, cz) radius r from angle a0 to a1, about `step` apart, excluding the start point */
 static void pts_arc(pts *q, double cy, double cz, double r, double a0, double a1, double step) {
-  int k = (int)ceil(fabs(a1 - a0) * r / step);
+  double steps = ceil(fabs(a1 - a0) * r / step);
+  int k = steps >= 0 && steps <= q->cap ? (int)steps : q->cap;   // never more points than fit
   for (int i = 1; i <= k; i++) {
     double a = a0 + (a1 - a0) * i / k;
     pts_add(q, cy + r * cos(a), cz + r * sin(a));
@@ -298,7 +299,11 @@ static void read_header(const char *line, double *unit, int *mirror, int *simpac
   const char *v = strchr(h, '=');
   if (!v) return;
   if (strstr(h, "units.len.f")) { *unit = 1 / strtod(v + 1, NULL); *simpack = 1; }
-  if (strstr(h, "mirror.y")) { *mirror = (int)strtod(v + 1, NULL); *simpack = 1; }
+  if (strstr(h, "mirror.y")) {
+    double mv = strtod(v + 1, NULL);       // a flag: compared, never cast (1e300 or NaN)
+    *mirror = mv != 0 && mv == mv;
+    *simpack = 1;
+  }
 }
 
 static int parse_point(const char *s, double *a, double *b) {

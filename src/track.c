@@ -11,6 +11,7 @@
 #include "error.h"
 
 #define KNOT_STEP 5.0     // longest knot interval of the plane position [m]
+#define MAX_KNOTS 1e8     // most knots of a track (5e8 m), far beyond any line
 
 static const char *const seg_names[] = { "straight", "transition", "curve" };
 
@@ -182,8 +183,10 @@ static void plane_step(const feTrack *t, double a, double b, double *X, double *
 /* knots at every curvature break in [s0, s1], subdivided to KNOT_STEP */
 static int build_knots(feTrack *t) {
   const feTrackChannel *k = &t->kappa;
-  int n = 1;
-  for (int i = 1; i + 1 < k->n; i++) n += (int)ceil((k->brk[i + 1] - k->brk[i]) / KNOT_STEP);
+  double count = 1;   // counted in double: a cast of a count beyond INT_MAX is undefined
+  for (int i = 1; i + 1 < k->n; i++) count += ceil((k->brk[i + 1] - k->brk[i]) / KNOT_STEP);
+  if (!(count <= MAX_KNOTS)) return -2;
+  int n = (int)count;
   t->knot = malloc((size_t)n * 3 * sizeof *t->knot);
   if (!t->knot) return -1;
   double *q = t->knot, X = 0, Y = 0;
@@ -204,9 +207,13 @@ static int build_knots(feTrack *t) {
 }
 
 static int finish(feTrack *t, char *err, size_t errlen) {
+  int knots = 0;
   if (fe_chanFinish(&t->kappa) || fe_chanFinish(&t->cant) || fe_chanFinish(&t->kappav) ||
-      fe_chanFinish(&t->gauge) || build_knots(t)) {
+      fe_chanFinish(&t->gauge) || (knots = build_knots(t))) {
     fe_trackFree(t);
+    if (knots == -2)
+      return fe_fail(FE_ERROR, err, errlen, "track: longer than %g m (or a length that is not finite)",
+                     MAX_KNOTS * KNOT_STEP);
     return oom(err, errlen);
   }
   return FE_OK;
@@ -397,7 +404,8 @@ void fe_trackXy(const feTrack *t, double s, double *X, double *Y) {
     }
   }
   double a = q[3 * lo], x = q[3 * lo + 1], y = q[3 * lo + 2];
-  int m = (int)ceil(fabs(s - a) / KNOT_STEP);  // > 1 only outside the knots
+  double steps = ceil(fabs(s - a) / KNOT_STEP);  // > 1 only outside the knots
+  int m = steps <= MAX_KNOTS ? (int)steps : (int)MAX_KNOTS;   // far outside: longer steps, a defined cast
   for (int l = 0; l < m; l++) plane_step(t, a + (s - a) * l / m, a + (s - a) * (l + 1) / m, &x, &y);
   *X = x;
   *Y = y;
