@@ -15,6 +15,7 @@
 #include "lua_track.h"
 #include "model.h"
 #include "run.h"
+#include "savefile.h"
 
 static int l_isatty(lua_State *L) {
   lua_pushboolean(L, isatty((int)luaL_optinteger(L, 1, 2)));
@@ -32,9 +33,19 @@ static int l_state_bytes(lua_State *L) {
   return 1;
 }
 
+/* core.save_file(path, text): text written whole or not at all (savefile.h); raises naming the file */
+static int l_save_file(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  size_t len;
+  const char *text = luaL_checklstring(L, 2, &len);
+  char err[FE_ERRLEN];
+  if (fe_saveFile(path, text, len, err, sizeof(err)) != FE_OK) return luaL_error(L, "%s", err);
+  return 0;
+}
+
 int luaopen_ferro_core(lua_State *L) {
-  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock },
-                                    { "state_bytes", l_state_bytes }, { NULL, NULL } };
+  static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "state_bytes", l_state_bytes },
+                                    { "save_file", l_save_file }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

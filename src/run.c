@@ -111,7 +111,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
   fe_running = 0;
   fe_interrupt = 0;
   if (fe_terminate) {
-    fprintf(stderr, "\nferro: terminated by signal %d at t = %.6g s, s = %.6g m%s%s%s\n", (int)fe_terminate,
+    fprintf(stderr, "\nferro: terminated by signal %d at t = %.10g s, s = %.10g m%s%s%s\n", (int)fe_terminate,
             d->time, d->run.s_start + d->dist, rec && rec->file ? "; recorded rows written to '" : "",
             rec && rec->file ? rec->path : "", rec && rec->file ? "'" : "");
     fe_interruptTerminate();
