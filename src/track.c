@@ -11,7 +11,7 @@
 #include "error.h"
 
 #define KNOT_STEP 5.0     // longest knot interval of the plane position [m]
-#define MAX_KNOTS 1e8     // most knots of a track (5e8 m), far beyond any line
+#define MAX_KNOTS 2e6     // most knots of a track: 10 000 km, beyond any line run in one simulation
 
 static const char *const seg_names[] = { "straight", "transition", "curve" };
 

@@ -141,4 +141,13 @@ kill -TERM $pid; wait $pid 2>/dev/null; echo "status $?"]], FERRO, script, file,
           "the last row is the last sample before the signal (rows every 0.02 s)", log)
 end
 
+-- a track table reaching 66 000 km (found by the track-table fuzzer) took longer than its time limit
+-- to build; tracks are bounded at 10 000 km (longer than any line run in one simulation)
+function T.tracks_longer_than_10000_km_are_refused(t)
+  t.check_error(function() ferro.track { ferro.straight { length = 6.6e7 } } end, "longer than 1e%+07 m",
+                "a 66 000 km straight is refused, with the bound named")
+  local ok = pcall(ferro.track, { ferro.straight { length = 9e6 } })
+  t.check(ok, "a 9 000 km straight is built")
+end
+
 return T
