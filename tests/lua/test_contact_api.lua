@@ -5,14 +5,13 @@
 local T = {}
 
 local contact = require "ferro.contact"
-local data = (os.getenv("FERRO_SHARED") or "../shared") .. "/data/"
 
 -- EN 15302 Annex E case E5: wheels R-UIC519-A, diameters 920 mm (right) / 918 mm (left), rail
 -- S-UIC519-A, Δr tabulated over +-8.5 mm: the cycle at 8.2 mm amplitude is centred off y = 0 and does
 -- not fit; the error names the amplitude and how far the table reaches
 function T.conicity_beyond_the_table_is_an_error(t)
-  local w = ferro.profile.load(data .. "en15302/profile_RUIC519A.txt", { kind = "wheel", unit = "mm" })
-  local r = ferro.profile.load(data .. "en15302/profile_SUIC519A.txt", { kind = "rail", unit = "mm", top_at_origin = true })
+  local w = ferro.profile.load(t.data("en15302/profile_RUIC519A.txt"), { kind = "wheel", unit = "mm" })
+  local r = ferro.profile.load(t.data("en15302/profile_SUIC519A.txt"), { kind = "rail", unit = "mm", top_at_origin = true })
   local g = ferro.contact_geometry { wheel = w, rail = r, r0 = 0.459, r0_right = 0.460, dy_max = 0.0085,
                                      ddy = 1e-5, no_roll = true, r_band = 1e-6 }
   t.near(g:conicity(0.0075), 0.623, 0.05, "E5 at 7.5 mm: EN 15302 reference 0.623 +- 0.05")
@@ -79,7 +78,8 @@ function T.implicit_speed_is_an_option(t)
 end
 
 -- A-2.2 (S1002 on 60E1 1:40) left wheel against CONTACT, as in test_contact_benchmark.lua
-local function a22()
+local function a22(t)
+  t.data("contact_benchmark/A22_CONTACT_left.txt")   -- skips without the reference data
   local M = dofile("scripts/validate_a22.lua")
   return M.read()
 end
@@ -96,7 +96,7 @@ function T.simulation_and_solve_share_the_validated_fastsim(t)
   for _, b in ipairs(v.bodies) do if b.level == 3 then ws = b end end
   local g = contact.wheelset_geometry(ws, track)
   local worst_sim, worst_solve = 0, 0
-  for _, ref in ipairs(a22()) do
+  for _, ref in ipairs(a22(t)) do
     if ref.y >= 2 then
       local q = { y = -1e-3 * ref.y, yaw = -ref.yaw, roll = ref.roll, omega = -ref.vpitch, load = 10e3, speed = 2, r0 = 0.46 }
       local rs = h:solve(1, q)
@@ -119,7 +119,7 @@ function T.solve_balances_either_wheel(t)
     return g:solve { y = -sign * 1e-3 * ref.y, yaw = -sign * ref.yaw, roll = sign * ref.roll, omega = -ref.vpitch,
                      load = 10e3, speed = 2, mu = 0.3, creep = "fastsim", E = A22_E, nu = 0.28, wheel = wheel }
   end
-  for _, ref in ipairs(a22()) do
+  for _, ref in ipairs(a22(t)) do
     if ref.y >= 2 then
       local ok, rr = pcall(solve, ref, -1, "right")
       local tag = string.format("y = %.1f mm: ", ref.y)
