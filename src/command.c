@@ -18,6 +18,7 @@
 int fe_channelSet(feData *d, feChannel ch, double value) {
   if (ch.kind == FE_CH_QPOS) d->qpos[ch.index] = value;
   else if (ch.kind == FE_CH_QVEL) d->qvel[ch.index] = value;
+  else if (ch.kind == FE_CH_TORQUE) d->ws_torque[ch.index] = value;
   else return FE_ERROR;
   return FE_OK;
 }
@@ -97,8 +98,8 @@ static void queue_one(feCommands *c, const feModel *m, const feData *d, const ch
       log_entry(c, frame, 0, tok, why);
       return;
     }
-    if (p.ch.kind != FE_CH_QPOS && p.ch.kind != FE_CH_QVEL) {
-      snprintf(why, sizeof(why), "'%.60s' is not a position or a velocity", name);
+    if (p.ch.kind != FE_CH_QPOS && p.ch.kind != FE_CH_QVEL && p.ch.kind != FE_CH_TORQUE) {
+      snprintf(why, sizeof(why), "'%.40s' cannot be set (positions, velocities, axle torques can)", name);
       log_entry(c, frame, 0, tok, why);
       return;
     }

@@ -48,7 +48,8 @@ void fe_commandsPoll(feCommands *c, const feModel *m, feData *d, long long frame
 // parses and queues one line "[@FRAME] name=value [name=value ...]" or "stop"; logs rejections
 void fe_commandsLine(feCommands *c, const feModel *m, const feData *d, const char *line, long long frame);
 
-// the setter behind sim:set: a position or velocity channel; FE_ERROR for any other kind
+// the setter behind sim:set and commands: a position, velocity or axle-torque channel; FE_ERROR for any
+// other kind
 int fe_channelSet(feData *d, feChannel ch, double value);
 
 #endif

@@ -160,7 +160,7 @@ static feChannel check_channel(lua_State *L, SimHandle *h, const char *name, con
   return ch;
 }
 
-/* sim:set(name, value): a position or velocity channel */
+/* sim:set(name, value): a position, velocity or axle-torque channel */
 static int sim_set(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   const char *name = luaL_checkstring(L, 2);
@@ -168,7 +168,7 @@ static int sim_set(lua_State *L) {
   if (!isfinite(v)) return luaL_error(L, "set: value of '%s' is not finite", name);
   feChannel ch = check_channel(L, h, name, NULL);
   if (fe_channelSet(&h->d, ch, v) != FE_OK)   // the setter of commands during a paced run too
-    return luaL_error(L, "set: '%s' is not a position or a velocity", name);
+    return luaL_error(L, "set: '%s' cannot be set (positions, velocities, axle torques can)", name);
   return 0;
 }
 

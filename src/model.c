@@ -108,6 +108,7 @@ void fe_resetData(const feModel *m, feData *d) {
   memset(d->conn_state, 0, sizeof(double) * (size_t)m->nstate);
   memset(d->conn_snext, 0, sizeof(double) * (size_t)m->nstate);
   memset(d->rail_state, 0, sizeof(double) * 6 * (size_t)m->nwheel);
+  memset(d->ws_torque, 0, sizeof(double) * (size_t)m->nwheelset);   // inputs back to none
   for (int wi = 0; wi < m->nwheel; wi++)    // the rail masses at their stored equilibrium
     memcpy(d->rail_state + 6 * wi, m->wheel_rail0 + 3 * wi, 3 * sizeof(double));
   memset(d->conn_f, 0, sizeof(double) * 6 * (size_t)m->nconn);

@@ -109,6 +109,7 @@ typedef struct feModel {
   X(double, wheel_N,       nwheel,   1,       "normal force of the previous step, for the jerk test [N]")  \
   X(double, wheel_Nnext,   nwheel,   1,       "normal force of this step: wheel_N once fe_step commits [N]") \
   X(double, ws_cfrc,       nwheelset, 6,       "contact force and moment on each wheelset")                \
+  X(double, ws_torque,     nwheelset, 1,       "input: drive (+) or brake (-) torque on each axle [N m]")  \
   X(int,   ws_nsub,       nwheelset, 1,       "contact sub-steps planned for this step, 0: none")          \
   X(double, ws_cdamp,      nwheelset, 36,      "creep damping matrix of each wheelset (6 x 6, row-major)") \
   X(double, ws_kcont,      nwheelset, 36,      "normal contact stiffness matrix of each wheelset (6 x 6)") \

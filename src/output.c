@@ -52,6 +52,10 @@ static int parse_body_channel(const feModel *m, int body, const char *q, feChann
     *ch = (feChannel){ FE_CH_QVEL, adr + j }; *unit = vel_units[j];
   } else if (q[0] == 'a' && q[1] >= 'x' && q[1] <= 'z' && !q[2]) {
     *ch = (feChannel){ FE_CH_FELT, 3 * body + (q[1] - 'x') }; *unit = "m/s2";
+  } else if (!strcmp(q, "torque") && m->body_level[body] == FE_WHEELSET) {
+    int w = 0;
+    while (m->wheelset_body[w] != body) w++;
+    *ch = (feChannel){ FE_CH_TORQUE, w }; *unit = "N m";
   } else return FE_ERROR;
   return FE_OK;
 }
@@ -117,6 +121,7 @@ double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
     case FE_CH_CONND: return d->conn_d[ch.index];
     case FE_CH_WHEEL: return d->wheel_out[ch.index];
     case FE_CH_FELT: return felt_acceleration(m, d, ch.index / 3, ch.index % 3);
+    case FE_CH_TORQUE: return d->ws_torque[ch.index];
     default: return NAN;
   }
 }

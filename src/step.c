@@ -131,6 +131,8 @@ void fe_bodyForces(const feModel *m, feData *d) {
     }
     if (m->body_level[i] == FE_WHEELSET && d->speed != 0) wheelset_gyroscopics(m, d, i);
   }
+  if (!d->equilibrating)                       // drive and brake torques on the axles (spin DOF)
+    for (int k = 0; k < m->nwheelset; k++) d->qfrc[m->body_dofadr[m->wheelset_body[k]] + 4] += d->ws_torque[k];
   if (d->equilibrating || d->settling)
     for (int j = 0; j < m->ndof; j++) d->qfrc[j] -= d->dof_cdamp[j] * d->qvel[j];
 }

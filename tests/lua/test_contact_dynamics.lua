@@ -99,6 +99,27 @@ function T.klingel_wavelength_on_coned_profiles(t)
   end
 end
 
+-- a drive torque T on one axle and a brake torque -T on the other (the input channel
+-- <wheelset>.torque): once the spin settles the axle's moment balance leaves the creep forces of
+-- its two wheels at T / r (cone contact: one patch a wheel, its Fx the wheel's)
+function T.axle_torque_is_carried_by_the_creep_forces(t)
+  local v = ferro.model("manchester1", { contact = "cone" })
+  local track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } }
+  local sim = ferro.simulation { vehicle = v, track = track, speed = 30, contact = "cone", creep = "polach",
+                                 hold_speed = 0.5 }
+  local torque = 3000
+  sim:set { ["1.1.1.torque"] = torque, ["1.1.2.torque"] = -torque }
+  t.equal(sim:get("1.1.1.torque"), torque, "the torque reads back")
+  sim:run { time = 3, progress = false }
+  for _, c in ipairs { { "1.1.1", torque }, { "1.1.2", -torque } } do
+    local fx = sim:get(c[1] .. ".L.Fx") + sim:get(c[1] .. ".R.Fx")
+    local r = 0.5 * (sim:get(c[1] .. ".L.r") + sim:get(c[1] .. ".R.r"))
+    t.near_rel(fx, c[2] / r, 0.01, string.format("%s: creep forces %.1f N for a torque of %g N m (T / r = %.1f N)",
+                                                 c[1], fx, c[2], c[2] / r))
+  end
+  t.check_error(function() sim:set { ["1.torque"] = 1 } end, "unknown channel", "only a wheelset has an axle torque")
+end
+
 -- rigid bogie (wheelsets at +-a held rigidly in lateral and yaw): the quasi-static creep balance with
 -- the same kinematics gives lambda = 2 pi sqrt(r0 b (1 + (f22/f11) q a^2/b^2) / gamma), q = 1 / (1 - k),
 -- k = gamma r0 / b (the lateral slip of the roll rate); Klingel's rigid-bogie formula is its k = 0,

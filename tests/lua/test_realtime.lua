@@ -118,7 +118,7 @@ function M.stdin_commands_act_at_their_frame(t)
   local script, res = t.tmpdir .. "/rt_child.lua", t.tmpdir .. "/rt_child.out"
   local f = assert(io.open(script, "w")); f:write(CHILD); f:close()
   local p = assert(io.popen(string.format("%s %s %s", FERRO, script, res), "w"))
-  p:write("@40 speed=20\n@60 1.1.1.y=0.003 1.1.1.dpsi=0.01\n@70 bogus.y=1\n@75 1.1.1.y=nan 1.1.1.L.Q=5\nflap\n")
+  p:write("@40 speed=20\n@60 1.1.1.y=0.003 1.1.1.dpsi=0.01\n@70 bogus.y=1\n@75 1.1.1.y=nan 1.1.1.L.Q=5\n@80 1.1.1.torque=800\nflap\n")
   p:close()
   local log, state = {}, {}
   for line in io.lines(res) do
@@ -140,7 +140,9 @@ function M.stdin_commands_act_at_their_frame(t)
   e = find("1.1.1.y=nan")
   t.check(e and not e.accepted and e.result:find("finite", 1, true), "a value that is not finite is rejected")
   e = find("1.1.1.L.Q=5")
-  t.check(e and not e.accepted and e.result:find("not a position or a velocity", 1, true), "an output channel cannot be set")
+  t.check(e and not e.accepted and e.result:find("cannot be set", 1, true), "an output channel cannot be set")
+  e = find("1.1.1.torque=800")
+  t.check(e and e.accepted and e.frame == 80, "a drive torque on an axle accepted at frame 80")
   e = find("flap")
   t.check(e and not e.accepted, "a line that is not a command is rejected")
   -- the same changes between unpaced runs: frame k is t = k / 100 s
@@ -150,7 +152,9 @@ function M.stdin_commands_act_at_their_frame(t)
   sim._h:set_speed(20)
   sim:run{ time = 0.2 }
   sim:set{ ["1.1.1.y"] = 0.003, ["1.1.1.dpsi"] = 0.01 }
-  sim:run{ time = 0.4 }
+  sim:run{ time = 0.2 }
+  sim:set{ ["1.1.1.torque"] = 800 }
+  sim:run{ time = 0.2 }
   local differ = 0
   for _, n in ipairs(all_channels(v)) do if state[n] ~= sim:get(n) then differ = differ + 1 end end
   t.equal(differ, 0, "the commanded paced run ends where the unpaced run with the same changes does, bit for bit")
