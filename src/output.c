@@ -220,8 +220,9 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
 int fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d) {
   char cell[40];
   for (int i = 0; i < r->nchannel; i++) {
-    int k = snprintf(cell, sizeof(cell), "%s%.10g", i ? "," : "", fe_channelValue(m, d, r->channel[i]));
-    if (put(r, cell, (size_t)k) != FE_OK) return FE_ERROR;
+    cell[0] = ',';                         // the separator, then the value (no %s to format)
+    int k = snprintf(cell + 1, sizeof(cell) - 1, "%.10g", fe_channelValue(m, d, r->channel[i]));
+    if (put(r, i ? cell : cell + 1, (size_t)k + (i ? 1 : 0)) != FE_OK) return FE_ERROR;
   }
   if (put(r, "\n", 1) != FE_OK) return FE_ERROR;
   r->rows++;
