@@ -459,14 +459,6 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
 #define ZONE_FIELDS(X) X(gap) X(u_rail) X(s_wheel) X(delta) X(r) X(k_wheel) X(k_rail) \
   X(depth) X(share) X(depth2) X(share2)
 
-feZone fe_zoneLerp(const feZone *a, const feZone *b, double t) {
-  feZone z;
-#define LERP(f) z.f = a->f + t * (b->f - a->f);
-  ZONE_FIELDS(LERP) LERP(pen) LERP(weight)
-#undef LERP
-  return z;
-}
-
 /* the shares split the load measure of an interpenetration region, p^1.5 (Hertz: N ~ p^1.5), so
    two zones that split one region carry together about what one zone would */
 static double load_measure(double p) { return p * sqrt(p); }

@@ -119,9 +119,6 @@ void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double
 int fe_wheelrailZones(const feWheelRail *g, int side, double dy, double dphi, double dz,
                        feZone *zone, int maxzone);
 
-/* A zone interpolated between a (t = 0) and b (t = 1), every field. */
-feZone fe_zoneLerp(const feZone *a, const feZone *b, double t);
-
 /* Blends two zone lists of the same wheel on two rail profiles (a rail change): zones matched by
    their rail position (the nearest within 8 mm; the tables pair their nodes the same way, within
    2 mm in y and 5 mm in roll) are interpolated with weight t of b; a
