@@ -14,7 +14,7 @@ LDFLAGS := $(SAN)
 LDLIBS  := -lm
 
 # Debian packages the build and the tests need (installed by `make deps` when run as root).
-PKGS := gcc make pkg-config liblua5.4-dev lua5.4 libreadline-dev liblapack-dev
+PKGS := gcc make pkg-config liblua5.4-dev lua5.4 libreadline-dev liblapack-dev gnuplot-nox
 
 HOST_SRC  := src/main.c src/repl.c
 BIND_SRC  := $(wildcard src/lua_*.c)

@@ -1,0 +1,134 @@
+-- ferro.plot: each kind of figure (histories from recorded CSV files, several runs with limit lines,
+-- x-y tables of points, the contact patches of geo:solve, a geometry export) rendered to PNG, SVG
+-- and text, each checked to be a valid image of the size asked (the PNG IHDR chunk, the SVG root's
+-- width and height, the text's lines and columns). Skipped with its reason where gnuplot is absent.
+local T = {}
+
+local function need_gnuplot(t)
+  local prog, why = ferro.plot.gnuplot()
+  if not prog then t.skip(why) end
+end
+
+local function read(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return s
+end
+
+-- width and height of a PNG from its IHDR chunk (nil if it is not a PNG)
+local function png_size(path)
+  local s = read(path)
+  if not s or #s < 33 or s:sub(1, 8) ~= "\137PNG\r\n\26\n" or s:sub(13, 16) ~= "IHDR" then return nil end
+  return string.unpack(">I4I4", s, 17)
+end
+
+local function svg_size(path)
+  local s = read(path)
+  if not s then return nil end
+  local root = s:match("<svg(.-)>")
+  if not root or not s:find("</svg>%s*$") then return nil end
+  return tonumber(root:match('width="(%d+)"')), tonumber(root:match('height="(%d+)"')), s
+end
+
+-- a recording: the mass-spring oscillator (period 2 pi sqrt(m/k)) at 20 m/s
+local function record(t, file, z0)
+  local v = ferro.vehicle { name = "osc", gravity = 0 }
+  local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+  v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 }, c = { 0, 0, 2e3 } })
+  local sim = ferro.simulation { vehicle = v, speed = 20, dt = 1e-4 }
+  sim:set { ["1.z"] = z0 }
+  sim:record { file = file, rate = 1000, channels = { "1.z", "1.dz" } }
+  sim:run { time = 0.5 }
+  sim:close()
+  return file
+end
+
+function T.history_png(t)
+  need_gnuplot(t)
+  local csv = record(t, t.tmpdir .. "/plot_a.csv", 0.01)
+  local png = t.tmpdir .. "/plot_history.png"
+  os.remove(png)
+  local file, w, h = ferro.plot { csv = csv, x = "time", y = "1.z", file = png, size = { 640, 480 }, title = "free oscillation" }
+  t.equal(file, png, "returns the file name")
+  t.check(w == 640 and h == 480, "and the size asked")
+  local pw, ph = png_size(png)
+  t.check(pw == 640 and ph == 480, string.format("a PNG of 640 x 480 (IHDR says %s x %s)", tostring(pw), tostring(ph)))
+  t.check(#read(png) > 2000, "with something drawn in it")
+end
+
+function T.runs_with_limits_svg(t)
+  need_gnuplot(t)
+  local a = record(t, t.tmpdir .. "/plot_a.csv", 0.01)
+  local b = record(t, t.tmpdir .. "/plot_b.csv", 0.005)
+  local svg = t.tmpdir .. "/plot_runs.svg"
+  local nadal = ferro.plot.nadal(math.rad(70), 0.36)
+  t.near(nadal, (math.tan(math.rad(70)) - 0.36) / (1 + 0.36 * math.tan(math.rad(70))), 1e-15, "Nadal's limit")
+  ferro.plot { csv = { { file = a, label = "10 mm" }, { file = b, label = "5 mm" } }, x = "s", y = { "1.z" },
+               limits = { { y = 0.008, label = "limit" }, { y = -0.008 }, { x = 5, label = "5 m" } },
+               file = svg, size = { 900, 500 } }
+  local w, h, text = svg_size(svg)
+  t.check(w == 900 and h == 500, string.format("an SVG of 900 x 500 (root says %s x %s)", tostring(w), tostring(h)))
+  t.check(text:find("10 mm", 1, true) and text:find("5 mm", 1, true), "both runs in the legend")
+  t.check(text:find("limit", 1, true) and text:find("5 m", 1, true), "the limit lines labelled")
+end
+
+function T.xy_table_and_text(t)
+  need_gnuplot(t)
+  -- a root locus handed as rows { speed, real part, imaginary part }: the poles of a damped
+  -- oscillator -zeta w +- i w sqrt(1 - zeta^2) for zeta from 0 to 0.9
+  local rows = {}
+  for i = 0, 9 do
+    local zeta, w = i / 10, 2 * math.pi
+    rows[#rows + 1] = { i, -zeta * w, w * math.sqrt(1 - zeta * zeta) }
+  end
+  local png = t.tmpdir .. "/plot_locus.png"
+  ferro.plot { series = { rows = rows, columns = { 2, 3 }, style = "points", label = "poles" },
+               xlabel = "real part [1/s]", ylabel = "imaginary part [rad/s]", file = png, size = { 500, 500 } }
+  local w, h = png_size(png)
+  t.check(w == 500 and h == 500, "a root locus as a PNG of 500 x 500")
+  local txt = t.tmpdir .. "/plot_locus.txt"
+  local x, y = {}, {}
+  for i = 1, 50 do x[i] = i / 10; y[i] = math.sin(x[i]) end
+  ferro.plot { series = { { x = x, y = y, label = "sin" } }, file = txt, size = { 60, 20 } }
+  local lines, widest = 0, 0
+  for l in io.lines(txt) do
+    if l:find("%S") or lines > 0 then lines = lines + 1 end
+    widest = math.max(widest, #l:gsub("\f", ""))
+  end
+  t.check(lines >= 18 and lines <= 20 and widest <= 60, string.format("a text plot of 60 x 20 characters (%d lines, widest %d)", lines, widest))
+  t.check(read(txt):find("*", 1, true), "with the curve drawn")
+end
+
+function T.contact_patches(t)
+  need_gnuplot(t)
+  local geo = ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 { incline = 1 / 40 }, gauge = 1.435 }
+  local r = geo:solve { y = { 0, 0.004, 0.007 }, load = 60e3, speed = 20 }
+  local svg = t.tmpdir .. "/plot_patch.svg"
+  ferro.plot { patch = r, file = svg, size = { 1000, 450 }, title = "contact patches" }
+  local w, h, text = svg_size(svg)
+  t.check(w == 1000 and h == 450, "the patches as an SVG of 1000 x 450")
+  t.check(text:find("left wheel", 1, true) and text:find("right wheel", 1, true), "a panel per wheel")
+  t.check(text:find("y = 4 mm, zone 1", 1, true), "each patch labelled with its displacement")
+  -- the contact tables exported by geo:export, drawn as a table of columns
+  local csv = geo:export(t.tmpdir .. "/plot_geo.csv")
+  local png = t.tmpdir .. "/plot_geo.png"
+  ferro.plot { csv = csv, x = "y", y = { "dr" }, file = png, size = { 640, 400 } }
+  local pw, ph = png_size(png)
+  t.check(pw == 640 and ph == 400, "the rolling radius difference of the export as a PNG of 640 x 400")
+end
+
+function T.bad_input(t)
+  t.check_error(function() ferro.plot { series = { x = { 1 }, y = { 1, 2 } }, file = "x.png" } end, "same length")
+  t.check_error(function() ferro.plot { csv = "x.csv", file = "x.png" } end, "field 'y'")
+  t.check_error(function() ferro.plot { series = { x = { 1 }, y = { 1 } }, file = "x.jpg" } end, "%.png, %.svg or %.txt")
+  t.check_error(function() ferro.plot { series = { x = { 1 }, y = { 1 } }, size = { 5, 5 } } end, "size%[1%]")
+  t.check_error(function() ferro.plot { serie = {} } end, "unknown field 'serie'")
+  t.check_error(function() ferro.plot { limits = { { y = 1 } }, series = { x = { 1 }, y = { 1 } }, patch = {} } end, "patch")
+  need_gnuplot(t)
+  local csv = record(t, t.tmpdir .. "/plot_a.csv", 0.01)
+  t.check_error(function() ferro.plot { csv = csv, y = "1.q", file = t.tmpdir .. "/x.png" } end, "has no column '1.q' %(it has: time, s, 1.z, 1.dz%)")
+end
+
+return T
