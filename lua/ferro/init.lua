@@ -27,6 +27,7 @@ end
 ferro.util = util
 ferro.pretty = require "ferro.pretty"
 ferro.plot = require "ferro.plot"
+ferro.metadata = require("ferro.meta").read
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other
@@ -67,7 +68,11 @@ function ferro.model(name, opts)
   if not chunk then util.fail("ferro.model: %s", err) end
   local make = chunk()
   if type(make) ~= "function" then util.fail("ferro.model: %s must return function(opts) -> vehicle", path) end
-  return make(opts or {})
+  local v = make(opts or {})
+  if type(v) == "table" and v.model then   -- what made it, for the metadata of recordings
+    v.made_by = { name = name, file = path, options = require("ferro.meta").plain(opts or {}, 0) }
+  end
+  return v
 end
 
 return ferro

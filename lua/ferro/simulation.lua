@@ -82,6 +82,7 @@ function simulation.new(t)
   local sim = setmetatable({ _h = h, vehicle = v, speed = profile and "profile" or speed, dt = dt, time = 0,
                              start = opts.start, distance = opts.start, distance_run = 0, fade_in = opts.fade_in,
                              contact = t.contact, track = t.track }, Sim)
+  sim._options = { speed = t.speed, creep = t.creep, mu = t.mu, hold_speed = t.hold_speed }   -- for the metadata
   sim:_zero_stats()
   return sim
 end
@@ -200,6 +201,7 @@ function Sim:record(t)
                                 by_distance and string.format(", %.6g m a step", step) or "", key, value, unit, nsteps)
     io.stderr:write(rec.warning, "\n")
   end
+  rec.meta_file = require("ferro.meta").write(self, rec)   -- <file>.meta.json: what made the recording
   self.recording = rec
   return self
 end
