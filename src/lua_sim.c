@@ -153,9 +153,11 @@ static feChannel check_channel(lua_State *L, SimHandle *h, const char *name, con
   feChannel ch;
   const char *u;
   if (fe_channelParse(h->m, &h->d, name, &ch, &u) != FE_OK)
-    luaL_error(L, "unknown channel '%s' (expected <body>.<x|y|z|phi|chi|psi>, with a 'd' prefix "
-               "for velocities, <connection>.<Fx|Fy|Fz|Mx|My|Mz>, or <wheelset>.<L|R>.<N|Q|Y|YQ|...> "
-               "with a wheel-rail contact)", name);
+    luaL_error(L, "unknown channel '%s' (expected time, s, <body>.<x|y|z|phi|chi|psi> (position), "
+               "<body>.d<dof> (velocity), <body>.dd<dof> (acceleration), <body>.<ax|ay|az> (acceleration "
+               "felt), <wheelset>.torque, <connection>.<Fx|Fy|Fz|Mx|My|Mz> (force), "
+               "<connection>.<dx|dy|dz|dphi|dchi|dpsi> (displacement), or <wheelset>.<L|R>.<N|Q|Y|YQ|...> "
+               "with a wheel-rail contact; sim:channels() lists them all)", name);
   if (unit) *unit = u;
   return ch;
 }

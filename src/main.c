@@ -161,7 +161,8 @@ static int handle_script(lua_State *L, char **argv) {
   return fe_replReport(L, progname, status);
 }
 
-/* the ferro library as global `ferro`, with ferro.pretty when the library does not set it */
+/* the ferro library as global `ferro`, with ferro.pretty when the library does not set it, and
+   its help as global `help` */
 static void open_ferro(lua_State *L) {
   luaL_requiref(L, "ferro", luaopen_ferro, 1);
   if (lua_getfield(L, -1, "pretty") == LUA_TNIL) {
@@ -171,6 +172,10 @@ static void open_ferro(lua_State *L) {
     else lua_pop(L, 1);
   }
   lua_pop(L, 2);
+  lua_getglobal(L, "ferro");        // help() and help(obj) at the prompt: ferro.help
+  if (lua_getfield(L, -1, "help") != LUA_TNIL) lua_setglobal(L, "help");
+  else lua_pop(L, 1);
+  lua_pop(L, 1);
 }
 
 /* everything runs in here, protected: lua.c's pmain */

@@ -381,11 +381,122 @@ static char **match_list(lua_State *L) {
   return v;
 }
 
-/* readline's completion entry: Lua names outside strings, file names inside them */
+/*---------------------------------------------------------------- channel names inside strings */
+
+static int is_name_char(char c) {
+  return c == '_' || c == '.' || (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9');
+}
+
+static int skip_space_back(const char *line, int i) {
+  while (i >= 0 && (line[i] == ' ' || line[i] == '\t')) i--;
+  return i;
+}
+
+/* the method name ending at line[i] after a ':' ; returns the index of the ':' or -1 */
+static int method_colon(const char *line, int i, const char *const *methods) {
+  int e = i;
+  while (i >= 0 && is_name_char(line[i]) && line[i] != '.') i--;
+  if (i < 0 || line[i] != ':') return -1;
+  for (int k = 0; methods[k]; k++)
+    if ((int)strlen(methods[k]) == e - i && strncmp(line + i + 1, methods[k], (size_t)(e - i)) == 0) return i;
+  return -1;
+}
+
+/* pushes value.channel_names of the name chain (a.b.c) ending before line[colon], found from the
+   globals by lookups only; returns 1 when it is a table, else pushes nothing */
+static int push_names_of(lua_State *L, const char *line, int colon) {
+  int b = colon - 1;
+  while (b >= 0 && is_name_char(line[b])) b--;
+  const char *s = line + b + 1, *end = line + colon;
+  if (s == end) return 0;
+  lua_pushglobaltable(L);
+  while (s < end) {
+    const char *e = s;
+    while (e < end && *e != '.') e++;
+    if (!is_identifier(s, (size_t)(e - s))) { lua_pop(L, 1); return 0; }
+    lookup_field(L, s, (size_t)(e - s));
+    s = e + 1;
+  }
+  lookup_field(L, "channel_names", strlen("channel_names"));
+  if (lua_type(L, -1) == LUA_TTABLE) return 1;
+  lua_pop(L, 1);
+  return 0;
+}
+
+/* the channel names that complete a string opened at line[quote]: right after
+   <obj>:get( / :unit( / :series( / :set{[, or in a "channels = {" list inside <obj>:record{...}
+   or <obj>:run{...}; pushes obj.channel_names and returns 1, else pushes nothing */
+static int push_channel_context(lua_State *L, const char *line, int quote) {
+  static const char *const direct[] = { "get", "series", "set", NULL };
+  static const char *const lists[] = { "record", "run", NULL };
+  int i = skip_space_back(line, quote - 1);
+  if (i >= 0 && line[i] == '[') i = skip_space_back(line, i - 1);   // set{["
+  if (i >= 0 && (line[i] == '(' || line[i] == '{')) {
+    int colon = method_colon(line, skip_space_back(line, i - 1), direct);
+    if (colon >= 0) return push_names_of(L, line, colon);
+  }
+  for (int k = quote - 1; k >= 0; k--) {            // inside channels = { ..., "
+    if (line[k] == '}') return 0;
+    if (line[k] != '{') continue;
+    int e = skip_space_back(line, k - 1);
+    if (e < 0 || line[e] != '=') return 0;
+    e = skip_space_back(line, e - 1);
+    if (e < 7 || strncmp(line + e - 7, "channels", 8) != 0) return 0;
+    for (int c = e - 8; c >= 0; c--) {
+      if (line[c] != '{' && line[c] != '(') continue;
+      int colon = method_colon(line, skip_space_back(line, c - 1), lists);
+      if (colon >= 0) return push_names_of(L, line, colon);
+    }
+    return 0;
+  }
+  return 0;
+}
+
+/* protected: the set of channel names starting with `text` (lightuserdata 1) for the string opened
+   at rl_line_buffer[quote] (integer 2); nil when the string is not a channel name */
+static int collect_channels(lua_State *L) {
+  const char *text = lua_touserdata(L, 1);
+  int quote = (int)lua_tointeger(L, 2);
+  if (!push_channel_context(L, rl_line_buffer, quote)) return 0;
+  int names = lua_gettop(L);
+  lua_newtable(L);
+  size_t plen = strlen(text);
+  for (lua_Integer i = 1; lua_rawgeti(L, names, i) == LUA_TSTRING; i++) {
+    if (strncmp(lua_tostring(L, -1), text, plen) == 0) {
+      lua_pushboolean(L, 0);
+      lua_rawset(L, -3);
+    } else {
+      lua_pop(L, 1);
+    }
+  }
+  lua_pop(L, 1);
+  return 1;
+}
+
+/* channel names inside a string where one is expected; NULL lets readline complete file names */
+static char **complete_in_string(lua_State *L, const char *text, int start) {
+  int quote = start - 1;
+  while (quote >= 0 && rl_line_buffer[quote] != rl_completion_quote_character) quote--;
+  if (quote < 0 || !lua_checkstack(L, 8)) return NULL;
+  int top = lua_gettop(L);
+  char **matches = NULL;
+  lua_pushcfunction(L, collect_channels);
+  lua_pushlightuserdata(L, (void *)text);
+  lua_pushinteger(L, quote);
+  if (lua_pcall(L, 2, 1, 0) == LUA_OK && lua_type(L, -1) == LUA_TTABLE) {
+    rl_attempted_completion_over = 1;   // a channel name: no file names here
+    rl_completion_append_character = '\0';
+    matches = match_list(L);
+  }
+  lua_settop(L, top);
+  return matches;
+}
+
+/* readline's completion entry: Lua names outside strings; inside them channel names where a
+   simulation expects one, else file names (readline's own completion, absolute paths too) */
 static char **complete(const char *text, int start, int end) {
-  (void)start;
   (void)end;
-  if (rl_completion_quote_character) return NULL;  // readline falls back to file names
+  if (rl_completion_quote_character) return complete_in_string(completeL, text, start);
   rl_attempted_completion_over = 1;
   rl_completion_append_character = '\0';
   lua_State *L = completeL;
@@ -399,13 +510,31 @@ static char **complete(const char *text, int start, int end) {
   return matches;
 }
 
+static char lua_breaks[] = " \t\n\"\\'`@$><=;|&{([,+-*/%^~#}])";
+static char string_breaks[] = " \t\n\"'";
+
+/* the word break characters at the cursor: inside an unclosed string only blanks and quotes, so
+   that a file name keeps its '/', '-' and '+' (readline skips a break character after the quote,
+   which dropped the leading '/' of an absolute path) */
+static char *word_breaks(void) {
+  char open = 0;
+  for (int i = 0; i < rl_point && rl_line_buffer[i]; i++) {
+    char c = rl_line_buffer[i];
+    if (open && c == '\\' && i + 1 < rl_point) i++;
+    else if (open && c == open) open = 0;
+    else if (!open && (c == '"' || c == '\'')) open = c;
+  }
+  return open ? string_breaks : lua_breaks;
+}
+
 static void setup_readline(lua_State *L) {
   completeL = L;
   rl_readline_name = "ferro";
   rl_catch_signals = 0;   // SIGINT and SIGWINCH are ours (on_prompt_signal)
   rl_catch_sigwinch = 0;
   rl_attempted_completion_function = complete;
-  rl_basic_word_break_characters = " \t\n\"\\'`@$><=;|&{([,+-*/%^~#}])";
+  rl_basic_word_break_characters = lua_breaks;
+  rl_completion_word_break_hook = word_breaks;
   rl_completer_quote_characters = "\"'";
   history_open();
 }
@@ -442,10 +571,12 @@ static int is_incomplete(lua_State *L, int status) {
   return len >= sizeof(mark) - 1 && strcmp(msg + len - (sizeof(mark) - 1), mark) == 0;
 }
 
-/* loads "return <line>" so that expressions print; on success pushes the chunk */
+/* loads "return <line>" so that expressions print; on success pushes the chunk. The values pass
+   through an identity function so that a call on the line is not a tail call: its frame stays on
+   the stack and an error inside it names the line (stdin:1), not the library function it called */
 static int add_return(lua_State *L, int line) {
   const char *text = lua_tostring(L, line);
-  const char *ret = lua_pushfstring(L, "return %s;", text);
+  const char *ret = lua_pushfstring(L, "return (function(...) return ... end)(%s\n)", text);
   int status = luaL_loadbuffer(L, ret, strlen(ret), "=stdin");
   if (status == LUA_OK) {
     lua_remove(L, -2);

@@ -28,6 +28,7 @@ ferro.util = util
 ferro.pretty = require "ferro.pretty"
 ferro.plot = require "ferro.plot"
 ferro.metadata = require("ferro.meta").read
+ferro.help = require "ferro.help"
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other

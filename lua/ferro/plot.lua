@@ -366,7 +366,7 @@ function plot.nadal(angle, mu)
 end
 
 -- ferro.plot{...} calls plot.plot (not as a tail call, so that errors name the caller's line)
-return setmetatable(plot, { __call = function(_, t)
+return setmetatable(plot, { __name = "ferro.plot", __call = function(_, t)
   local file, w, h, kind = plot.plot(t)
   return file, w, h, kind
 end })

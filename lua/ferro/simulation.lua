@@ -83,6 +83,7 @@ function simulation.new(t)
                              start = opts.start, distance = opts.start, distance_run = 0, fade_in = opts.fade_in,
                              contact = t.contact, track = t.track }, Sim)
   sim._options = { speed = t.speed, creep = t.creep, mu = t.mu, hold_speed = t.hold_speed }   -- for the metadata
+  sim.channel_names = sim:_channel_list()   -- plain strings: the prompt completes them by lookup
   sim:_zero_stats()
   return sim
 end
@@ -316,6 +317,54 @@ function Sim:reset()
   self.time, self.distance, _, self.distance_run = self._h:clock()
   self._target = nil
   self:_zero_stats()
+end
+
+-- every channel name of the simulation, in the order sim:channels lists them
+local CHANNEL_FORMS = { "", "d", "dd" }
+function Sim:_channel_list()
+  local v, out = self.vehicle, { "time", "s" }
+  local function add(name)
+    if pcall(self._h.unit, self._h, name) then out[#out + 1] = name end
+  end
+  for _, b in ipairs(v.bodies) do
+    if b.level > 0 then
+      for _, form in ipairs(CHANNEL_FORMS) do
+        for _, d in ipairs(DOFS) do add(b.name .. "." .. form .. d) end
+      end
+      for _, a in ipairs { "ax", "ay", "az", "torque" } do add(b.name .. "." .. a) end
+      if b.level == 3 and self.contact then
+        for _, side in ipairs { "L", "R" } do
+          for _, q in ipairs(contact.wheel_outputs) do add(b.name .. "." .. side .. "." .. q) end
+        end
+      end
+    end
+  end
+  for _, c in ipairs(v.conns) do
+    for _, q in ipairs { "Fx", "Fy", "Fz", "Mx", "My", "Mz", "dx", "dy", "dz", "dphi", "dchi", "dpsi" } do
+      add(c.name .. "." .. q)
+    end
+  end
+  return out
+end
+
+local Channels = { __name = "ferro.Channels" }
+function Channels.__tostring(list)
+  local width = 0
+  for _, c in ipairs(list) do width = math.max(width, #c.name) end
+  local lines = {}
+  for i, c in ipairs(list) do lines[i] = string.format("%-" .. width .. "s  [%s]", c.name, c.unit) end
+  return table.concat(lines, "\n")
+end
+
+-- sim:channels([pattern]): every channel of the simulation with its unit, { name =, unit = } each
+-- (printed one a line); a Lua pattern keeps the names it matches (sim:channels("^1%.1%.1%."))
+function Sim:channels(pattern)
+  if pattern ~= nil and type(pattern) ~= "string" then fail("channels: expected a Lua pattern (a string) or nothing") end
+  local out = {}
+  for _, name in ipairs(self.channel_names) do
+    if not pattern or name:find(pattern) then out[#out + 1] = { name = name, unit = self._h:unit(name) } end
+  end
+  return setmetatable(out, Channels)
 end
 
 simulation.Sim = Sim

@@ -2,12 +2,13 @@
 -- constructor tables, and a serialiser of plain tables to Lua text (numbers round-trip exactly).
 local util = {}
 
--- the first stack level whose code is not part of lua/ferro/: the user's line
+-- the first stack level whose code is not part of lua/ferro/: the user's line (0, no position,
+-- when a tail call took the user's frame off the stack: never a line inside ferro)
 local function user_level()
   local level = 3
   while true do
     local info = debug.getinfo(level, "S")
-    if not info then return 1 end
+    if not info then return 0 end
     if not info.source:find("^@lua/ferro/") and info.what ~= "C" then return level - 1 end
     level = level + 1
   end

@@ -422,6 +422,54 @@ static void test_readme_session(void) {
   rmdir(dir);
 }
 
+/* discovery at the prompt: channel names completed inside sim:get(" and record{ channels = { ",
+   absolute file names inside strings, an error naming the user's line (not the library's), the
+   unknown-channel message listing the valid forms, help() and help(obj), sim:channels() */
+static void test_discovery(void) {
+  Session *s = &sess;
+  char keys[512], path[160];
+  snprintf(path, sizeof(path), "%s/abs_unique_name.txt", tmpdir);
+  write_file(path, "x");
+  CHECK(session_start(s, NULL, NULL, NULL));
+  CHECK(expect_prompt(s));
+  type_keys(s, "v = ferro.vehicle{name='c'}; b = v:carbody{mass=1000, inertia={1,1,1}, h=1}; "
+               "v:connect(v.track, b, ferro.spring{k={1e6,1e6,1e6}}); sim = ferro.simulation{vehicle=v}\n");
+  CHECK(expect_prompt(s));
+  type_keys(s, "sim:get(\"1.ddc\t)\n");   // the one channel starting so, and the closing quote
+  CHECK(expect(s, "sim:get(\"1.ddchi\")", WAIT_MS) && expect(s, "\n0.0\n", WAIT_MS) && expect_prompt(s));
+  snprintf(keys, sizeof(keys), "sim:record{ file = '%s/disc.csv', rate = 10, channels = { \"1.z\", \"1.dps\t } }\n",
+           tmpdir);
+  type_keys(s, keys);
+  CHECK(expect_prompt(s));
+  type_keys(s, "sim.recording.channels[4]\n");
+  CHECK(expect(s, "\n\"1.dpsi\"\n", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "sim:close_record()\n");
+  CHECK(expect_prompt(s));
+  snprintf(keys, sizeof(keys), "io.open(\"%s/abs_uniq\t):close()\n", tmpdir);   // an absolute file name
+  type_keys(s, keys);
+  CHECK(expect(s, "abs_unique_name.txt\"", WAIT_MS) && expect(s, "\ntrue\n", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "sim:get(\"1.zz\")\n");   // the user's line is named, and the valid forms listed
+  CHECK(expect(s, "\nstdin:1: get: unknown channel '1.zz' (expected time, s, <body>.<x|y|z|phi|chi|psi>", WAIT_MS));
+  CHECK(expect(s, "<body>.dd<dof> (acceleration), <body>.<ax|ay|az>", WAIT_MS));
+  CHECK(expect(s, "<connection>.<dx|dy|dz|dphi|dchi|dpsi> (displacement)", WAIT_MS));
+  CHECK(expect(s, "sim:channels() lists them all)\n", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "help()\n");
+  CHECK(expect(s, "help(obj) lists the methods and fields", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "help(sim)\n");
+  CHECK(expect(s, "\nferro.Simulation: ", WAIT_MS) && expect(s, "\n  :channels ", WAIT_MS));
+  CHECK(expect(s, "sim:channels([pattern]) -> every channel with its unit\n", WAIT_MS));
+  CHECK(expect(s, "\n  .dt ", WAIT_MS) && expect(s, "0.00025  -- time step [s]\n", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "sim:channels('^1%.dd')\n");
+  CHECK(expect(s, "\n1.ddx    [m/s2]\n", WAIT_MS) && expect(s, "\n1.ddpsi  [rad/s2]\n", WAIT_MS) && expect_prompt(s));
+  type_keys(s, "\x04");
+  CHECK(session_end(s, WAIT_MS) == 0);
+  unlink(path);
+  snprintf(path, sizeof(path), "%s/disc.csv", tmpdir);
+  unlink(path);
+  snprintf(path, sizeof(path), "%s/disc.csv.meta.json", tmpdir);
+  unlink(path);
+}
+
 /*---------------------------------------------------------------- the command line, through pipes */
 
 typedef struct {
@@ -575,6 +623,7 @@ int main(void) {
   T_RUN(test_no_home);
   T_RUN(test_simulation_interrupt);
   T_RUN(test_readme_session);
+  T_RUN(test_discovery);
   remove_tmpdir();
   return t_done();
 }

@@ -1,0 +1,66 @@
+-- Discovery: sim:channels() lists every channel the engine accepts, with the unit the recorder
+-- writes, and nothing it refuses; help(obj) lists methods and fields one line each, and every
+-- documented member exists (the descriptions do not go stale).
+local T = {}
+
+function T.channels_of_a_vehicle_on_its_wheels(t)
+  local v = ferro.model("manchester1", { contact = "multi-hertz" })
+  local sim = ferro.simulation { vehicle = v, speed = 20, contact = "multi-hertz" }
+  local list = sim:channels()
+  -- 7 bodies x (18 DOF channels + ax, ay, az), 4 axle torques, 12 per connection, and each of the
+  -- 8 wheels' contact outputs
+  local nconn, nout = #v.conns, #require("ferro.contact").wheel_outputs
+  t.equal(#list, 2 + 7 * 21 + 4 + 12 * nconn + 8 * nout, "every channel is listed")
+  local seen, units = {}, {}
+  for _, c in ipairs(list) do
+    t.check(not seen[c.name], "once: " .. c.name)
+    seen[c.name] = true
+    units[c.name] = c.unit
+  end
+  t.equal(units["1.1.1.y"], "m", "a displacement in m")
+  t.equal(units["1.dpsi"], "rad/s", "a yaw rate in rad/s")
+  t.equal(units["1.ay"], "m/s2", "a felt acceleration in m/s2")
+  t.equal(units["1.1.1.R.YQ"], "-", "Y/Q without unit")
+  t.equal(units["1.1.2.torque"], "N m", "an axle torque in N m")
+  t.equal(units[v.conns[1].name .. ".Fz"], "N", "a connection force in N")
+  for _, c in ipairs(list) do
+    if not seen.bad and not pcall(sim.get, sim, c.name) then seen.bad = c.name end
+  end
+  t.check(not seen.bad, "each listed channel can be read: " .. tostring(seen.bad))
+  local wheel = sim:channels("^1%.1%.1%.L%.")
+  t.equal(#wheel, nout, "a pattern keeps the matching names")
+  t.check(tostring(wheel):find("1.1.1.L.Q%s+%[N%]"), "printed one a line with the unit")
+  t.check_error(function() sim:channels(3) end, "expected a Lua pattern")
+end
+
+function T.help_lists_members(t)
+  local help = ferro.help
+  local v = ferro.vehicle { name = "h" }
+  local car = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+  v:connect(v.track, car, ferro.spring { k = { 1e6, 1e6, 1e6 } })
+  local sim = ferro.simulation { vehicle = v, speed = 5 }
+  local text = help.text(sim)
+  t.check(text:find("^ferro.Simulation: simulation of \"h\""), "the class and the object")
+  t.check(text:find("\n  :run +sim:run{"), "a method with its line")
+  t.check(text:find("\n  %.dt +0%.00025  %-%- time step %[s%]"), "a field with its value and meaning")
+  t.check(not text:find("_h"), "no internals")
+  t.check(help.text(ferro):find("\n  %.simulation +ferro%.simulation{"), "help(ferro) lists the library")
+  t.check(help.text(ferro.simulation):find("^ferro%.simulation: "), "help(function) names it")
+  t.check(help.text(ferro):find("\n  %.damper +ferro%.damper{...} %-> a connection"), "connection types described")
+  t.check(help.text(3):find("^a number: 3"), "a plain value")
+  local geo = ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 { incline = 1 / 40 } }
+  local track = ferro.track { ferro.straight { length = 10 } }
+  local examples = { ["ferro.Simulation"] = sim, ["ferro.Vehicle"] = v, ["ferro.Body"] = car, ["ferro.Track"] = track,
+                     ["ferro.ContactGeometry"] = geo, ["ferro.Profile"] = ferro.profile.s1002(), ["ferro.plot"] = ferro.plot,
+                     ferro = ferro }
+  for class, docs in pairs(help.doc) do
+    local obj = examples[class]
+    t.check(obj ~= nil, "an example of " .. class)
+    local listed = help.text(obj)
+    for member in pairs(docs) do
+      if not listed:find("\n  [.:]" .. member .. " ") then t.check(false, class .. ": documented '" .. member .. "' is listed") end
+    end
+  end
+end
+
+return T
