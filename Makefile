@@ -122,3 +122,19 @@ clean:
 	rm -rf build build-asan build-fuzz ferro ferro.so
 
 -include $(wildcard $(BUILD)/*.d $(BUILD)/tests/*.d)
+
+# make install PREFIX=/usr/local: the binary in $(BINDIR), the module ferro.so in $(LIBDIR) (a folder
+# of Lua C modules), lua/ferro/*.lua and models/*.lua in $(LUADIR)/ferro; ferro.model finds the models
+# from the binary's or the module's place, so both work from any folder. luarocks make (ferro-*.rockspec)
+# runs the same target with its own folders.
+PREFIX ?= /usr/local
+BINDIR ?= $(PREFIX)/bin
+LIBDIR ?= $(PREFIX)/lib/lua/5.4
+LUADIR ?= $(PREFIX)/share/lua/5.4
+.PHONY: install
+install: all
+	install -d $(DESTDIR)$(BINDIR) $(DESTDIR)$(LIBDIR) $(DESTDIR)$(LUADIR)/ferro/models
+	install -m 755 $(FERRO) $(DESTDIR)$(BINDIR)/ferro
+	install -m 755 $(MODULE) $(DESTDIR)$(LIBDIR)/ferro.so
+	install -m 644 $(LUA_FILES) $(DESTDIR)$(LUADIR)/ferro/
+	install -m 644 $(wildcard models/*.lua) $(DESTDIR)$(LUADIR)/ferro/models/

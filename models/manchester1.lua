@@ -15,7 +15,7 @@
 -- wheels on 60E1 rails inclined 1:40, gauge 1435 mm, back-to-back 1360 mm (the benchmark's P8 wheel
 -- and BS113A rail at 1:20 are not public), and the model is
 -- equilibrated on that contact (opts.creep, opts.mu as for ferro.simulation).
-return function(opts)
+local function build(opts)
   opts = opts or {}
   local v = ferro.vehicle { name = "manchester1" }
   local car = v:carbody { mass = 32000, inertia = { 56.8e3, 1970e3, 1970e3 }, h = 1.8 }
@@ -57,3 +57,10 @@ return function(opts)
   end
   return v
 end
+
+return build, {
+  contact = "nil (wheels on track springs), \"multi-hertz\" or \"cone\": S1002 wheels on 60E1 rails at 1:40",
+  creep = "the creep law with a contact (as ferro.simulation's 'creep')",
+  mu = "the friction coefficient with a contact",
+  equilibrate = "false: the model is returned before its static equilibrium (default true)",
+}

@@ -11,9 +11,11 @@
 -- to the vertical spring force through the link). Values marked (~) are engineering estimates
 -- consistent with those sources, not transcriptions: treat them as provisional.
 --
--- Options: opts.laden (default true: 90 t gross; false: tare), opts.equilibrate (default true).
--- Until the wheel-rail contact exists the wheels stand on track springs, as in manchester1.lua.
-return function(opts)
+-- Options: opts.laden (default true: 90 t gross; false: tare), opts.equilibrate (default true),
+-- opts.contact: nil stands each wheel on a track spring (as manchester1.lua does); "multi-hertz"
+-- or "cone" puts S1002 wheels (back-to-back 1360 mm) on 60E1 rails inclined 1:40, gauge 1435 mm,
+-- and equilibrates the wagon on that contact (opts.creep, opts.mu as for ferro.simulation).
+local function build(opts)
   opts = opts or {}
   local laden = opts.laden ~= false
   local v = ferro.vehicle { name = laden and "y25wagon-laden" or "y25wagon-tare" }
@@ -29,7 +31,8 @@ return function(opts)
   -- wheelsets with axleboxes ~1.4 t (~), 920 mm wheels, semi-wheelbase 0.9 m
   local ws = {}
   for k, x in ipairs { 0.9, -0.9 } do
-    ws[k] = bog:wheelset { x = x, mass = 1400, inertia = { 700, 90, 700 }, r0 = 0.46 }
+    ws[k] = bog:wheelset { x = x, mass = 1400, inertia = { 700, 90, 700 }, r0 = 0.46,
+                           wheel = opts.contact and ferro.profile.s1002() or nil, flange_back = 1.360 }
   end
   -- primary suspension per axlebox, lateral semi-span 1.0 m (~): the Y25's two-stage nest
   -- (outer coils alone for the tare wagon, inner coils engaging after ~40 mm): 0.6 MN/m up to
@@ -72,11 +75,24 @@ return function(opts)
     dir = { 0, 0, 1 }, gap = 0.010, k = 5e6, sides = "negative" }, { mirror = "y" })
   v:connect(car, bog, ferro.friction { name = "side_bearer_friction", at = { 7.1, 0.85, zbowl }, dir = { 1, 0, 0 },
     ks = 2e7, mu = 0.3, gap = 0.001, load_from = bearer, load = "Fz", gain = -1 }, { mirror = "y" })
-  -- wheels on track springs (as manchester1.lua) until the wheel-rail contact exists
-  local wheel = ferro.spring { name = "wheel", at = { 0, 0.75, 0 },
-    k = { 10e6, 2.0e6, 1.2e9 }, c = { 0.5e6, 0.5e6, 1e4 } }
-  for k = 1, 2 do v:connect(v.track, ws[k], wheel, { mirror = "y" }) end
+  -- without a wheel-rail contact the wheels stand on track springs (as manchester1.lua)
+  if not opts.contact then
+    local wheel = ferro.spring { name = "wheel", at = { 0, 0.75, 0 },
+      k = { 10e6, 2.0e6, 1.2e9 }, c = { 0.5e6, 0.5e6, 1e4 } }
+    for k = 1, 2 do v:connect(v.track, ws[k], wheel, { mirror = "y" }) end
+  end
   bog:duplicate { x = -7.1 }
-  if opts.equilibrate ~= false then v:equilibrate() end
+  if opts.equilibrate ~= false then
+    v:equilibrate { contact = opts.contact, creep = opts.contact and opts.creep, mu = opts.contact and opts.mu,
+                    track = opts.contact and ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } } }
+  end
   return v
 end
+
+return build, {
+  laden = "false: the tare wagon (default true: 90 t gross)",
+  contact = "nil (wheels on track springs), \"multi-hertz\" or \"cone\": S1002 wheels on 60E1 rails at 1:40",
+  creep = "the creep law with a contact (as ferro.simulation's 'creep')",
+  mu = "the friction coefficient with a contact",
+  equilibrate = "false: the model is returned before its static equilibrium (default true)",
+}

@@ -1,8 +1,13 @@
 /* ferro.core (see lua_core.h): the table of the thin C binding between the Lua DSL and the engine,
    one file per handle class (lua_model.c, lua_sim.c, lua_profile.c, lua_geometry.c, lua_contact.c,
    lua_track.c); here only the small host functions and the assembly. No numerics here. */
+#define _GNU_SOURCE   // dladdr
+#include <dlfcn.h>
 #include <lauxlib.h>
+#include <limits.h>
 #include <lua.h>
+#include <stdlib.h>
+#include <string.h>
 #include <unistd.h>
 
 #include "lua_contact.h"
@@ -43,9 +48,24 @@ static int l_save_file(lua_State *L) {
   return 0;
 }
 
+/* core.library_path() -> the absolute path of the file holding this code: the ferro binary or the
+   ferro.so module (ferro.model finds the installed models/ from there), or nil */
+static int l_library_path(lua_State *L) {
+  Dl_info info;
+  char path[PATH_MAX];
+  const char *file = dladdr((void *)l_library_path, &info) && info.dli_fname ? info.dli_fname : "";
+  if (!strchr(file, '/')) file = "/proc/self/exe";   // the main program found through $PATH
+  if (!realpath(file, path)) {
+    lua_pushnil(L);
+    return 1;
+  }
+  lua_pushstring(L, path);
+  return 1;
+}
+
 int luaopen_ferro_core(lua_State *L) {
   static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "state_bytes", l_state_bytes },
-                                    { "save_file", l_save_file }, { NULL, NULL } };
+                                    { "save_file", l_save_file }, { "library_path", l_library_path }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

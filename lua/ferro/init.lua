@@ -61,17 +61,93 @@ ferro.strict_env = strict_env
 
 ferro.model_path = os.getenv("FERRO_MODELS") or "models"
 
--- ferro.model(name, opts): models/<name>.lua returns function(opts) -> vehicle
+-- the folders ferro.model searches, in order: ferro.model_path (FERRO_MODELS, else ./models), then
+-- beside the binary or module (a checkout), then the installed share/lua/5.4/ferro/models of its
+-- prefix (make install, luarocks); last, ferro/models/<name>.lua along package.path
+function ferro.model_dirs()
+  local dirs = { ferro.model_path }
+  local lib = core.library_path and core.library_path()
+  local dir = lib and lib:match("^(.*)/[^/]*$")
+  local function up(d, n)   -- d without its last n components
+    for _ = 1, n do d = d:match("^(.*)/[^/]*$") or "" end
+    return d
+  end
+  if dir then
+    dirs[#dirs + 1] = dir .. "/models"
+    dirs[#dirs + 1] = up(dir, 1) .. "/share/lua/5.4/ferro/models"   -- <prefix>/bin/ferro
+    dirs[#dirs + 1] = up(dir, 3) .. "/share/lua/5.4/ferro/models"   -- <prefix>/lib/lua/5.4/ferro.so
+  end
+  return dirs
+end
+
+local function readable(path)
+  local f = io.open(path, "r")
+  if f then f:close() end
+  return f ~= nil
+end
+
+local function find_model(name)
+  if name:find("%.lua$") or name:find("/") then return name end
+  local tried = {}
+  for _, d in ipairs(ferro.model_dirs()) do
+    local path = d .. "/" .. name .. ".lua"
+    if readable(path) then return path end
+    tried[#tried + 1] = path
+  end
+  local path = package.searchpath("ferro.models." .. name, package.path)
+  if path then return path end
+  util.fail("ferro.model: no model '%s' (looked for %s, and ferro/models/%s.lua along package.path); "
+            .. "FERRO_MODELS names a folder of models", name, table.concat(tried, ", "), name)
+end
+
+local function option_names(options)
+  local names = {}
+  for k in pairs(options) do names[#names + 1] = k end
+  table.sort(names)
+  return names
+end
+
+-- a model's options read through a proxy that notes each name the model reads (models that do not
+-- declare their options: an option never read is then an error)
+local function watched(opts)
+  local read = {}
+  local proxy = setmetatable({}, {
+    __index = function(_, k) read[k] = true; return opts[k] end,
+    __newindex = function(_, k, val) read[k] = true; opts[k] = val end,
+    __pairs = function() for k in pairs(opts) do read[k] = true end; return next, opts, nil end,
+  })
+  return proxy, read
+end
+
+-- ferro.model(name, opts): a vehicle from <dir>/<name>.lua (ferro.model_dirs), which returns
+-- function(opts) -> vehicle and, optionally, a table of its options { name = "what it does" }.
+-- Options are checked like every constructor's fields: a name the model does not know is an error
 function ferro.model(name, opts)
   if type(name) ~= "string" then util.fail("ferro.model: expected a model name") end
-  local path = name:find("%.lua$") and name or (ferro.model_path .. "/" .. name .. ".lua")
+  if opts ~= nil and type(opts) ~= "table" then util.fail("ferro.model: expected a table of options, got %s", type(opts)) end
+  opts = opts or {}
+  local path = find_model(name)
   local chunk, err = loadfile(path, "t", strict_env())
   if not chunk then util.fail("ferro.model: %s", err) end
-  local make = chunk()
+  local make, options = chunk()
   if type(make) ~= "function" then util.fail("ferro.model: %s must return function(opts) -> vehicle", path) end
-  local v = make(opts or {})
+  local where = string.format("ferro.model(%q)", name)
+  local v
+  if options ~= nil then
+    if type(options) ~= "table" then util.fail("ferro.model: %s: its second value must be a table of options", path) end
+    local allowed = util.set(option_names(options))
+    util.check_fields(opts, allowed, where)
+    v = make(opts)
+  else
+    local proxy, read = watched(opts)
+    v = make(proxy)
+    for k in pairs(opts) do
+      if not read[k] then util.fail("%s: unknown option '%s' (the model does not use it)", where, tostring(k)) end
+    end
+  end
   if type(v) == "table" and v.model then   -- what made it, for the metadata of recordings
-    v.made_by = { name = name, file = path, options = require("ferro.meta").plain(opts or {}, 0) }
+    v.made_by = { name = name, file = path, options = require("ferro.meta").plain(opts, 0),
+                  option_docs = options }
   end
   return v
 end
