@@ -11,12 +11,13 @@ function T.channels_of_a_vehicle_on_its_wheels(t)
   -- 8 wheels' contact outputs
   local nconn, nout = #v.conns, #require("ferro.contact").wheel_outputs
   t.equal(#list, 2 + 7 * 21 + 4 + 12 * nconn + 8 * nout, "every channel is listed")
-  local seen, units = {}, {}
+  local seen, units, twice = {}, {}, nil
   for _, c in ipairs(list) do
-    t.check(not seen[c.name], "once: " .. c.name)
+    if seen[c.name] then twice = c.name end
     seen[c.name] = true
     units[c.name] = c.unit
   end
+  t.check(not twice, "each channel listed once: " .. tostring(twice))
   t.equal(units["1.1.1.y"], "m", "a displacement in m")
   t.equal(units["1.dpsi"], "rad/s", "a yaw rate in rad/s")
   t.equal(units["1.ay"], "m/s2", "a felt acceleration in m/s2")
