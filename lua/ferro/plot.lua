@@ -115,18 +115,25 @@ end
 
 local function number_at(v, i, where)
   local x = v[i]
-  if type(x) ~= "number" then fail("ferro.plot: %s[%d] must be a number, got %s", where, i, type(x)) end
+  if type(x) ~= "number" then
+    fail("ferro.plot: %s[%s] must be a number, got %s", where, type(i) == "string" and string.format("%q", i) or tostring(i), type(x))
+  end
   return x
 end
 
--- series = { { x = {...}, y = {...} } | { rows = { {x, y, ...}, ... }, columns = { 1, 3 } } }
+-- series = { { x = {...}, y = {...} } | { rows = { {x, y, ...}, ... }, columns = { 1, 3 } }
+--            | { rows = { { speed = 10, damping = 0.1 }, ... }, columns = { "speed", "damping" } } }
 local function series_points(s, k)
   local where = string.format("series[%d]", k)
   if s.rows ~= nil then
     if type(s.rows) ~= "table" then fail("ferro.plot: %s: field 'rows' must be a list of rows { x, y, ... }", where) end
     local cx, cy = 1, 2
-    if s.columns ~= nil then
-      local c = util.vector(s, "columns", 2, "ferro.plot: " .. where, { positive = true })
+    if s.columns ~= nil then   -- two positions { 2, 3 } or two keys of record rows { "speed", "damping" }
+      local c = s.columns
+      local function ok(k) return math.type(k) == "integer" and k >= 1 or type(k) == "string" end
+      if type(c) ~= "table" or #c ~= 2 or not ok(c[1]) or not ok(c[2]) then
+        fail("ferro.plot: %s: field 'columns' must be two column numbers { 1, 2 } or two keys { \"x\", \"y\" }", where)
+      end
       cx, cy = c[1], c[2]
     end
     local out = {}

@@ -88,6 +88,16 @@ function T.xy_table_and_text(t)
                xlabel = "real part [1/s]", ylabel = "imaginary part [rad/s]", file = png, size = { 500, 500 } }
   local w, h = png_size(png)
   t.check(w == 500 and h == 500, "a root locus as a PNG of 500 x 500")
+  -- a bifurcation diagram handed as records, columns named by key
+  local records = {}
+  for i = 1, 20 do records[i] = { speed = 40 + i, amplitude = i > 10 and 0.001 * math.sqrt(i - 10) or 0 } end
+  local svg = t.tmpdir .. "/plot_bifurcation.svg"
+  ferro.plot { series = { rows = records, columns = { "speed", "amplitude" }, style = "linespoints", label = "limit cycle" },
+               file = svg, size = { 700, 400 } }
+  local sw, sh_ = svg_size(svg)
+  t.check(sw == 700 and sh_ == 400, "a bifurcation diagram from records as an SVG of 700 x 400")
+  t.check_error(function() ferro.plot { series = { rows = records, columns = { "speed", "nope" } }, file = svg } end,
+                "rows%[1%]%[\"nope\"%] must be a number, got nil")
   local txt = t.tmpdir .. "/plot_locus.txt"
   local x, y = {}, {}
   for i = 1, 50 do x[i] = i / 10; y[i] = math.sin(x[i]) end
@@ -99,6 +109,14 @@ function T.xy_table_and_text(t)
   end
   t.check(lines >= 18 and lines <= 20 and widest <= 60, string.format("a text plot of 60 x 20 characters (%d lines, widest %d)", lines, widest))
   t.check(read(txt):find("*", 1, true), "with the curve drawn")
+  -- without a file: the text plot on the terminal (stdout), as at the prompt
+  local ferro_bin = os.getenv("FERRO") or "./ferro"
+  local p = io.popen(ferro_bin .. [[ -e 'ferro.plot{ series = { x = { 0, 1, 2 }, y = { 0, 1, 4 }, label = "sq" }, size = { 50, 15 } }' 2>&1]])
+  local out = p:read("a")
+  p:close()
+  local n = 0
+  for _ in out:gmatch("\n") do n = n + 1 end
+  t.check(n >= 14 and n <= 15 and out:find("sq", 1, true), "a text plot of 15 lines on stdout without 'file'")
 end
 
 function T.contact_patches(t)
