@@ -550,13 +550,14 @@ static const char *get_prompt(lua_State *L, int firstline) {
   return p;  // the string stays on the stack until push_line pops it
 }
 
-/* reads a line and pushes it (a first line "=e" becomes "return e"); returns a LINE_ status */
+/* reads a line and pushes it (a first line "=e" becomes e, tried as an expression first); returns a
+   LINE_ status */
 static int push_line(lua_State *L, int firstline) {
   char *line;
   int status = prompt_read(get_prompt(L, firstline), &line);
   lua_pop(L, 1);
   if (status != LINE_OK) return status;
-  if (firstline && line[0] == '=') lua_pushfstring(L, "return %s", line + 1);
+  if (firstline && line[0] == '=') lua_pushstring(L, line + 1);   // "=e": the expression e
   else lua_pushstring(L, line);
   free(line);
   return LINE_OK;
