@@ -88,6 +88,7 @@ help.doc = {
     plot = "ferro.plot{...} (the same as calling ferro.plot): draw a figure",
     nadal = "ferro.plot.nadal(angle, mu) -> Nadal's Y/Q limit (angle in rad) for a limit line",
     gnuplot = "ferro.plot.gnuplot() -> the gnuplot program, or nil and why",
+    flange_limits = "ferro.plot.flange_limits(geo) -> limit lines at full flange contact, and the flange angles",
   },
   ["ferro.Profile"] = {
     eval = "p:eval(y) -> z, dz/dy, d2z/dy2", info = "p:info() -> name, points, range",

@@ -372,6 +372,27 @@ function plot.nadal(angle, mu)
   return (tg - mu) / (1 + mu * tg)
 end
 
+-- flange limits of a contact geometry (ferro.contact_geometry): for each wheel the lateral
+-- displacement of the wheelset at which its contact angle is largest (the flange's steepest point,
+-- where flange contact is full), as limit lines for ferro.plot{ limits = }, and that angle [rad]
+function plot.flange_limits(geo)
+  if type(geo) ~= "table" or type(geo.table) ~= "function" then
+    fail("ferro.plot.flange_limits: expected a ferro.contact_geometry")
+  end
+  local t = geo:table()
+  local out, angles = {}, {}
+  for _, side in ipairs { { "left", 1 }, { "right", -1 } } do
+    local delta, best, at = t["delta_" .. side[1]], -1, nil
+    for i = 1, #t.y do
+      if t.y[i] * side[2] > 0 and math.abs(delta[i]) > best then best, at = math.abs(delta[i]), t.y[i] end
+    end
+    if not at then fail("ferro.plot.flange_limits: the contact tables do not reach the %s flange", side[1]) end
+    out[#out + 1] = { y = at, label = string.format("flange contact %s (%.3g mm, %.1f deg)", side[1], 1e3 * at, math.deg(best)) }
+    angles[#angles + 1] = best
+  end
+  return out, angles[1], angles[2]
+end
+
 -- ferro.plot{...} calls plot.plot (not as a tail call, so that errors name the caller's line)
 return setmetatable(plot, { __name = "ferro.plot", __call = function(_, t)
   local file, w, h, kind = plot.plot(t)

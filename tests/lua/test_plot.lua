@@ -129,10 +129,18 @@ function T.contact_patches(t)
   t.check(w == 1000 and h == 450, "the patches as an SVG of 1000 x 450")
   t.check(text:find("left wheel", 1, true) and text:find("right wheel", 1, true), "a panel per wheel")
   t.check(text:find("y = 4 mm, zone 1", 1, true), "each patch labelled with its displacement")
+  -- flange limits from the tables: full flange contact where the contact angle is steepest, the
+  -- S1002 flange's 70 degrees (EN 13715), symmetric for a symmetric wheelset on its track
+  local limits, left, right = ferro.plot.flange_limits(geo)
+  t.near(math.deg(left), 70, 1, string.format("left flange angle %.2f deg, the S1002's 70", math.deg(left)))
+  t.near(math.deg(right), 70, 1, "and the right one")
+  t.check(limits[1].y > 0.004 and limits[1].y < 0.009, string.format("left flange contact at y = %.4g mm", 1e3 * limits[1].y))
+  t.near(limits[2].y, -limits[1].y, 1e-4, "the right one mirrored")
   -- the contact tables exported by geo:export, drawn as a table of columns
   local csv = geo:export(t.tmpdir .. "/plot_geo.csv")
   local png = t.tmpdir .. "/plot_geo.png"
-  ferro.plot { csv = csv, x = "y", y = { "dr" }, file = png, size = { 640, 400 } }
+  ferro.plot { csv = csv, x = "y", y = { "dr" }, file = png, size = { 640, 400 }, limits = {
+    { x = 1e3 * limits[1].y, label = "flange left" }, { x = 1e3 * limits[2].y, label = "flange right" } } }
   local pw, ph = png_size(png)
   t.check(pw == 640 and ph == 400, "the rolling radius difference of the export as a PNG of 640 x 400")
 end
