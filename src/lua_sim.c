@@ -10,6 +10,7 @@
 #include "equilibrate.h"
 #include "lua_contact.h"
 #include "lua_model.h"
+#include "lua_modes.h"
 #include "lua_sim.h"
 #include "lua_track.h"
 #include "lua_util.h"
@@ -407,11 +408,18 @@ static int sim_reset(lua_State *L) {
   return 0;
 }
 
+/* sim:modes{ step, dt_state, fmin } -> the modes of the linearisation about the current state */
+static int sim_modes(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  return fe_luaModes(L, h->m, &h->d, 2);
+}
+
 void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close },
+    { "modes", sim_modes }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

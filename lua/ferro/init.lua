@@ -25,6 +25,9 @@ for kind in pairs(connections.registry) do   -- every type of the engine's regis
   ferro[kind] = connections[kind] or error("connection type '" .. kind .. "' has no Lua constructor")
 end
 ferro.util = util
+local stability = require "ferro.stability"
+ferro.root_locus = stability.root_locus
+ferro.critical_speed = stability.critical_speed
 ferro.pretty = require "ferro.pretty"
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs

@@ -316,5 +316,11 @@ function Sim:reset()
   self:_zero_stats()
 end
 
+-- sim:modes{ step, dt_state, fmin }: the modes of the linearisation about the current state
+-- (ferro.stability; printable)
+function Sim:modes(opts)
+  return require("ferro.stability").modes(self, opts)
+end
+
 simulation.Sim = Sim
 return simulation
