@@ -54,8 +54,9 @@ end
 local LOCUS_FIELDS = util.set { "vehicle", "track", "speeds", "contact", "creep", "mu", "contact_options", "dt",
                                 "hold_speed", "at", "settle", "step", "dt_state", "fmin", "range", "tol" }
 
--- a simulation for the analysis (the speed set per point); settle: settled at each speed before
--- the linearisation (on a track: the steady curving state at `at`)
+-- a simulation for the analysis (the speed set per point); settle (default: with a contact or a
+-- track): settled at each speed before the linearisation, the wheelsets' spin perturbation finding
+-- the rolling radius they run on and, in a curve, the steady curving state at `at` (sim:settle)
 local function analysis_sim(t, where)
   local simulation = require "ferro.simulation"
   local ok, sim = pcall(simulation.new, { vehicle = t.vehicle, track = t.track, contact = t.contact, creep = t.creep,
@@ -69,9 +70,19 @@ local function modes_at(sim, t, V)
   sim:reset()
   sim._h:set_speed(V)
   local settle = t.settle
-  if settle == nil then settle = t.track ~= nil end
-  if settle then sim:settle { time = type(settle) == "number" and settle or nil } end
-  return M.modes(sim, { step = t.step, dt_state = t.dt_state, fmin = t.fmin })
+  if settle == nil then settle = t.track ~= nil or t.contact ~= nil end
+  local settled = nil
+  if settle then   -- a state that does not settle in time is dropped for the unsettled one (md.settled
+                   -- false; md.residual says how far from steady it is)
+    settled = pcall(sim.settle, sim, { time = type(settle) == "number" and settle or nil })
+    if not settled then
+      sim:reset()
+      sim._h:set_speed(V)
+    end
+  end
+  local md = M.modes(sim, { step = t.step, dt_state = t.dt_state, fmin = t.fmin })
+  md.settled = settled
+  return md
 end
 
 local function check_analysis(t, where)

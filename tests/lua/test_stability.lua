@@ -55,7 +55,7 @@ end
 
 local function wickens_critical(v, gamma)
   return ferro.critical_speed { vehicle = v, contact = "cone", creep = "linear", contact_options = { conicity = gamma },
-                                range = { 10, 200 }, tol = 1e-3 }
+                                range = { 10, 200 }, tol = 1e-3, settle = false }
 end
 
 function T.wickens_linear_critical_speed_is_the_hurwitz_value(t)
@@ -247,7 +247,7 @@ end
 
 function T.root_locus_and_critical_speed_api(t)
   local v = wickens(0.05)
-  local opts = { vehicle = v, contact = "cone", creep = "linear", contact_options = { conicity = 0.05 } }
+  local opts = { vehicle = v, contact = "cone", creep = "linear", contact_options = { conicity = 0.05 }, settle = false }
   opts.speeds = { 20, 60, 100, 140 }
   local rl = ferro.root_locus(opts)
   t.check(#rl == 4 and rl[1].speed == 20, "one point per speed")
@@ -260,6 +260,57 @@ function T.root_locus_and_critical_speed_api(t)
   opts.range = { 10, 5 }
   t.check_error(function() ferro.critical_speed(opts) end, "range")
   t.check_error(function() ferro.root_locus { vehicle = v } end, "speeds")
+end
+
+-- the two-axle wagon on S1002 / 60E1 1:40: runs from its settled state with the wheelsets shifted
+-- apart by 0.2 mm; the relative lateral motion of the leading wheelset and the carbody sampled
+local function wagon_run(v, track, V, T, n)
+  local sim = ferro.simulation { vehicle = v, track = track, speed = V, contact = "multi-hertz" }
+  sim:settle()
+  sim:set { ["1.0.1.y"] = sim:get("1.0.1.y") + 2e-4, ["1.0.2.y"] = sim:get("1.0.2.y") - 2e-4 }
+  local y = {}
+  for i = 1, n do
+    sim:run { time = T / n, progress = false }
+    y[i] = sim:get("1.0.1.y") - sim:get("1.y")
+  end
+  sim:close()
+  return y
+end
+
+function T.twoaxle_wagon_linear_critical_speed_is_its_time_domain_onset(t)
+  local v = ferro.model("twoaxle_wagon", {})
+  local track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } }
+  local c = ferro.critical_speed { vehicle = v, track = track, contact = "multi-hertz", range = { 5, 100 }, tol = 0.01 }
+  t.check(c.speed ~= nil and c.mode.dofs[1].dof:find("^1%.0%.[12]%.y"), "a hunting mode of the wheelsets")
+  -- unstable when the motion over the last third of 8 s exceeds that of the first third
+  local function grows(V)
+    local y, n = wagon_run(v, track, V, 8, 400), 400
+    local function max_of(a, b) local m = 0 for i = a, b do m = math.max(m, math.abs(y[i])) end return m end
+    return max_of(2 * n // 3 + 1, n) > max_of(1, n // 3)
+  end
+  local lo, hi = 0.95 * c.speed, 1.05 * c.speed
+  t.check(not grows(lo) and grows(hi), string.format("stable at %.2f m/s, hunting at %.2f m/s", lo, hi))
+  for _ = 1, 7 do
+    local mid = 0.5 * (lo + hi)
+    if grows(mid) then hi = mid else lo = mid end
+  end
+  local Vs = 0.5 * (lo + hi)
+  t.near_rel(Vs, c.speed, 0.02, string.format("onset in runs %.3f m/s vs linear critical speed %.3f m/s, within 2 %%", Vs, c.speed))
+  -- the frequency of the lightly damped oscillation just below the critical speed, from its upward
+  -- zero crossings between 0.5 and 3 s, against the mode's
+  local n, T_run = 1200, 3
+  local y = wagon_run(v, track, 0.99 * c.speed, T_run, n)
+  local dt, first, last, count = T_run / n, nil, nil, 0
+  for i = 2, n do
+    local ti = i * dt
+    if ti > 0.5 and y[i - 1] < 0 and y[i] >= 0 then
+      local tc = ti - dt * y[i] / (y[i] - y[i - 1])
+      if first then count = count + 1 else first = tc end
+      last = tc
+    end
+  end
+  local f = count > 0 and count / (last - first) or 0
+  t.near_rel(f, c.freq, 0.03, string.format("oscillation in runs %.3f Hz vs the mode's %.3f Hz, within 3 %%", f, c.freq))
 end
 
 return T
