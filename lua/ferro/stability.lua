@@ -97,14 +97,16 @@ Locus.__index = Locus
 function Locus:__tostring()
   local out = { string.format("root locus of %q: %d speeds, least-damped mode of frequency >= %g Hz", self.vehicle,
                               #self, self.fmin) }
-  out[#out + 1] = string.format("%10s %10s %9s  %s", "V [m/s]", "freq [Hz]", "damping", "dominant DOFs")
+  out[#out + 1] = string.format("%10s %10s %9s %10s  %s", "V [m/s]", "freq [Hz]", "damping", "residual", "dominant DOFs")
   for _, p in ipairs(self) do
+    local res = string.format("%10.3g", p.modes.residual) .. (p.modes.settled == false and "*" or " ")
     if p.least then
-      out[#out + 1] = string.format("%10.4g %10.4f %9.4f  %s", p.speed, p.freq, p.damping, dof_list(p.least, 3))
+      out[#out + 1] = string.format("%10.4g %10.4f %9.4f %s %s", p.speed, p.freq, p.damping, res, dof_list(p.least, 3))
     else
-      out[#out + 1] = string.format("%10.4g %10s %9s  (no oscillatory mode)", p.speed, "-", "-")
+      out[#out + 1] = string.format("%10.4g %10s %9s %s (no oscillatory mode)", p.speed, "-", "-", res)
     end
   end
+  out[#out + 1] = "(residual: largest acceleration at the operating point [m/s2, rad/s2]; * not settled)"
   return table.concat(out, "\n")
 end
 
