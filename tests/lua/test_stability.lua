@@ -31,7 +31,7 @@ local function hurwitz_speed(p)
     local a2 = p.m * p.kpsi + p.I * p.ky + c1 * c2
     local a1 = c1 * p.kpsi + c2 * p.ky + 2 * f22 * gy
     local a0 = p.ky * p.kpsi + 4 * f11 * f22 * b * g * q / r0
-    return a1 * a2 * a3 - a1 * a1 * a4 - a0 * a3 * a3
+    return a1 * a2 * a3 - a1 * a1 * a4 - a0 * a3 * a3, math.sqrt(a1 / a3) / (2 * math.pi)
   end
   local lo, hi = 1, 400
   assert(H(lo) > 0 and H(hi) < 0, "Hurwitz: critical speed not bracketed")
@@ -39,7 +39,9 @@ local function hurwitz_speed(p)
     local mid = 0.5 * (lo + hi)
     if H(mid) > 0 then lo = mid else hi = mid end
   end
-  return 0.5 * (lo + hi)
+  local Vc = 0.5 * (lo + hi)
+  local _, f = H(Vc)      -- on the boundary the root is s = i omega with omega^2 = a1 / a3
+  return Vc, f
 end
 
 local WICKENS = { m = 1500, I = 800, Iy = 100, ky = 1e6, kpsi = 1.5e6 }
@@ -62,16 +64,14 @@ function T.wickens_linear_critical_speed_is_the_hurwitz_value(t)
   for _, gamma in ipairs { 0.03, 0.05, 0.1 } do
     local v, p = wickens(gamma)
     local c = wickens_critical(v, gamma)
-    local Vh = hurwitz_speed(p)
+    local Vh, fh = hurwitz_speed(p)
     t.check(c.speed ~= nil, string.format("conicity %g: a critical speed in 10 to 200 m/s", gamma))
     t.near_rel(c.speed, Vh, 0.01, string.format("conicity %g: eigenvalues %.3f m/s, Hurwitz %.3f m/s, within 1 %%",
                                                  gamma, c.speed or 0, Vh))
-    -- at the critical speed the pair is on the imaginary axis; its frequency is the kinematic one's
-    -- order (V / lambda_Klingel), the mode lateral and yaw
+    -- at the critical speed the pair is on the imaginary axis, at the frequency of the Hurwitz boundary
     t.check(math.abs(c.damping) < 1e-3, string.format("conicity %g: damping %.2g at the critical speed", gamma, c.damping))
-    local klingel = c.speed / (2 * math.pi * math.sqrt(R0 * B0 / gamma))
-    t.check(c.freq > 0.5 * klingel and c.freq < 2 * klingel,
-            string.format("conicity %g: %.3f Hz against Klingel's %.3f Hz at that speed", gamma, c.freq, klingel))
+    t.near_rel(c.freq, fh, 0.02, string.format("conicity %g: frequency %.4f Hz, Hurwitz sqrt(a1 / a3) %.4f Hz, within 2 %%",
+                                                gamma, c.freq, fh))
     t.check(c.mode.dofs[1].dof == "0.0.1.y", "the hunting mode is led by the lateral DOF")
   end
 end
