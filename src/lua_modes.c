@@ -14,7 +14,8 @@
 #define LIST_SHARE 0.01   // DOFs and bodies listed from this share of a mode's kinetic energy
 #define LIST_MAX 8        // at most this many DOFs listed per mode
 
-static const char *const mode_fields[] = { "step", "dt_state", "fmin", NULL };
+static const char *const mode_fields[] = { "step", "dt_state", "fmin", "shapes", NULL };
+static const char *const shape_options[] = { "all", "least", NULL };
 
 typedef struct { double share; int i; } Rank;
 
@@ -62,6 +63,7 @@ int fe_luaModes(lua_State *L, const feModel *m, feData *d, int opt) {
   feLinOption o;
   fe_defaultLinOption(&o);
   double fmin = 0.05;
+  int least_only = 0;     // shapes = "least": eigenvalues alone, the least-damped mode's shape by inverse iteration
   if (!lua_isnoneornil(L, opt)) {
     luaL_checktype(L, opt, LUA_TTABLE);
     lua_pushnil(L);
@@ -69,16 +71,20 @@ int fe_luaModes(lua_State *L, const feModel *m, feData *d, int opt) {
       lua_pop(L, 1);
       int known = 0;
       for (int i = 0; mode_fields[i]; i++) known |= lua_type(L, -1) == LUA_TSTRING && !strcmp(lua_tostring(L, -1), mode_fields[i]);
-      if (!known) return luaL_error(L, "modes: unknown option '%s' (expected step, dt_state, fmin)", luaL_tolstring(L, -1, NULL));
+      if (!known) return luaL_error(L, "modes: unknown option '%s' (expected step, dt_state, fmin, shapes)", luaL_tolstring(L, -1, NULL));
     }
     o.step = fe_luaNumber(L, opt, "step", o.step, "modes");
     o.dt_state = fe_luaNumber(L, opt, "dt_state", o.dt_state, "modes");
     fmin = fe_luaNumber(L, opt, "fmin", fmin, "modes");
+    least_only = fe_luaOption(L, opt, "shapes", 0, shape_options, "modes");
     if (!(fmin >= 0) || !isfinite(fmin)) return luaL_error(L, "modes: option 'fmin' must be a frequency >= 0 [Hz], got %f", fmin);
   }
   feModes md;
   char err[FE_ERRLEN];
-  if (fe_modes(m, d, &o, &md, err, sizeof(err)) != FE_OK) return luaL_error(L, "%s", err);
+  int least = -1, status = least_only ? fe_modesLeast(m, d, &o, fmin, &md, &least, err, sizeof(err))
+                                      : fe_modes(m, d, &o, &md, err, sizeof(err));
+  if (status != FE_OK) return luaL_error(L, "%s", err);
+  if (!least_only) least = fe_leastDamped(&md, fmin);
   Rank *rank = malloc(sizeof(Rank) * (size_t)(m->ndof + m->nbody));
   if (!rank) {
     fe_freeModes(&md);
@@ -89,7 +95,6 @@ int fe_luaModes(lua_State *L, const feModel *m, feData *d, int opt) {
   lua_pushnumber(L, md.residual); lua_setfield(L, -2, "residual");
   lua_pushnumber(L, d->speed); lua_setfield(L, -2, "speed");
   lua_pushnumber(L, fmin); lua_setfield(L, -2, "fmin");
-  int least = fe_leastDamped(&md, fmin);
   if (least >= 0) { lua_pushinteger(L, least + 1); lua_setfield(L, -2, "least"); }
   for (int k = 0; k < md.nmode; k++) {
     lua_createtable(L, 0, 6);

@@ -31,6 +31,12 @@ int fe_modes(const feModel *m, feData *d, const feLinOption *o, feModes *out, ch
 // (share and shape need ndof and dof_mass; ndof = 0: eigenvalues only)
 int fe_modesOf(double *A, int n, int ndof, const double *dof_mass, feModes *out, char *err, size_t errlen);
 
+// the same with the eigenvalues alone (about half the cost), and the shares and shape of the
+// least-damped mode of frequency >= fmin (its index in *least, -1 none) from its eigenvector by
+// inverse iteration; the other modes' shares are 0
+int fe_modesLeast(const feModel *m, feData *d, const feLinOption *o, double fmin, feModes *out, int *least,
+                  char *err, size_t errlen);
+
 // the least-damped mode of frequency >= fmin [Hz] (smallest zeta), -1 when there is none
 int fe_leastDamped(const feModes *md, double fmin);
 

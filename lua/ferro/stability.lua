@@ -41,9 +41,10 @@ function Modes:oscillatory(fmin)
   return out
 end
 
-local MODE_FIELDS = util.set { "step", "dt_state", "fmin" }
+local MODE_FIELDS = util.set { "step", "dt_state", "fmin", "shapes" }
 
--- sim:modes{ step = 1, dt_state = 1e-8, fmin = 0.05 }
+-- sim:modes{ step = 1, dt_state = 1e-8, fmin = 0.05, shapes = "all" }; shapes = "least": the DOF shares
+-- of the least-damped mode alone (the eigenvalues without eigenvectors, about half the cost)
 function M.modes(sim, opts)
   if opts ~= nil then util.check_fields(opts, MODE_FIELDS, "modes") end
   local ok, r = pcall(sim._h.modes, sim._h, opts)
@@ -80,7 +81,7 @@ local function modes_at(sim, t, V)
       sim._h:set_speed(V)
     end
   end
-  local md = M.modes(sim, { step = t.step, dt_state = t.dt_state, fmin = t.fmin })
+  local md = M.modes(sim, { step = t.step, dt_state = t.dt_state, fmin = t.fmin, shapes = "least" })
   md.settled = settled
   return md
 end

@@ -152,10 +152,45 @@ static void test_state_untouched(void) {
   fe_freeModes(&md); fe_freeData(&d); fe_freeModel(&m);
 }
 
+
+/* eigenvalues alone plus the least-damped mode by inverse iteration: the same eigenvalues and, for that
+   mode, the same DOF shares as the full eigenvectors give (a chain of three masses, the middle one on a
+   series-stiffness damper too) */
+static void test_least_by_inverse_iteration(void) {
+  feBodySpec b[4] = { { .name = "track", .level = FE_TRACK, .parent = -1 }, body("1", 1, 1000), body("2", 2, 600),
+                      body("3", 3, 300) };
+  feConnSpec c[4] = { zspring("k1", 0, 1, 2e6, 2e3), zspring("k2", 1, 2, 1e6, 1e3), zspring("k3", 2, 3, 5e5, 4e2),
+                      { .name = "d", .type = FE_CONN_DAMPER, .a = 0, .b = 2, .load = -1 } };
+  c[3].par[FE_DAMP_DIR + 2] = 1;
+  c[3].par[FE_DAMP_C] = 5e3;
+  c[3].par[FE_DAMP_KS] = 2e6;
+  feModel m; feData d; feModes all, one;
+  CHECK(compile(&m, b, 4, c, 4) == FE_OK);
+  fe_makeData(&m, &d);
+  feLinOption o;
+  fe_defaultLinOption(&o);
+  int least = -1;
+  CHECK(fe_modes(&m, &d, &o, &all, err, sizeof(err)) == FE_OK);
+  CHECK(fe_modesLeast(&m, &d, &o, 1.0, &one, &least, err, sizeof(err)) == FE_OK);
+  CHECK(least >= 0 && least == fe_leastDamped(&all, 1.0));
+  CHECK(one.nmode == all.nmode);
+  for (int k = 0; k < all.nmode && k < one.nmode; k++) {
+    NEAR(one.re[k], all.re[k], 1e-9 * (1 + fabs(all.re[k])));
+    NEAR(one.im[k], all.im[k], 1e-9 * (1 + fabs(all.im[k])));
+  }
+  double worst = 0;
+  for (int j = 0; least >= 0 && j < m.ndof; j++)
+    worst = fmax(worst, fabs(one.share[(size_t)least * m.ndof + j] - all.share[(size_t)least * m.ndof + j]));
+  CHECK(worst < 1e-6);
+  if (worst >= 1e-6) printf("#   share difference %.3g\n", worst);
+  fe_freeModes(&all); fe_freeModes(&one); fe_freeData(&d); fe_freeModel(&m);
+}
+
 int main(void) {
   T_RUN(test_chain);
   T_RUN(test_series_damper);
   T_RUN(test_airspring);
   T_RUN(test_state_untouched);
+  T_RUN(test_least_by_inverse_iteration);
   return t_done();
 }
