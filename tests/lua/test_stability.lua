@@ -313,4 +313,42 @@ function T.twoaxle_wagon_linear_critical_speed_is_its_time_domain_onset(t)
   t.near_rel(f, c.freq, 0.03, string.format("oscillation in runs %.3f Hz vs the mode's %.3f Hz, within 3 %%", f, c.freq))
 end
 
+-- steady curving: the vehicle on track springs (a linear model) settled 450 m into a 1000 m curve at
+-- the cant that balances 20 m/s. The operating point is steady (small residual), the carbody sits
+-- inside the track under it by about the versine of its bogie centres, 9.5^2 / (2 R), and its modes
+-- are those on straight track: the curve moves the operating point of a linear suspension, not its
+-- stiffness
+function T.modes_in_steady_curving(t)
+  local v = ferro.model("manchester1", {})
+  local V, R = 20, 1000
+  local cant = 1.5 * math.sin(math.atan(V * V / R / 9.81))
+  local curve = ferro.track { gauge = 1.435, ferro.straight { length = 50 },
+    ferro.transition { length = 100, radius = R, cant = cant }, ferro.curve { length = 1000, radius = R, cant = cant } }
+  local function carbody_modes(md)
+    local f = {}
+    for _, m in ipairs(md) do
+      local d = m.dofs[1]
+      if m.freq > 0.2 and d and d.share > 0.5 and d.dof:match("^1%.%a+$") and not f[d.dof] then f[d.dof] = m end
+    end
+    return f
+  end
+  local straight = ferro.simulation { vehicle = v, speed = V }
+  local a = carbody_modes(straight:modes())
+  straight:close()
+  local sim = ferro.simulation { vehicle = v, track = curve, speed = V, start = 500 }
+  t.check(sim:settle().converged, "settled in the curve")
+  local md = sim:modes()
+  t.check(md.residual < 0.01, string.format("steady: residual %.3g", md.residual))
+  t.near(sim:get("1.y"), 9.5 ^ 2 / (2 * R), 0.003, string.format("carbody %.4f m inside, versine %.4f m", sim:get("1.y"), 9.5 ^ 2 / (2 * R)))
+  local b = carbody_modes(md)
+  for _, dof in ipairs { "1.y", "1.z", "1.phi", "1.chi", "1.psi" } do
+    t.check(a[dof] and b[dof], dof .. " mode found on straight track and in the curve")
+    if a[dof] and b[dof] then
+      t.near_rel(b[dof].freq, a[dof].freq, 1e-6, dof .. ": the same frequency in the curve")
+      t.near(b[dof].damping, a[dof].damping, 1e-6, dof .. ": the same damping in the curve")
+    end
+  end
+  sim:close()
+end
+
 return T
