@@ -162,6 +162,7 @@ function M.critical_speed(t)
   end
   local grid = {}
   if t.speeds then
+    if type(t.speeds) ~= "table" or #t.speeds < 2 then fail("%s: field 'speeds' must be a list of at least 2 speeds [m/s]", where) end
     grid = util.vector(t, "speeds", #t.speeds, where)
   else
     for i = 0, 20 do grid[#grid + 1] = lo_v + (hi_v - lo_v) * i / 20 end

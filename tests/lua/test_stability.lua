@@ -260,6 +260,9 @@ function T.root_locus_and_critical_speed_api(t)
   opts.range = { 10, 5 }
   t.check_error(function() ferro.critical_speed(opts) end, "range")
   t.check_error(function() ferro.root_locus { vehicle = v } end, "speeds")
+  opts.range, opts.speeds = nil, { 30 }
+  t.check_error(function() ferro.critical_speed(opts) end, "at least 2 speeds")
+  t.check_error(function() ferro.critical_speed { vehicle = 3 } end, "vehicle")
 end
 
 -- the two-axle wagon on S1002 / 60E1 1:40: runs from its settled state with the wheelsets shifted
