@@ -367,5 +367,11 @@ function Sim:channels(pattern)
   return setmetatable(out, Channels)
 end
 
+-- sim:modes{ step, dt_state, fmin }: the modes of the linearisation about the current state
+-- (ferro.stability; printable)
+function Sim:modes(opts)
+  return require("ferro.stability").modes(self, opts)
+end
+
 simulation.Sim = Sim
 return simulation
