@@ -31,6 +31,8 @@ typedef struct {
   feSpeed speed;          // speed profile (x, v carved after the handle), if any
   feRunStats total;       // all runs since the simulation was made or reset
   int valid;
+  feSpeed ramp;           // a linear speed ramp of sim:ramp (x, v: ramp_x, ramp_v), d.run.speed while on
+  double ramp_x[2], ramp_v[2];
 } SimHandle;
 
 static SimHandle *check_sim(lua_State *L, int i) {
@@ -394,13 +396,41 @@ static int sim_set_speed(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   double v = luaL_checknumber(L, 2);
   if (!isfinite(v)) return luaL_error(L, "speed must be finite");
+  if (h->d.run.speed && h->d.run.speed != &h->ramp)
+    return luaL_error(L, "set_speed: the simulation follows its speed profile; a constant speed needs a "
+                      "simulation made with speed = a number");
+  h->d.run.speed = NULL;   // a ramp ends here
   h->d.speed = v;
   return 0;
+}
+
+/* sim:ramp(t_end, v_end): the speed goes linearly from its present value to v_end at time t_end, then
+   holds (a speed profile against time; set_speed ends it) */
+static int sim_ramp(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  double t1 = luaL_checknumber(L, 2), v1 = luaL_checknumber(L, 3), accel;
+  if (h->d.run.speed && h->d.run.speed != &h->ramp)
+    return luaL_error(L, "ramp: the simulation follows its speed profile already");
+  if (!(t1 > h->d.time) || !isfinite(t1) || !isfinite(v1))
+    return luaL_error(L, "ramp: the end time must be finite and after t = %f s, the speed finite", h->d.time);
+  double v0 = h->d.run.speed ? fe_speedAt(h->d.run.speed, h->d.time, h->d.dist, &accel) : h->d.speed;
+  h->ramp_x[0] = h->d.time, h->ramp_x[1] = t1;
+  h->ramp_v[0] = v0, h->ramp_v[1] = v1;
+  h->ramp = (feSpeed){ 0, 2, h->ramp_x, h->ramp_v };
+  h->d.run.speed = &h->ramp;
+  return 0;
+}
+
+feData *fe_luaSimState(lua_State *L, int i, const feModel **m) {
+  SimHandle *h = check_sim(L, i);
+  *m = h->m;
+  return &h->d;
 }
 
 static int sim_reset(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   double speed = h->d.speed;
+  if (h->d.run.speed == &h->ramp) h->d.run.speed = NULL, speed = h->ramp_v[0];   // before the ramp
   fe_resetData(h->m, &h->d);
   h->d.speed = speed;
   memset(&h->total, 0, sizeof(h->total));
@@ -411,7 +441,7 @@ void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "ramp", sim_ramp }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

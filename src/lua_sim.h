@@ -8,4 +8,9 @@
 // adds core.simulation to the table on top of the stack
 void fe_luaSimRegister(lua_State *L);
 
+// the state and model of the simulation handle at index i (an error when it is not one or is closed)
+struct feData;
+struct feModel;
+struct feData *fe_luaSimState(lua_State *L, int i, const struct feModel **m);
+
 #endif

@@ -10,6 +10,7 @@
 #include "contact.h"
 #include "error.h"
 #include "output.h"
+#include "speed.h"
 #include "step.h"
 #include "track_frame.h"
 
@@ -85,6 +86,8 @@ int fe_channelParse(const feModel *m, const feData *d, const char *name, feChann
   int j;
   if (!strcmp(name, "time") || !strcmp(name, "t")) { *ch = (feChannel){ FE_CH_TIME, 0 }; *unit = "s"; return FE_OK; }
   if (!strcmp(name, "s")) { *ch = (feChannel){ FE_CH_DIST, 0 }; *unit = "m"; return FE_OK; }
+  if (!strcmp(name, "speed")) { *ch = (feChannel){ FE_CH_SPEED, 0 }; *unit = "m/s"; return FE_OK; }
+  if (!strcmp(name, "accel")) { *ch = (feChannel){ FE_CH_ACCEL, 0 }; *unit = "m/s2"; return FE_OK; }
   if (!split_last(name, prefix, sizeof(prefix), &q)) return FE_ERROR;
   if (parse_body_channel(m, fe_name2body(m, prefix), q, ch, unit) == FE_OK) return FE_OK;
   if (parse_wheel_channel(m, d, prefix, q, ch, unit) == FE_OK) return FE_OK;
@@ -110,6 +113,13 @@ static double felt_acceleration(const feModel *m, const feData *d, int i, int k)
   return rel - V2 * f[FE_F_KAPPA] * sp + V2 * f[FE_F_KAPPAV] + g * cp;
 }
 
+/* the running speed at the state's time and distance (a profile's value there, not the last step's) */
+static double running_speed(const feData *d, double *accel) {
+  double a = d->accel, v = d->run.speed ? fe_speedAt(d->run.speed, d->time, d->dist, &a) : d->speed;
+  if (accel) *accel = a;
+  return v;
+}
+
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
   switch (ch.kind) {
     case FE_CH_TIME: return d->time;
@@ -122,6 +132,8 @@ double fe_channelValue(const feModel *m, const feData *d, feChannel ch) {
     case FE_CH_WHEEL: return d->wheel_out[ch.index];
     case FE_CH_FELT: return felt_acceleration(m, d, ch.index / 3, ch.index % 3);
     case FE_CH_TORQUE: return d->ws_torque[ch.index];
+    case FE_CH_SPEED: return running_speed(d, NULL);
+    case FE_CH_ACCEL: { double a; running_speed(d, &a); return a; }
     default: return NAN;
   }
 }

@@ -10,7 +10,7 @@
 
 typedef enum {
   FE_CH_TIME, FE_CH_DIST, FE_CH_QPOS, FE_CH_QVEL, FE_CH_QACC, FE_CH_CONNF, FE_CH_CONND,
-  FE_CH_WHEEL, FE_CH_FELT, FE_CH_TORQUE
+  FE_CH_WHEEL, FE_CH_FELT, FE_CH_TORQUE, FE_CH_SPEED, FE_CH_ACCEL
 } feChannelKind;
 
 typedef struct {
@@ -43,7 +43,8 @@ typedef struct {
 // "<conn>.<dx|...>" (conn displacement), "<body>.<ax|ay|az>" (acceleration felt in the track frame:
 // relative acceleration + frame acceleration - gravity), "<wheelset>.<L|R>.<N|Q|Y|YQ|...>" (contact.h, with a
 // wheel-rail contact in d->run), "<wheelset>.torque" (the drive or brake torque on its axle, an input
-// that sim:set and commands set); unit receives the SI unit. FE_ERROR if unknown.
+// that sim:set and commands set), "speed" (the running speed) and "accel" (its rate dV/dt); unit
+// receives the SI unit. FE_ERROR if unknown.
 int fe_channelParse(const feModel *m, const feData *d, const char *name, feChannel *ch, const char **unit);
 double fe_channelValue(const feModel *m, const feData *d, feChannel ch);
 

@@ -204,7 +204,7 @@ function Sim:record(t)
   return self
 end
 
-local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet" }
+local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet", "ramp_to" }
 local STREAM_FIELDS = util.set { "host", "port", "channels", "file" }
 
 -- the paced options of sim:run (realtime = factor, rate, stream = {...}, commands = "stdin" | "udp:PORT")
@@ -253,6 +253,13 @@ function Sim:run(t)
     end
   end
   self._target = { time_end, dist_end }
+  if t and t.ramp_to ~= nil then        -- the speed ramps linearly to ramp_to over the run's time
+    if t.time == nil then fail("run: 'ramp_to' ramps the speed over the run's time: give { time = }") end
+    if self.speed == "profile" and not self._ramp then fail("run: 'ramp_to' needs a simulation made with speed = a number, not a profile") end
+    local v1 = util.number(t, "ramp_to", "run", { max = MAX_SPEED, hint = "m/s" })
+    h:ramp(time_end, v1)
+    self._ramp, self.speed = v1, "profile"
+  end
   local progress = t and t.progress
   if progress == nil then progress = core.isatty(2) end
   local paced = t and t.realtime ~= nil and paced_options(self, t)
@@ -279,7 +286,35 @@ function Sim:run(t)
     error(string.format("%s; the run stopped at t = %.6g s", msg, self.time), 2)
   end
   self._target = nil
+  if self._ramp then self:set_speed(self._ramp) end   -- the ramp done: constant speed from here
   return stats.last
+end
+
+-- sim:set_speed(V): a constant running speed from now on [m/s] (ends a ramp); not with a speed profile
+function Sim:set_speed(V)
+  if not util.finite(V) or math.abs(V) > MAX_SPEED then fail("set_speed: expected a speed in m/s (|V| <= %g), got %s", MAX_SPEED, tostring(V)) end
+  local ok, err = pcall(self._h.set_speed, self._h, V)
+  if not ok then fail("%s", err) end
+  self.speed, self._ramp = V, nil
+  return self
+end
+
+-- sim:snapshot(): a copy of the whole state (bodies, connection and contact states, rail masses, track
+-- position, time, speed); the recorder is not part of it
+function Sim:snapshot()
+  return core.snapshot(self._h)
+end
+
+-- sim:restore(snap): the state of a snapshot of this model put back; the next run goes on from it exactly
+-- as the run after the snapshot did. An error for another model's snapshot
+function Sim:restore(snap)
+  local ok, err = pcall(core.restore, self._h, snap)
+  if not ok then fail("%s", err) end
+  local _, _, _, _, V = self._h:clock()
+  self.time, self.distance, _, self.distance_run = self._h:clock()
+  if self.speed ~= "profile" then self.speed = V; pcall(self._h.set_speed, self._h, V) end
+  self._target = nil
+  return self
 end
 
 -- sim:settle{ time = 30 }: the vehicle settles where it stands on the track (held in place, all DOFs
