@@ -14,7 +14,8 @@ typedef enum {            // status codes of engine functions
   FE_DIVERGED = 2,        // the integration left its sane bounds; diagnosis in d->message
   FE_INTERRUPTED = 3,     // stopped by fe_interrupt (Ctrl-C)
   FE_OFF_TRACK = 4,       // the vehicle ran past an end of the described track (d->message)
-  FE_WRITE_ERROR = 5      // the recorder could not write its file (d->message)
+  FE_WRITE_ERROR = 5,     // the recorder could not write its file (d->message)
+  FE_DERAILED = 6         // a derailment criterion was met (derail.h; d->message, d->derail_*)
 } feStatus;
 
 // formats the message into err (if err and errlen) and returns code

@@ -5,6 +5,7 @@
 #include <lua.h>
 #include <unistd.h>
 
+#include "derail.h"
 #include "lua_contact.h"
 #include "lua_core.h"
 #include "lua_ferro.h"
@@ -44,9 +45,16 @@ static int l_save_file(lua_State *L) {
   return 0;
 }
 
+/* core.nadal_limit(delta, mu) -> Nadal's limit on Y/Q for flange angle delta [rad] (derail.h) */
+static int l_nadal_limit(lua_State *L) {
+  lua_pushnumber(L, fe_nadalLimit(luaL_checknumber(L, 1), luaL_checknumber(L, 2)));
+  return 1;
+}
+
 int luaopen_ferro_core(lua_State *L) {
   static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "state_bytes", l_state_bytes },
-                                    { "save_file", l_save_file }, { NULL, NULL } };
+                                    { "save_file", l_save_file }, { "nadal_limit", l_nadal_limit },
+                                    { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

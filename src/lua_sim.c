@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "derail.h"
 #include "equilibrate.h"
 #include "lua_contact.h"
 #include "lua_model.h"
@@ -33,6 +34,7 @@ typedef struct {
   int valid;
   feSpeed ramp;           // a linear speed ramp of sim:ramp (x, v: ramp_x, ramp_v), d.run.speed while on
   double ramp_x[2], ramp_v[2];
+  feDerail derail;        // the derailment criteria, d.run.derail when any is set
 } SimHandle;
 
 static SimHandle *check_sim(lua_State *L, int i) {
@@ -101,6 +103,14 @@ static int l_simulation(lua_State *L) {
     h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
     lua_pop(L, 1);
     run.speed = &h->speed;
+  }
+  h->derail = (feDerail){ fe_luaNumber(L, 2, "derail_lift", 0, "simulation"),
+                          fe_luaNumber(L, 2, "derail_nadal", 0, "simulation"),
+                          fe_luaNumber(L, 2, "derail_nadal_length", 2, "simulation"),
+                          fe_luaNumber(L, 2, "derail_climb", 0, "simulation") };
+  if (h->derail.lift > 0 || h->derail.nadal > 0 || h->derail.climb > 0) {
+    if (!contact) return luaL_error(L, "simulation: the derailment criteria need a wheel-rail contact");
+    run.derail = &h->derail;
   }
   if (fe_makeData(src, &h->d) != FE_OK) return luaL_error(L, "simulation: out of memory");
   h->d.run = run;
@@ -274,7 +284,8 @@ static int push_run(lua_State *L, SimHandle *h, const feRunStats *stp, int statu
   push_stats(L, h, &st);
   lua_setfield(L, -2, "last");
   lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" :
-                    status == FE_OFF_TRACK ? "off_track" : status == FE_WRITE_ERROR ? "write_error" : "diverged");
+                    status == FE_OFF_TRACK ? "off_track" : status == FE_WRITE_ERROR ? "write_error" :
+                    status == FE_DERAILED ? "derailed" : "diverged");
   lua_pushstring(L, h->d.message);
   return 3;
 }
@@ -421,6 +432,23 @@ static int sim_ramp(lua_State *L) {
   return 0;
 }
 
+/* sim:derailment() -> nil, or { wheelset, side ("L"/"R"), criterion, value, limit, time, s } of the
+   derailment that stopped the last run */
+static int sim_derailment(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  const feData *d = &h->d;
+  if (!d->derail_kind) return 0;
+  lua_createtable(L, 0, 7);
+  lua_pushstring(L, fe_bodyName(h->m, h->m->wheelset_body[d->derail_wheel / 2])); lua_setfield(L, -2, "wheelset");
+  lua_pushstring(L, d->derail_wheel % 2 ? "R" : "L"); lua_setfield(L, -2, "side");
+  lua_pushstring(L, fe_derail_names[d->derail_kind]); lua_setfield(L, -2, "criterion");
+  lua_pushnumber(L, d->derail_value); lua_setfield(L, -2, "value");
+  lua_pushnumber(L, d->derail_limit); lua_setfield(L, -2, "limit");
+  lua_pushnumber(L, d->time); lua_setfield(L, -2, "time");
+  lua_pushnumber(L, d->run.s_start + d->dist); lua_setfield(L, -2, "s");
+  return 1;
+}
+
 feData *fe_luaSimState(lua_State *L, int i, const feModel **m) {
   SimHandle *h = check_sim(L, i);
   *m = h->m;
@@ -441,7 +469,7 @@ void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "ramp", sim_ramp }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "ramp", sim_ramp }, { "derailment", sim_derailment }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

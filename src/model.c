@@ -99,6 +99,8 @@ void fe_resetData(const feModel *m, feData *d) {
   d->frame_s = 0;
   d->frame_valid = 0;
   d->conn_diverged = 0;
+  d->derail_wheel = d->derail_kind = 0;
+  d->derail_value = d->derail_limit = 0;
   d->message[0] = 0;
   for (int i = 1; i < m->nbody; i++)
     memcpy(d->qpos + m->body_dofadr[i], m->body_qpos0 + 6 * i, 6 * sizeof(double));
@@ -112,6 +114,7 @@ void fe_resetData(const feModel *m, feData *d) {
   for (int wi = 0; wi < m->nwheel; wi++)    // the rail masses at their stored equilibrium
     memcpy(d->rail_state + 6 * wi, m->wheel_rail0 + 3 * wi, 3 * sizeof(double));
   memset(d->conn_f, 0, sizeof(double) * 6 * (size_t)m->nconn);
+  memset(d->wheel_nadal, 0, sizeof(double) * (size_t)m->nwheel);
 }
 
 const char *fe_bodyName(const feModel *m, int body) {

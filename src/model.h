@@ -125,7 +125,8 @@ typedef struct feModel {
   X(double, conn_geo0,     nconn,    FE_NGEO, "the same at the last exact evaluation")                     \
   X(int,   body_cursor,   nbody,    4,       "track lookup hints per body")                                \
   X(int,   conn_cursor,   nconn,    4,       "track lookup hints per connection")                          \
-  X(int,   irr_hint,      nwheelset, 1,       "irregularity lookup hints per wheelset")
+  X(int,   irr_hint,      nwheelset, 1,       "irregularity lookup hints per wheelset")        \
+  X(double, wheel_nadal,   nwheel,   1,       "distance run with Y/Q above the Nadal limit, unbroken [m]")
 
 /* One run's options and borrowed inputs, beside the immutable model: the simulation (or the
    equilibration) sets them in its feData before the first step; the engine reads them, never writes
@@ -144,6 +145,7 @@ typedef struct feRun {
   double track_gauge;     // the gauge of the contact geometry tables [m]
   double hold_speed;      // > 0: each carbody is held at the running speed by a longitudinal
                           //    critically damped spring of this natural frequency [Hz] (traction)
+  const struct feDerail *derail;    // derailment criteria (derail.h), NULL: none checked
 } feRun;
 
 typedef struct feData {
@@ -160,6 +162,9 @@ typedef struct feData {
   int equilibrating;      // nonzero: connection damping replaced by critical damping
   double min_substep;     // smallest contact sub-step used [s], 0 if none
   int conn_diverged;      // 1 + connection that reported a numerical divergence, 0 none
+  int derail_wheel;       // the derailment of FE_DERAILED: wheel (2 w + side), criterion (feDerailKind),
+  int derail_kind;        //   the value that met it and its limit
+  double derail_value, derail_limit;
   char message[FE_ERRLEN];  // diagnosis of the last failure
   feRun run;              // the run's options and inputs (set before the first step; kept by fe_resetData)
 #define X(type, name, rows, cols, comment) type *name;

@@ -6,6 +6,7 @@
 #include <time.h>
 
 #include "error.h"
+#include "derail.h"
 #include "interrupt.h"
 #include "run.h"
 #include "step.h"
@@ -74,6 +75,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
   int lead, trail, drawn = 0;
   fe_runEnds(m, &lead, &trail);
   int status = fe_runOnTrack(m, d, lead, trail);
+  d->derail_kind = 0;                     // a derailment reported by the last run is over
   fe_interrupt = 0;
   fe_running = 1;
   if (rec && rec->file && rec->rows == 0) {
@@ -82,8 +84,10 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     if (status == FE_OK) status = recorded(d, rec, fe_recorderSample(rec, m, d));
   }
   while (status == FE_OK && !fe_runDone(d, o)) {
+    double dist0 = d->dist;
     status = fe_step(m, d);
     if (status == FE_OK) status = fe_runOnTrack(m, d, lead, trail);   // no row off the track
+    if (status == FE_OK && d->run.derail) status = fe_derailCheck(m, d, d->dist - dist0);
     if (status != FE_OK) break;
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) break;   // never write a diverged row

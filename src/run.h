@@ -21,8 +21,8 @@ typedef struct {
 
 double fe_wallclock(void);
 
-// FE_OK at the end, FE_DIVERGED or FE_OFF_TRACK (d->message), or FE_INTERRUPTED; the recorder is
-// flushed. With d->run.track_ends, a vehicle running forward stops when its leading body passes
+// FE_OK at the end, FE_DIVERGED, FE_OFF_TRACK or FE_DERAILED (d->message; d->run.derail's criteria
+// checked after every step, derail.h), or FE_INTERRUPTED; the recorder is flushed. With d->run.track_ends, a vehicle running forward stops when its leading body passes
 // d->run.track_s1, one running backward when its trailing body passes d->run.track_s0.
 int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, feRunStats *st);
 

@@ -53,6 +53,7 @@ int fe_snapshotRestore(const feModel *m, feData *d, const feSnapshot *s, char *e
   d->frame_valid = s->frame_valid, d->frozen = s->frozen, d->settling = s->settling;
   d->equilibrating = s->equilibrating, d->conn_diverged = s->conn_diverged;
   d->nstep = s->nstep;
+  d->derail_kind = 0;
   d->message[0] = 0;
   return FE_OK;
 }

@@ -11,7 +11,7 @@ Sim.__name = "ferro.Simulation"
 
 local DOFS = { "x", "y", "z", "phi", "chi", "psi" }
 local SIM_FIELDS = util.set { "vehicle", "track", "speed", "dt", "contact", "creep", "mu", "contact_options",
-                              "start", "track_refresh", "hold_speed", "fade_in" }
+                              "start", "track_refresh", "hold_speed", "fade_in", "derailment" }
 
 -- irregularities rise from 0 over the first this many metres of a simulation (smoothstep5 of the
 -- distance run): the vehicle, equilibrated on smooth rails, starts at its static loads
@@ -43,6 +43,41 @@ local function read_speed(t)
     for i = 1, #vs do if vs[i] < 0 then fail("%s: a speed profile against distance cannot reverse (row %d): give it against time", where, i) end end
   end
   return vs[1], { profile_x = xs, profile_v = vs, profile_by_distance = sp.distance ~= nil }
+end
+
+-- derailment = true (the defaults) or { lift = 0.005 (m), nadal = 1.2 (Y/Q) or { angle = 70 (deg), mu = 0.36 },
+-- distance = 2 (m), climb = lateral shift of a wheel over its rail towards the flange (m) }: the run stops
+-- at the first criterion met (false or 0 turns one off)
+local DERAIL_FIELDS = util.set { "lift", "nadal", "distance", "climb" }
+local function read_derailment(t, opts)
+  local dr = t.derailment
+  if dr == nil or dr == false then return end
+  if t.contact == nil then fail("ferro.simulation: 'derailment' needs a wheel-rail contact (contact = ...)") end
+  if dr == true then dr = {} end
+  local where = "ferro.simulation: derailment"
+  if type(dr) ~= "table" then fail("%s: expected true or a table { lift, nadal, distance, climb }", where) end
+  util.check_fields(dr, DERAIL_FIELDS, where)
+  local function num(key, default)
+    if dr[key] == false then return 0 end
+    return util.number(dr, key, where, { default = default, nonneg = true })
+  end
+  local nadal = dr.nadal
+  if type(nadal) == "table" then
+    util.check_fields(nadal, util.set { "angle", "mu" }, where .. ": nadal")
+    local a = util.number(nadal, "angle", where .. ": nadal", { default = 70, positive = true, hint = "flange angle in degrees" })
+    local mu = util.number(nadal, "mu", where .. ": nadal", { default = 0.36, nonneg = true })
+    if a >= 90 then fail("%s: nadal: field 'angle' must be below 90 degrees, got %s", where, tostring(a)) end
+    nadal = core.nadal_limit(math.rad(a), mu)
+    if not (nadal > 0) then fail("%s: nadal: the limit (tan d - mu) / (1 + mu tan d) is %g: no flange angle above atan(mu)", where, nadal) end
+  else
+    nadal = num("nadal", core.nadal_limit(math.rad(70), 0.36))
+  end
+  opts.derail_lift, opts.derail_nadal = num("lift", 0.005), nadal
+  opts.derail_nadal_length = util.number(dr, "distance", where, { default = 2, positive = true, hint = "m" })
+  opts.derail_climb = num("climb", 0)
+  if opts.derail_lift == 0 and opts.derail_nadal == 0 and opts.derail_climb == 0 then
+    fail("%s: every criterion is off", where)
+  end
 end
 
 local simulation = {}
@@ -77,6 +112,7 @@ function simulation.new(t)
     opts.track_s0, opts.track_s1 = info.s0, info.s1
   end
   if profile then for k, val in pairs(profile) do opts[k] = val end end
+  read_derailment(t, opts)
   local ok, h = pcall(core.simulation, model, opts, setup, t.track and t.track._h)
   if not ok then fail("%s", h) end
   local sim = setmetatable({ _h = h, vehicle = v, speed = profile and "profile" or speed, dt = dt, time = 0,
@@ -253,6 +289,7 @@ function Sim:run(t)
     end
   end
   self._target = { time_end, dist_end }
+  self.derailment = nil
   if t and t.ramp_to ~= nil then        -- the speed ramps linearly to ramp_to over the run's time
     if t.time == nil then fail("run: 'ramp_to' ramps the speed over the run's time: give { time = }") end
     if self.speed == "profile" and not self._ramp then fail("run: 'ramp_to' needs a simulation made with speed = a number, not a profile") end
@@ -280,6 +317,10 @@ function Sim:run(t)
     local where = self.recording and ("; output up to the divergence is in " .. self.recording.file) or ""
     error("simulation " .. msg .. where, 2)
   elseif status == "off_track" then
+    local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
+    error("simulation " .. msg .. where, 2)
+  elseif status == "derailed" then
+    self.derailment = h:derailment()
     local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
     error("simulation " .. msg .. where, 2)
   elseif status == "write_error" then
