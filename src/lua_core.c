@@ -63,6 +63,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaContactRegister(L);
   fe_luaTrackRegister(L);
   fe_luaSnapshotRegister(L);
+  fe_luaEnvelopeRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -8,6 +8,7 @@
 
 #include "contact.h"
 #include "derail.h"
+#include "envelope.h"
 #include "equilibrate.h"
 #include "lua_contact.h"
 #include "lua_model.h"
@@ -258,19 +259,81 @@ static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
 
 static int push_run(lua_State *L, SimHandle *h, const feRunStats *st, int status);
 
-/* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
-   "interrupted", "diverged", "off_track"), msg. dist_end is a distance run (|d->dist|) */
+/* the envelope of a run (envelope.h) from { channels = {names}, window = s } at index i, for a run to
+   time_end: its arrays carved from one userdata left on the stack */
+static feEnvelope *check_envelope(lua_State *L, SimHandle *h, int i, double time_end) {
+  luaL_checktype(L, i, LUA_TTABLE);
+  double window = fe_luaNumber(L, i, "window", 1, "run: envelope");
+  if (!(window >= h->d.run.dt) || !isfinite(window))
+    luaL_error(L, "run: envelope: field 'window' must be at least a step (%g s), got %f", h->d.run.dt, window);
+  if (!isfinite(time_end)) luaL_error(L, "run: envelope: give the run a time");
+  if (lua_getfield(L, i, "channels") != LUA_TTABLE) luaL_error(L, "run: envelope: field 'channels' must be a list of names");
+  int n = (int)luaL_len(L, -1), nw = fe_envelopeWindows(time_end - h->d.time, window);
+  if (n < 1) luaL_error(L, "run: envelope: no channels");
+  size_t bytes = sizeof(feEnvelope) + sizeof(feChannel) * (size_t)n + sizeof(double) * ((size_t)nw * (2 + 3 * (size_t)n) + 4 * (size_t)n);
+  feEnvelope *e = lua_newuserdatauv(L, bytes, 0);
+  feChannel *ch = (feChannel *)(void *)(e + 1);
+  double *p = (double *)(void *)(ch + n);
+  *e = (feEnvelope){ .n = n, .ch = ch, .window = window, .maxwin = nw };
+  e->speed = p, p += nw;
+  e->time = p, p += nw;
+  e->amp = p, p += (size_t)nw * n;
+  e->rms = p, p += (size_t)nw * n;
+  e->mean = p, p += (size_t)nw * n;
+  e->lo = p, e->hi = p + n, e->sum = p + 2 * n, e->sum2 = p + 3 * n;
+  for (int j = 0; j < n; j++) {
+    lua_geti(L, -2, j + 1);
+    const char *name = lua_tostring(L, -1);
+    if (!name) luaL_error(L, "run: envelope: channel %d is not a string", j + 1);
+    ch[j] = check_channel(L, h, name, NULL);
+    lua_pop(L, 1);
+  }
+  lua_remove(L, -2);       // the channel list; the userdata stays
+  fe_envelopeStart(e, &h->d);
+  return e;
+}
+
+/* { speed = {...}, time = {...}, amp = { {per channel}... }, rms = ..., mean = ... } of an envelope */
+static void push_envelope(lua_State *L, const feEnvelope *e) {
+  lua_createtable(L, 0, 5);
+  const double *cols[2] = { e->speed, e->time };
+  const char *names[2] = { "speed", "time" };
+  for (int k = 0; k < 2; k++) {
+    lua_createtable(L, e->nwin, 0);
+    for (int w = 0; w < e->nwin; w++) { lua_pushnumber(L, cols[k][w]); lua_rawseti(L, -2, w + 1); }
+    lua_setfield(L, -2, names[k]);
+  }
+  const double *per[3] = { e->amp, e->rms, e->mean };
+  const char *pnames[3] = { "amp", "rms", "mean" };
+  for (int k = 0; k < 3; k++) {
+    lua_createtable(L, e->n, 0);
+    for (int j = 0; j < e->n; j++) {
+      lua_createtable(L, e->nwin, 0);
+      for (int w = 0; w < e->nwin; w++) { lua_pushnumber(L, per[k][w * e->n + j]); lua_rawseti(L, -2, w + 1); }
+      lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -2, pnames[k]);
+  }
+}
+
+/* sim:run(time_end, dist_end, progress, envelope) -> stats of all runs (field last: this run), status
+   ("ok", "interrupted", "diverged", "off_track", "derailed"), msg, and with an envelope table
+   { channels, window } its rows (push_envelope). dist_end is a distance run (|d->dist|) */
 static int sim_run(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL),
-                    lua_toboolean(L, 4) };
+                    lua_toboolean(L, 4), NULL };
   if (!isfinite(o.time_end) && !isfinite(o.dist_end))
     return luaL_error(L, "run: give a time or a distance");
   if (isfinite(o.dist_end) && h->d.speed == 0 && !isfinite(o.time_end))
     return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
+  if (!lua_isnoneornil(L, 5)) o.env = check_envelope(L, h, 5, o.time_end);
   feRunStats st;
   int status = fe_run(h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
-  return push_run(L, h, &st, status);
+  push_run(L, h, &st, status);
+  if (!o.env) return 3;
+  push_envelope(L, o.env);
+  return 4;
 }
 
 static int push_run(lua_State *L, SimHandle *h, const feRunStats *stp, int status) {
@@ -337,7 +400,7 @@ static void push_pace(lua_State *L, const fePaceStats *ps, const feStream *s, co
    -> as sim:run, then the paced statistics (with the command log) */
 static int sim_run_paced(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
-  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL), 0 };
+  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL), 0, NULL };
   if (!isfinite(o.time_end) && !isfinite(o.dist_end)) return luaL_error(L, "run: give a time or a distance");
   luaL_checktype(L, 4, LUA_TTABLE);
   fePaceOption p = { fe_luaNumber(L, 4, "factor", 1, "run"), fe_luaNumber(L, 4, "rate", 200, "run"), NULL, NULL };

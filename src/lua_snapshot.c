@@ -1,10 +1,12 @@
 /* Lua binding of snapshots (see lua_snapshot.h): a full userdata owning an feSnapshot, freed by
-   __gc; argument checking only, the copying is snapshot.c's. */
+   __gc; and the collapse speed of an envelope (envelope.h). Argument checking only: the copying is
+   snapshot.c's, the numerics envelope.c's. */
 #include <lauxlib.h>
 #include <lua.h>
 
 #include "lua_sim.h"
 #include "lua_snapshot.h"
+#include "envelope.h"
 #include "lua_util.h"
 #include "snapshot.h"
 
@@ -61,4 +63,31 @@ void fe_luaSnapshotRegister(lua_State *L) {
   lua_setfield(L, -2, "snapshot");
   lua_pushcfunction(L, l_restore);
   lua_setfield(L, -2, "restore");
+}
+
+/* core.envelope_collapse(speeds, amps, threshold) -> the speed where the amplitudes fall below the
+   threshold for good (envelope.h), or nil */
+static int l_collapse(lua_State *L) {
+  luaL_checktype(L, 1, LUA_TTABLE);
+  luaL_checktype(L, 2, LUA_TTABLE);
+  double threshold = luaL_checknumber(L, 3);
+  int n = (int)luaL_len(L, 1);
+  if ((int)luaL_len(L, 2) != n) return luaL_error(L, "envelope_collapse: %d speeds but %d amplitudes", n, (int)luaL_len(L, 2));
+  double *v = lua_newuserdatauv(L, sizeof(double) * 2 * (size_t)(n + 1), 0), *a = v + n + 1;
+  for (int i = 0; i < n; i++) {
+    lua_geti(L, 1, i + 1);
+    lua_geti(L, 2, i + 1);
+    v[i] = luaL_checknumber(L, -2);
+    a[i] = luaL_checknumber(L, -1);
+    lua_pop(L, 2);
+  }
+  double c = fe_envelopeCollapse(v, a, n, 1, threshold);
+  if (c != c) return 0;
+  lua_pushnumber(L, c);
+  return 1;
+}
+
+void fe_luaEnvelopeRegister(lua_State *L) {
+  lua_pushcfunction(L, l_collapse);
+  lua_setfield(L, -2, "envelope_collapse");
 }

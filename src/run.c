@@ -7,6 +7,7 @@
 
 #include "error.h"
 #include "derail.h"
+#include "envelope.h"
 #include "interrupt.h"
 #include "run.h"
 #include "step.h"
@@ -89,6 +90,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     if (status == FE_OK) status = fe_runOnTrack(m, d, lead, trail);   // no row off the track
     if (status == FE_OK && d->run.derail) status = fe_derailCheck(m, d, d->dist - dist0);
     if (status != FE_OK) break;
+    if (o->env) fe_envelopeSample(o->env, m, d);
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) break;   // never write a diverged row
       if ((status = recorded(d, rec, fe_recorderSample(rec, m, d))) != FE_OK) break;

@@ -17,6 +17,7 @@ typedef struct {
   double time_end;        // stop when d->time reaches this (or +inf)
   double dist_end;        // stop when |d->dist| reaches this (or +inf)
   int progress;           // 1: print a progress line on stderr
+  struct feEnvelope *env; // sampled after every step (envelope.h), NULL: none
 } feRunOption;
 
 double fe_wallclock(void);

@@ -26,6 +26,8 @@ for kind in pairs(connections.registry) do   -- every type of the engine's regis
 end
 ferro.util = util
 ferro.pretty = require "ferro.pretty"
+ferro.bifurcation = require "ferro.bifurcation"       -- nonlinear critical speed: ramp, ladder, diagrams
+ferro.nonlinear_critical_speed = ferro.bifurcation.critical_speed
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other

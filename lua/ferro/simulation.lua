@@ -240,7 +240,7 @@ function Sim:record(t)
   return self
 end
 
-local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet", "ramp_to" }
+local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet", "ramp_to", "envelope" }
 local STREAM_FIELDS = util.set { "host", "port", "channels", "file" }
 
 -- the paced options of sim:run (realtime = factor, rate, stream = {...}, commands = "stdin" | "udp:PORT")
@@ -306,7 +306,12 @@ function Sim:run(t)
     stats, status, msg, pace = h:run_paced(time_end, dist_end, paced)
     stats.last.realtime = pace
   else
-    stats, status, msg = h:run(time_end, dist_end, progress)
+    if t and t.envelope ~= nil and type(t.envelope) ~= "table" then fail("run: field 'envelope' must be { channels = {...}, window = s }") end
+    if t and t.envelope and t.time == nil then fail("run: 'envelope' windows the run's time: give { time = }") end
+    local env
+    stats, status, msg, env = h:run(time_end, dist_end, progress, t and t.envelope)
+    if env then env.channels, env.window, stats.last.envelope = t.envelope.channels, t.envelope.window or 1, env end
+    self.envelope = env                 -- kept when the run stops early (a derailment)
   end
   self.time, self.distance, _, self.distance_run = h:clock()
   self.stats = stats                  -- every run so far; stats.last: this one
