@@ -41,7 +41,8 @@ void fe_contactDefaults(feContact *c) {
 static const double kalker_gmin = 1.0 / 60;   // tables cover min(a/b, b/a) in [1/60, 1]
 
 void fe_contactPrepare(feContact *c) {
-  c->G = c->E / (2 * (1 + c->nu));
+  c->G = c->G_creep > 0 ? c->G_creep : c->E / (2 * (1 + c->nu));
+  for (int i = 0; i < 3; i++) c->creep_factor[i] = c->creep_factor[i] > 0 ? c->creep_factor[i] : 1;
   c->Estar = fe_hertzEstar(c->E, c->nu, c->E, c->nu);
   fe_hertzTableInit(&c->hertz);
   int n = c->fastsim_n > 0 ? c->fastsim_n : FE_FASTSIM_NX;
@@ -104,8 +105,8 @@ typedef struct {          // what limits the step of a wheelset on its contacts
    (longitudinal, lateral in the contact plane, spin) per wheelset velocity and K Kalker's
    f11, f22, f23, f33 (Mz = f23 eta - f33 phi) */
 static void add_creep_damping(Stiffness *st, const double B[3][6], double f11, double f22, double f23,
-                              double f33, double vr) {
-  const double K[3][3] = { { f11, 0, 0 }, { 0, f22, f23 }, { 0, -f23, f33 } };
+                              double f33, double vr, int spin_moment) {
+  const double K[3][3] = { { f11, 0, 0 }, { 0, f22, f23 }, { 0, -f23 * spin_moment, f33 * spin_moment } };
   double KB[3][6];
   for (int i = 0; i < 3; i++)
     for (int j = 0; j < 6; j++) KB[i][j] = (K[i][0] * B[0][j] + K[i][1] * B[1][j] + K[i][2] * B[2][j]) / vr;
@@ -181,10 +182,14 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   feKalkerCoef kc;
   if (p->kalker) kc = *p->kalker;
   else kalker_lookup(c, p->a / p->b, &kc);
+  kc.C11 *= c->creep_factor[0];            // the creep coefficient factors (1: Kalker's)
+  kc.C22 *= c->creep_factor[1];
+  kc.C23 *= c->creep_factor[2];
   in.coef = &kc;
   fe_creepages(sx, sy * t[1] + sz * t[2], wn, k->V, c->vmin, &in);
   feCreepResult cr;
   if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
+  if (c->no_spin_moment) cr.Mz = 0;
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
   double rc[3] = { xc, p->yc, -p->r };
   r->force[0] += f[0];
@@ -203,7 +208,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
     const double B[3][6] = { { 1, 0, 0, 0, -p->r, -p->yc },
                              { 0, cd, sg * sd, cd * p->r + sg * sd * p->yc, 0, cd * xc },
                              { 0, 0, 0, 0, -sg * sd + q[3] * cd, cd } };
-    add_creep_damping(st, B, f11, f22, f23, f33, vr);
+    add_creep_damping(st, B, f11, f22, f23, f33, vr, !c->no_spin_moment);
     // the normal approach per wheelset DOF, and its stiffness kn D'D
     const double D[6] = { 0, n[1], n[2], n[1] * p->r + n[2] * p->yc, 0, 0 };
     for (int a = 0; a < 6; a++)

@@ -95,6 +95,9 @@ typedef struct feContact {
   feHertzTable hertz;
   feKalkerCoef kalker[2][FE_KALKER_NTAB];  // a <= b, a > b; for nu, filled by fe_contactPrepare
   feFastsimGrid grid;                   // FASTSIM shape factors of the grid in use
+  double creep_factor[3];   // factors on Kalker's C11, C22, C23 (f11, f22, f23; 0 taken as 1)
+  double G_creep;           // shear modulus of the creep stiffness [Pa] (0: E / (2 (1 + nu)))
+  int no_spin_moment;       // 1: no spin creep moment Mz on the wheel (the creep forces keep the spin)
 } feContact;
 
 typedef struct {          // one wheelset relative to its track

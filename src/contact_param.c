@@ -64,7 +64,11 @@ static int check_scalars(const feContact *c, char *err, size_t errlen) {
            "a finite speed >= 0 [m/s]") ||
       need(c->max_substeps >= 1 && c->max_substeps <= 4096, c->max_substeps, err, errlen, "max_substeps",
            "an integer from 1 to 4096") ||
-      need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what))
+      need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what) ||
+      need(is_positive(c->creep_factor[0]), c->creep_factor[0], err, errlen, "f11", "a finite factor > 0") ||
+      need(is_positive(c->creep_factor[1]), c->creep_factor[1], err, errlen, "f22", "a finite factor > 0") ||
+      need(is_positive(c->creep_factor[2]), c->creep_factor[2], err, errlen, "f23", "a finite factor > 0") ||
+      need(is_nonneg(c->G_creep), c->G_creep, err, errlen, "G", "a finite shear modulus > 0 [Pa] (0: from E and nu)"))
     return FE_ERROR;
   return FE_OK;
 }

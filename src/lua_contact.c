@@ -62,6 +62,12 @@ static int l_contact_setup(lua_State *L) {
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);
+  const char *factors[3] = { "f11", "f22", "f23" };   // creep coefficient factors, shear modulus, spin
+  for (int i = 0; i < 3; i++) c->creep_factor[i] = fe_luaNumber(L, 1, factors[i], 1, where);
+  c->G_creep = fe_luaNumber(L, 1, "G", 0, where);
+  lua_getfield(L, 1, "spin_moment");
+  c->no_spin_moment = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
+  lua_pop(L, 1);
   lua_getfield(L, 1, "wheelsets");
   for (int w = 0; w < n; w++) {
     lua_geti(L, -1, w + 1);

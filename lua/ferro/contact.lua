@@ -271,7 +271,10 @@ end
 
 local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max_substeps", "E", "nu",
                                 "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max",
-                                "conicity", "flange_gap", "k_flange", "k_vertical" }
+                                "conicity", "flange_gap", "k_flange", "k_vertical",
+                                -- creep coefficient factors on Kalker's C11, C22, C23, the shear modulus of
+                                -- the creep stiffness (default E / (2 (1 + nu))), the spin creep moment on/off
+                                "f11", "f22", "f23", "G", "spin_moment" }
 -- options that build the wheelsets' geometries or cones, not the set-up itself
 local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical" }
 
@@ -281,7 +284,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   check_names(model, creep, where)
   util.check_fields(opts, CONTACT_OPTS, where .. ": contact_options")
   for k, val in pairs(opts) do   -- types checked here, so the message names contact_options (ranges: the engine)
-    if k ~= "fastsim_flex" and k ~= "implicit" and type(val) ~= "number" then
+    if k ~= "fastsim_flex" and k ~= "implicit" and k ~= "spin_moment" and type(val) ~= "number" then
       fail("%s: contact_options: field '%s' must be a number, got %s", where, k,
            type(val) == "string" and ("the string " .. util.show(val)) or type(val))
     end
