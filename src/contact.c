@@ -6,6 +6,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "contact_table.h"
 #include "track_frame.h"
 
 _Static_assert(FE_WOUT == FE_NWOUT, "model.h FE_NWOUT must match contact.h FE_WOUT");
@@ -325,13 +326,31 @@ static void cone_wheel(const feContact *c, int w, int side, const feWheelsetKin 
   }
 }
 
-/* one wheel of either model, outputs finished; what limits the step added to st */
+/* a pre-computed table: one zone at the tabulated contact point, the multi-Hertzian normal and
+   tangential problems on it; the wheelset's shift against the mean of its two rails */
+static void table_wheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
+                        Stiffness *st) {
+  feZone zone;
+  Patch p;
+  double yc, y = k->q[1] - 0.5 * (k->rail[0][0] + k->rail[1][0]);
+  if (!fe_contactTableZone(c->table[w], side, y, k->q[2] - k->rail[side][1], k->q[3] - k->rail_roll[side], &yc, &zone) ||
+      !normal_problem(c, &zone, yc, &p))
+    return;
+  r->out[FE_W_URAIL] = zone.u_rail;
+  r->out[FE_W_SWHEEL] = zone.s_wheel;
+  r->out[FE_W_PEN] = zone.pen;
+  r->out[FE_W_NZONE] = 1;
+  patch_forces(c, &p, side, k, r, st, 1);
+}
+
+/* one wheel of any model, outputs finished; what limits the step added to st */
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                           Stiffness *st) {
   memset(r->force, 0, sizeof(r->force));    // the patches are written as they come
   memset(r->out, 0, sizeof(r->out));
   r->npatch = 0;
   if (c->kind == FE_CONTACT_CONE) cone_wheel(c, w, side, k, r, st);
+  else if (c->kind == FE_CONTACT_TABLE) table_wheel(c, w, side, k, r, st);
   else multihertz_wheel(c, w, side, k, r, st);
   finish_outputs(side, r);
 }

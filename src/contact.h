@@ -12,7 +12,8 @@
 
 typedef enum {
   FE_CONTACT_CONE = 0,       // equivalent cone with a Hertz ellipse and a flange spring with free play
-  FE_CONTACT_MULTIHERTZ = 1  // one Hertz ellipse per contact zone of the geometry tables
+  FE_CONTACT_MULTIHERTZ = 1, // one Hertz ellipse per contact zone of the geometry tables
+  FE_CONTACT_TABLE = 2       // one Hertz ellipse per wheel at the point of a pre-computed table (contact_table.h)
 } feContactKind;
 
 // per-wheel outputs (wheel_out, FE_WOUT values per wheel; zone values are of the main zone)
@@ -98,6 +99,7 @@ typedef struct feContact {
   double creep_factor[3];   // factors on Kalker's C11, C22, C23 (f11, f22, f23; 0 taken as 1)
   double G_creep;           // shear modulus of the creep stiffness [Pa] (0: E / (2 (1 + nu)))
   int no_spin_moment;       // 1: no spin creep moment Mz on the wheel (the creep forces keep the spin)
+  const struct feContactTable **table;  // per wheelset (nwheelset), the table model
 } feContact;
 
 typedef struct {          // one wheelset relative to its track

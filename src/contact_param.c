@@ -10,6 +10,7 @@
 const char *const fe_contact_model_names[] = {
   [FE_CONTACT_CONE] = "cone",
   [FE_CONTACT_MULTIHERTZ] = "multi-hertz",
+  [FE_CONTACT_TABLE] = "table",
   NULL
 };
 
@@ -41,7 +42,7 @@ static const char *one_of(const char *const *names, char *buf, size_t len) {
 
 static int check_names(const feContact *c, char *err, size_t errlen) {
   char list[96];
-  if (c->kind < 0 || c->kind > FE_CONTACT_MULTIHERTZ)
+  if (c->kind < 0 || c->kind > FE_CONTACT_TABLE)
     return need(0, c->kind, err, errlen, "model", one_of(fe_contact_model_names, list, sizeof(list)));
   if (c->law < 0 || c->law >= FE_CREEP_NLAW)
     return need(0, c->law, err, errlen, "creep", one_of(fe_creep_law_names, list, sizeof(list)));
@@ -99,6 +100,10 @@ int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   for (int w = 0; w < c->nwheelset; w++) {
     if (c->kind == FE_CONTACT_MULTIHERTZ && !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
+    if (c->kind == FE_CONTACT_TABLE) {
+      if (!c->table || !c->table[w]) return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact table", w + 1);
+      continue;
+    }
     if (!c->geo[w] && check_cone(&c->cone[w], w, err, errlen)) return FE_ERROR;
   }
   if (c->rail.on && check_rail(&c->rail, err, errlen)) return FE_ERROR;

@@ -4,6 +4,7 @@
 #include <stdio.h>
 
 #include "contact.h"
+#include "contact_table.h"
 #include "derail.h"
 #include "error.h"
 
@@ -37,6 +38,14 @@ void fe_wheelClearance(const feModel *m, const feData *d, int w, int side, doubl
     double y = q[1] - ry + m->body_r0[b] * q[3];
     *lift = (q[2] - rz + sg * cn->b0 * q[3]) - sg * cn->conicity * y;
     *shift = sg * y;
+    return;
+  }
+  if (c->kind == FE_CONTACT_TABLE) {   // the vertical clearance at the tabulated contact point
+    feZone z;
+    double yc, y = q[1] - 0.5 * (d->ws_rail[8 * w] + d->ws_rail[8 * w + 2]);
+    fe_contactTableZone(c->table[w], side, y, q[2] - rz, q[3] - rroll, &yc, &z);
+    *lift = -z.pen;
+    *shift = sg * y;    // the wheelset's shift towards this wheel's flange
     return;
   }
   const feWheelRail *g = geometry_at(c, w, d->run.s_start + d->dist + m->body_pos[3 * b]);

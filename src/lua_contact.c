@@ -9,6 +9,7 @@
 #include "contact_param.h"
 #include "contact_solve.h"
 #include "lua_contact.h"
+#include "lua_contact_table.h"
 #include "lua_geometry.h"
 #include "lua_util.h"
 
@@ -32,7 +33,7 @@ static int l_contact_setup(lua_State *L) {
   lua_getfield(L, 1, "rail_changes");
   int nch = lua_istable(L, -1) ? (int)luaL_len(L, -1) : 0;
   lua_pop(L, 1);
-  size_t bytes = sizeof(ContactHandle) + (size_t)(n + 1) * (sizeof(void *) + sizeof(feCone)) +
+  size_t bytes = sizeof(ContactHandle) + (size_t)(n + 1) * (2 * sizeof(void *) + sizeof(feCone)) +
                  (size_t)nch * (2 * sizeof(double) + (size_t)n * sizeof(void *));
   ContactHandle *h = lua_newuserdatauv(L, bytes, 1);
   memset(h, 0, bytes);
@@ -43,6 +44,7 @@ static int l_contact_setup(lua_State *L) {
   h->cone = (feCone *)(void *)(h->geo + n + 1);
   double *change_s = (double *)(void *)(h->cone + n + 1);
   const feWheelRail **change_geo = (const feWheelRail **)(void *)(change_s + 2 * nch);
+  const struct feContactTable **tables = (const struct feContactTable **)(void *)(change_geo + (size_t)nch * n);
   feContact *c = &h->c;
   fe_contactDefaults(c);
   const char *where = "contact";
@@ -72,7 +74,8 @@ static int l_contact_setup(lua_State *L) {
   for (int w = 0; w < n; w++) {
     lua_geti(L, -1, w + 1);
     h->geo[w] = fe_luaTogeometry(L, -1);
-    if (!h->geo[w] && lua_istable(L, -1)) {   // a cone: the defaults of fe_coneDefaults where absent
+    tables[w] = fe_luaTocontacttable(L, -1);   // a pre-computed contact table
+    if (!h->geo[w] && !tables[w] && lua_istable(L, -1)) {   // a cone: the defaults of fe_coneDefaults where absent
       int t = lua_gettop(L);
       feCone *cn = &h->cone[w];
       fe_coneDefaults(cn);
@@ -87,6 +90,7 @@ static int l_contact_setup(lua_State *L) {
   c->nwheelset = n;
   c->geo = h->geo;
   c->cone = h->cone;
+  c->table = tables;
   for (int i = 0; i < nch; i++) {   // rail_changes[i] = { s0, s1, wheelsets = { geometry ... } }
     lua_getfield(L, 1, "rail_changes");
     lua_geti(L, -1, i + 1);

@@ -7,6 +7,7 @@
 
 #include "derail.h"
 #include "lua_contact.h"
+#include "lua_contact_table.h"
 #include "lua_core.h"
 #include "lua_ferro.h"
 #include "lua_geometry.h"
@@ -64,6 +65,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaTrackRegister(L);
   fe_luaSnapshotRegister(L);
   fe_luaEnvelopeRegister(L);
+  fe_luaContactTableRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -121,6 +121,11 @@ static int geo_rigid(lua_State *L) {
     for (int i = 0; i < r.nzone[side]; i++) { push_zone(L, &r.zone[side][i]); lua_rawseti(L, -2, i + 1); }
     lua_setfield(L, -2, side ? "right" : "left");
   }
+  for (int side = 0; side < 2; side++) {   // lateral position of the main contact from the wheelset centre
+    double sg = side ? -1 : 1;
+    lua_pushnumber(L, r.nzone[side] ? sg * (h->g.y_tape[side] + r.zone[side][0].s_wheel) : (double)NAN);
+    lua_setfield(L, -2, side ? "yc_right" : "yc_left");
+  }
   return 1;
 }
 

@@ -274,9 +274,11 @@ local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max
                                 "conicity", "flange_gap", "k_flange", "k_vertical",
                                 -- creep coefficient factors on Kalker's C11, C22, C23, the shear modulus of
                                 -- the creep stiffness (default E / (2 (1 + nu))), the spin creep moment on/off
-                                "f11", "f22", "f23", "G", "spin_moment" }
+                                "f11", "f22", "f23", "G", "spin_moment",
+                                -- contact = "table": a pre-computed table (a file name or ferro.contact_table.read)
+                                "table" }
 -- options that build the wheelsets' geometries or cones, not the set-up itself
-local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical" }
+local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical", "table" }
 
 -- the set-up of a vehicle on a track for contact = "multi-hertz" | "cone"
 function contact.for_vehicle(v, track, model, creep, mu, opts, where)
@@ -284,7 +286,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   check_names(model, creep, where)
   util.check_fields(opts, CONTACT_OPTS, where .. ": contact_options")
   for k, val in pairs(opts) do   -- types checked here, so the message names contact_options (ranges: the engine)
-    if k ~= "fastsim_flex" and k ~= "implicit" and k ~= "spin_moment" and type(val) ~= "number" then
+    if k ~= "fastsim_flex" and k ~= "implicit" and k ~= "spin_moment" and k ~= "table" and type(val) ~= "number" then
       fail("%s: contact_options: field '%s' must be a number, got %s", where, k,
            type(val) == "string" and ("the string " .. util.show(val)) or type(val))
     end
@@ -299,9 +301,26 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   local E, nu = opts.E or contact.defaults.E, opts.nu or contact.defaults.nu
   -- lateral reach of the contact tables [m]: beyond it the lookup holds the last node
   local dy_max = opts.dy_max ~= nil and util.number(opts, "dy_max", where .. ": contact_options", { positive = true }) or nil
+  local tab
+  if model == "table" then             -- one table for every wheelset: a file name or a table read
+    tab = opts.table
+    if type(tab) == "string" then
+      local ok, h = pcall(core.contact_table, tab)
+      if not ok then fail("%s: %s", where, tostring(h)) end
+      tab = h
+    elseif type(tab) == "table" and tab._h then
+      tab = tab._h
+    else
+      fail("%s: contact = \"table\" needs contact_options.table = a file name or ferro.contact_table.read(...)", where)
+    end
+  elseif opts.table ~= nil then
+    fail("%s: contact_options.table needs contact = \"table\"", where)
+  end
   for _, b in ipairs(v.bodies) do
     if b.level == 3 then
-      if model == "multi-hertz" then
+      if tab then
+        wheelsets[#wheelsets + 1] = tab
+      elseif model == "multi-hertz" then
         wheelsets[#wheelsets + 1] = contact.wheelset_geometry(b, track, dy_max)
         for i, c in ipairs(track.rail_changes or {}) do   -- the geometry of each later rail profile
           changes = changes or {}

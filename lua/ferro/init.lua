@@ -28,6 +28,7 @@ ferro.util = util
 ferro.pretty = require "ferro.pretty"
 ferro.bifurcation = require "ferro.bifurcation"       -- nonlinear critical speed: ramp, ladder, diagrams
 ferro.nonlinear_critical_speed = ferro.bifurcation.critical_speed
+ferro.contact_table = require "ferro.contact_table"   -- pre-computed contact tables: read, write
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other
