@@ -2,7 +2,8 @@
 -- spring beyond an 8 mm free play): the hunting limit cycle, followed down in speed by a ladder of
 -- constant-speed runs each started from the state the last one ended in, and by a speed ramp-down in
 -- one run, collapses at the linear critical speed of the closed-form Hurwitz condition for a linear
--- creep law; the diagram as a table and a CSV.
+-- creep law; on S1002 wheels with Polach's saturating law it collapses below the linear critical
+-- speed; the diagram as a table and a CSV.
 local T = {}
 
 local G_E, G_NU = 2.1e11, 0.28
@@ -113,6 +114,42 @@ function T.ramp_down_collapses_at_the_linear_critical_speed(t)
   t.near(d.speed[1], 80 - 0.05, 1e-3, "first window's mean speed")
   t.near_rel(d.collapse, Vc, 0.02, string.format("ramp: the cycle collapses at %.2f m/s, linear critical speed %.2f m/s", d.collapse, Vc))
   t.equal(sim.speed, 50, "constant speed at the end of the ramp")
+end
+
+-- the same wheelset on S1002 wheels and 60E1 rails at 1:40 (multi-Hertzian contact, Polach's saturating
+-- law): the linear critical speed, where a 10 um motion (linear) neither grows nor decays, found by
+-- bisection on its growth; the hunting cycle (about 3 mm, where the S1002's rolling radius difference
+-- grows steeply towards the flange) lasts far below it before it collapses: a subcritical bifurcation
+function T.collapse_below_the_linear_critical_speed_on_real_profiles(t)
+  local rail = ferro.profile.uic60 { incline = 1 / 40 }
+  local track = ferro.track { gauge = 1.435, rail = rail, ferro.straight { length = 1e6 } }
+  local v = ferro.vehicle { name = "wickens-s1002" }
+  local ws = v:wheelset { mass = P.m, inertia = { P.I, P.Iy, P.I }, r0 = R0, wheel = ferro.profile.s1002() }
+  v:connect(v.track, ws, ferro.spring { k = { 0, P.ky, 0 }, kr = { 0, 0, P.kpsi } })
+  v:connect(v.track, ws, ferro.spring { at = { 0, 0, R0 }, k = { 1e5, 0, 0 } })
+  v:equilibrate { contact = "multi-hertz", track = track }
+  local function sim_at(V)
+    return ferro.simulation { vehicle = v, track = track, speed = V, contact = "multi-hertz", creep = "polach" }
+  end
+  local function grows(V)
+    local sim = sim_at(V)
+    sim:set { ["0.0.1.y"] = 1e-5 }
+    local a = sim:run { time = 4, progress = false, envelope = { channels = { "0.0.1.y" }, window = 1 } }.envelope.amp[1]
+    return a[4] > a[1]
+  end
+  local lo, hi = 30, 60
+  t.check(not grows(lo) and grows(hi), "a 10 um motion decays at 30 m/s and grows at 60 m/s")
+  for _ = 1, 6 do
+    local mid = 0.5 * (lo + hi)
+    if grows(mid) then hi = mid else lo = mid end
+  end
+  local Vlin = 0.5 * (lo + hi)
+  local sim = sim_at(60)
+  sim:set { ["0.0.1.y"] = 0.006 }
+  sim:run { time = 10, progress = false }
+  local d = ferro.bifurcation.ladder(sim, { speeds = speeds(60, 20, 2), time = 8, window = 2, channels = { "0.0.1.y" } })
+  t.check(d.collapse and d.collapse < 0.85 * Vlin, string.format("the cycle collapses at %.1f m/s, below the linear critical speed %.1f m/s",
+                                                                 d.collapse or 0 / 0, Vlin))
 end
 
 -- a derailment on a rung ends the ladder there, the rows before it kept
