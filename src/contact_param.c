@@ -10,6 +10,7 @@
 const char *const fe_contact_model_names[] = {
   [FE_CONTACT_CONE] = "cone",
   [FE_CONTACT_MULTIHERTZ] = "multi-hertz",
+  [FE_CONTACT_TABLE] = "table",
   NULL
 };
 
@@ -41,7 +42,7 @@ static const char *one_of(const char *const *names, char *buf, size_t len) {
 
 static int check_names(const feContact *c, char *err, size_t errlen) {
   char list[96];
-  if (c->kind < 0 || c->kind > FE_CONTACT_MULTIHERTZ)
+  if (c->kind < 0 || c->kind > FE_CONTACT_TABLE)
     return need(0, c->kind, err, errlen, "model", one_of(fe_contact_model_names, list, sizeof(list)));
   if (c->law < 0 || c->law >= FE_CREEP_NLAW)
     return need(0, c->law, err, errlen, "creep", one_of(fe_creep_law_names, list, sizeof(list)));
@@ -64,7 +65,11 @@ static int check_scalars(const feContact *c, char *err, size_t errlen) {
            "a finite speed >= 0 [m/s]") ||
       need(c->max_substeps >= 1 && c->max_substeps <= 4096, c->max_substeps, err, errlen, "max_substeps",
            "an integer from 1 to 4096") ||
-      need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what))
+      need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what) ||
+      need(is_positive(c->creep_factor[0]), c->creep_factor[0], err, errlen, "f11", "a finite factor > 0") ||
+      need(is_positive(c->creep_factor[1]), c->creep_factor[1], err, errlen, "f22", "a finite factor > 0") ||
+      need(is_positive(c->creep_factor[2]), c->creep_factor[2], err, errlen, "f23", "a finite factor > 0") ||
+      need(is_nonneg(c->G_creep), c->G_creep, err, errlen, "G", "a finite shear modulus > 0 [Pa] (0: from E and nu)"))
     return FE_ERROR;
   return FE_OK;
 }
@@ -95,6 +100,10 @@ int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   for (int w = 0; w < c->nwheelset; w++) {
     if (c->kind == FE_CONTACT_MULTIHERTZ && !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
+    if (c->kind == FE_CONTACT_TABLE) {
+      if (!c->table || !c->table[w]) return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact table", w + 1);
+      continue;
+    }
     if (!c->geo[w] && check_cone(&c->cone[w], w, err, errlen)) return FE_ERROR;
   }
   if (c->rail.on && check_rail(&c->rail, err, errlen)) return FE_ERROR;

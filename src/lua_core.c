@@ -10,13 +10,16 @@
 #include <string.h>
 #include <unistd.h>
 
+#include "derail.h"
 #include "lua_contact.h"
+#include "lua_contact_table.h"
 #include "lua_core.h"
 #include "lua_ferro.h"
 #include "lua_geometry.h"
 #include "lua_model.h"
 #include "lua_profile.h"
 #include "lua_sim.h"
+#include "lua_snapshot.h"
 #include "lua_track.h"
 #include "model.h"
 #include "run.h"
@@ -63,9 +66,16 @@ static int l_library_path(lua_State *L) {
   return 1;
 }
 
+/* core.nadal_limit(delta, mu) -> Nadal's limit on Y/Q for flange angle delta [rad] (derail.h) */
+static int l_nadal_limit(lua_State *L) {
+  lua_pushnumber(L, fe_nadalLimit(luaL_checknumber(L, 1), luaL_checknumber(L, 2)));
+  return 1;
+}
+
 int luaopen_ferro_core(lua_State *L) {
   static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "state_bytes", l_state_bytes },
-                                    { "save_file", l_save_file }, { "library_path", l_library_path }, { NULL, NULL } };
+                                    { "save_file", l_save_file }, { "library_path", l_library_path },
+                                    { "nadal_limit", l_nadal_limit }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);
@@ -73,6 +83,9 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaGeometryRegister(L);
   fe_luaContactRegister(L);
   fe_luaTrackRegister(L);
+  fe_luaSnapshotRegister(L);
+  fe_luaEnvelopeRegister(L);
+  fe_luaContactTableRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -7,6 +7,8 @@
 #include <string.h>
 
 #include "contact.h"
+#include "derail.h"
+#include "envelope.h"
 #include "equilibrate.h"
 #include "lua_contact.h"
 #include "lua_model.h"
@@ -32,6 +34,9 @@ typedef struct {
   feSpeed speed;          // speed profile (x, v carved after the handle), if any
   feRunStats total;       // all runs since the simulation was made or reset
   int valid;
+  feSpeed ramp;           // a linear speed ramp of sim:ramp (x, v: ramp_x, ramp_v), d.run.speed while on
+  double ramp_x[2], ramp_v[2];
+  feDerail derail;        // the derailment criteria, d.run.derail when any is set
 } SimHandle;
 
 static SimHandle *check_sim(lua_State *L, int i) {
@@ -100,6 +105,14 @@ static int l_simulation(lua_State *L) {
     h->speed = (feSpeed){ lua_toboolean(L, -1), nspeed, x, v };
     lua_pop(L, 1);
     run.speed = &h->speed;
+  }
+  h->derail = (feDerail){ fe_luaNumber(L, 2, "derail_lift", 0, "simulation"),
+                          fe_luaNumber(L, 2, "derail_nadal", 0, "simulation"),
+                          fe_luaNumber(L, 2, "derail_nadal_length", 2, "simulation"),
+                          fe_luaNumber(L, 2, "derail_climb", 0, "simulation") };
+  if (h->derail.lift > 0 || h->derail.nadal > 0 || h->derail.climb > 0) {
+    if (!contact) return luaL_error(L, "simulation: the derailment criteria need a wheel-rail contact");
+    run.derail = &h->derail;
   }
   if (fe_makeData(src, &h->d) != FE_OK) return luaL_error(L, "simulation: out of memory");
   h->d.run = run;
@@ -249,19 +262,81 @@ static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
 
 static int push_run(lua_State *L, SimHandle *h, const feRunStats *st, int status);
 
-/* sim:run(time_end, dist_end, progress) -> stats of all runs (field last: this run), status ("ok",
-   "interrupted", "diverged", "off_track"), msg. dist_end is a distance run (|d->dist|) */
+/* the envelope of a run (envelope.h) from { channels = {names}, window = s } at index i, for a run to
+   time_end: its arrays carved from one userdata left on the stack */
+static feEnvelope *check_envelope(lua_State *L, SimHandle *h, int i, double time_end) {
+  luaL_checktype(L, i, LUA_TTABLE);
+  double window = fe_luaNumber(L, i, "window", 1, "run: envelope");
+  if (!(window >= h->d.run.dt) || !isfinite(window))
+    luaL_error(L, "run: envelope: field 'window' must be at least a step (%g s), got %f", h->d.run.dt, window);
+  if (!isfinite(time_end)) luaL_error(L, "run: envelope: give the run a time");
+  if (lua_getfield(L, i, "channels") != LUA_TTABLE) luaL_error(L, "run: envelope: field 'channels' must be a list of names");
+  int n = (int)luaL_len(L, -1), nw = fe_envelopeWindows(time_end - h->d.time, window);
+  if (n < 1) luaL_error(L, "run: envelope: no channels");
+  size_t bytes = sizeof(feEnvelope) + sizeof(feChannel) * (size_t)n + sizeof(double) * ((size_t)nw * (2 + 3 * (size_t)n) + 4 * (size_t)n);
+  feEnvelope *e = lua_newuserdatauv(L, bytes, 0);
+  feChannel *ch = (feChannel *)(void *)(e + 1);
+  double *p = (double *)(void *)(ch + n);
+  *e = (feEnvelope){ .n = n, .ch = ch, .window = window, .maxwin = nw };
+  e->speed = p, p += nw;
+  e->time = p, p += nw;
+  e->amp = p, p += (size_t)nw * n;
+  e->rms = p, p += (size_t)nw * n;
+  e->mean = p, p += (size_t)nw * n;
+  e->lo = p, e->hi = p + n, e->sum = p + 2 * n, e->sum2 = p + 3 * n;
+  for (int j = 0; j < n; j++) {
+    lua_geti(L, -2, j + 1);
+    const char *name = lua_tostring(L, -1);
+    if (!name) luaL_error(L, "run: envelope: channel %d is not a string", j + 1);
+    ch[j] = check_channel(L, h, name, NULL);
+    lua_pop(L, 1);
+  }
+  lua_remove(L, -2);       // the channel list; the userdata stays
+  fe_envelopeStart(e, &h->d);
+  return e;
+}
+
+/* { speed = {...}, time = {...}, amp = { {per channel}... }, rms = ..., mean = ... } of an envelope */
+static void push_envelope(lua_State *L, const feEnvelope *e) {
+  lua_createtable(L, 0, 5);
+  const double *cols[2] = { e->speed, e->time };
+  const char *names[2] = { "speed", "time" };
+  for (int k = 0; k < 2; k++) {
+    lua_createtable(L, e->nwin, 0);
+    for (int w = 0; w < e->nwin; w++) { lua_pushnumber(L, cols[k][w]); lua_rawseti(L, -2, w + 1); }
+    lua_setfield(L, -2, names[k]);
+  }
+  const double *per[3] = { e->amp, e->rms, e->mean };
+  const char *pnames[3] = { "amp", "rms", "mean" };
+  for (int k = 0; k < 3; k++) {
+    lua_createtable(L, e->n, 0);
+    for (int j = 0; j < e->n; j++) {
+      lua_createtable(L, e->nwin, 0);
+      for (int w = 0; w < e->nwin; w++) { lua_pushnumber(L, per[k][w * e->n + j]); lua_rawseti(L, -2, w + 1); }
+      lua_rawseti(L, -2, j + 1);
+    }
+    lua_setfield(L, -2, pnames[k]);
+  }
+}
+
+/* sim:run(time_end, dist_end, progress, envelope) -> stats of all runs (field last: this run), status
+   ("ok", "interrupted", "diverged", "off_track", "derailed"), msg, and with an envelope table
+   { channels, window } its rows (push_envelope). dist_end is a distance run (|d->dist|) */
 static int sim_run(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL),
-                    lua_toboolean(L, 4) };
+                    lua_toboolean(L, 4), NULL };
   if (!isfinite(o.time_end) && !isfinite(o.dist_end))
     return luaL_error(L, "run: give a time or a distance");
   if (isfinite(o.dist_end) && h->d.speed == 0 && !isfinite(o.time_end))
     return luaL_error(L, "run: a distance needs a speed (the simulation runs at rest)");
+  if (!lua_isnoneornil(L, 5)) o.env = check_envelope(L, h, 5, o.time_end);
   feRunStats st;
   int status = fe_run(h->m, &h->d, h->rec.file ? &h->rec : NULL, &o, &st);
-  return push_run(L, h, &st, status);
+  push_run(L, h, &st, status);
+  if (!o.env) return 3;
+  push_envelope(L, o.env);
+  return 4;
 }
 
 static int push_run(lua_State *L, SimHandle *h, const feRunStats *stp, int status) {
@@ -275,7 +350,8 @@ static int push_run(lua_State *L, SimHandle *h, const feRunStats *stp, int statu
   push_stats(L, h, &st);
   lua_setfield(L, -2, "last");
   lua_pushstring(L, status == FE_OK ? "ok" : status == FE_INTERRUPTED ? "interrupted" :
-                    status == FE_OFF_TRACK ? "off_track" : status == FE_WRITE_ERROR ? "write_error" : "diverged");
+                    status == FE_OFF_TRACK ? "off_track" : status == FE_WRITE_ERROR ? "write_error" :
+                    status == FE_DERAILED ? "derailed" : "diverged");
   lua_pushstring(L, h->d.message);
   return 3;
 }
@@ -327,7 +403,7 @@ static void push_pace(lua_State *L, const fePaceStats *ps, const feStream *s, co
    -> as sim:run, then the paced statistics (with the command log) */
 static int sim_run_paced(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
-  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL), 0 };
+  feRunOption o = { luaL_optnumber(L, 2, HUGE_VAL), luaL_optnumber(L, 3, HUGE_VAL), 0, NULL };
   if (!isfinite(o.time_end) && !isfinite(o.dist_end)) return luaL_error(L, "run: give a time or a distance");
   luaL_checktype(L, 4, LUA_TTABLE);
   fePaceOption p = { fe_luaNumber(L, 4, "factor", 1, "run"), fe_luaNumber(L, 4, "rate", 200, "run"), NULL, NULL };
@@ -397,13 +473,58 @@ static int sim_set_speed(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   double v = luaL_checknumber(L, 2);
   if (!isfinite(v)) return luaL_error(L, "speed must be finite");
+  if (h->d.run.speed && h->d.run.speed != &h->ramp)
+    return luaL_error(L, "set_speed: the simulation follows its speed profile; a constant speed needs a "
+                      "simulation made with speed = a number");
+  h->d.run.speed = NULL;   // a ramp ends here
   h->d.speed = v;
   return 0;
+}
+
+/* sim:ramp(t_end, v_end): the speed goes linearly from its present value to v_end at time t_end, then
+   holds (a speed profile against time; set_speed ends it) */
+static int sim_ramp(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  double t1 = luaL_checknumber(L, 2), v1 = luaL_checknumber(L, 3), accel;
+  if (h->d.run.speed && h->d.run.speed != &h->ramp)
+    return luaL_error(L, "ramp: the simulation follows its speed profile already");
+  if (!(t1 > h->d.time) || !isfinite(t1) || !isfinite(v1))
+    return luaL_error(L, "ramp: the end time must be finite and after t = %f s, the speed finite", h->d.time);
+  double v0 = h->d.run.speed ? fe_speedAt(h->d.run.speed, h->d.time, h->d.dist, &accel) : h->d.speed;
+  h->ramp_x[0] = h->d.time, h->ramp_x[1] = t1;
+  h->ramp_v[0] = v0, h->ramp_v[1] = v1;
+  h->ramp = (feSpeed){ 0, 2, h->ramp_x, h->ramp_v };
+  h->d.run.speed = &h->ramp;
+  return 0;
+}
+
+/* sim:derailment() -> nil, or { wheelset, side ("L"/"R"), criterion, value, limit, time, s } of the
+   derailment that stopped the last run */
+static int sim_derailment(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  const feData *d = &h->d;
+  if (!d->derail_kind) return 0;
+  lua_createtable(L, 0, 7);
+  lua_pushstring(L, fe_bodyName(h->m, h->m->wheelset_body[d->derail_wheel / 2])); lua_setfield(L, -2, "wheelset");
+  lua_pushstring(L, d->derail_wheel % 2 ? "R" : "L"); lua_setfield(L, -2, "side");
+  lua_pushstring(L, fe_derail_names[d->derail_kind]); lua_setfield(L, -2, "criterion");
+  lua_pushnumber(L, d->derail_value); lua_setfield(L, -2, "value");
+  lua_pushnumber(L, d->derail_limit); lua_setfield(L, -2, "limit");
+  lua_pushnumber(L, d->time); lua_setfield(L, -2, "time");
+  lua_pushnumber(L, d->run.s_start + d->dist); lua_setfield(L, -2, "s");
+  return 1;
+}
+
+feData *fe_luaSimState(lua_State *L, int i, const feModel **m) {
+  SimHandle *h = check_sim(L, i);
+  *m = h->m;
+  return &h->d;
 }
 
 static int sim_reset(lua_State *L) {
   SimHandle *h = check_sim(L, 1);
   double speed = h->d.speed;
+  if (h->d.run.speed == &h->ramp) h->d.run.speed = NULL, speed = h->ramp_v[0];   // before the ramp
   fe_resetData(h->m, &h->d);
   h->d.speed = speed;
   memset(&h->total, 0, sizeof(h->total));
@@ -420,8 +541,8 @@ void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close },
-    { "modes", sim_modes }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "ramp", sim_ramp }, { "derailment", sim_derailment },
+    { "settle", sim_settle }, { "close", sim_close }, { "modes", sim_modes }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

@@ -11,7 +11,7 @@ Sim.__name = "ferro.Simulation"
 
 local DOFS = { "x", "y", "z", "phi", "chi", "psi" }
 local SIM_FIELDS = util.set { "vehicle", "track", "speed", "dt", "contact", "creep", "mu", "contact_options",
-                              "start", "track_refresh", "hold_speed", "fade_in" }
+                              "start", "track_refresh", "hold_speed", "fade_in", "derailment" }
 
 -- irregularities rise from 0 over the first this many metres of a simulation (smoothstep5 of the
 -- distance run): the vehicle, equilibrated on smooth rails, starts at its static loads
@@ -43,6 +43,41 @@ local function read_speed(t)
     for i = 1, #vs do if vs[i] < 0 then fail("%s: a speed profile against distance cannot reverse (row %d): give it against time", where, i) end end
   end
   return vs[1], { profile_x = xs, profile_v = vs, profile_by_distance = sp.distance ~= nil }
+end
+
+-- derailment = true (the defaults) or { lift = 0.005 (m), nadal = 1.2 (Y/Q) or { angle = 70 (deg), mu = 0.36 },
+-- distance = 2 (m), climb = lateral shift of a wheel over its rail towards the flange (m) }: the run stops
+-- at the first criterion met (false or 0 turns one off)
+local DERAIL_FIELDS = util.set { "lift", "nadal", "distance", "climb" }
+local function read_derailment(t, opts)
+  local dr = t.derailment
+  if dr == nil or dr == false then return end
+  if t.contact == nil then fail("ferro.simulation: 'derailment' needs a wheel-rail contact (contact = ...)") end
+  if dr == true then dr = {} end
+  local where = "ferro.simulation: derailment"
+  if type(dr) ~= "table" then fail("%s: expected true or a table { lift, nadal, distance, climb }", where) end
+  util.check_fields(dr, DERAIL_FIELDS, where)
+  local function num(key, default)
+    if dr[key] == false then return 0 end
+    return util.number(dr, key, where, { default = default, nonneg = true })
+  end
+  local nadal = dr.nadal
+  if type(nadal) == "table" then
+    util.check_fields(nadal, util.set { "angle", "mu" }, where .. ": nadal")
+    local a = util.number(nadal, "angle", where .. ": nadal", { default = 70, positive = true, hint = "flange angle in degrees" })
+    local mu = util.number(nadal, "mu", where .. ": nadal", { default = 0.36, nonneg = true })
+    if a >= 90 then fail("%s: nadal: field 'angle' must be below 90 degrees, got %s", where, tostring(a)) end
+    nadal = core.nadal_limit(math.rad(a), mu)
+    if not (nadal > 0) then fail("%s: nadal: the limit (tan d - mu) / (1 + mu tan d) is %g: no flange angle above atan(mu)", where, nadal) end
+  else
+    nadal = num("nadal", core.nadal_limit(math.rad(70), 0.36))
+  end
+  opts.derail_lift, opts.derail_nadal = num("lift", 0.005), nadal
+  opts.derail_nadal_length = util.number(dr, "distance", where, { default = 2, positive = true, hint = "m" })
+  opts.derail_climb = num("climb", 0)
+  if opts.derail_lift == 0 and opts.derail_nadal == 0 and opts.derail_climb == 0 then
+    fail("%s: every criterion is off", where)
+  end
 end
 
 local simulation = {}
@@ -77,6 +112,7 @@ function simulation.new(t)
     opts.track_s0, opts.track_s1 = info.s0, info.s1
   end
   if profile then for k, val in pairs(profile) do opts[k] = val end end
+  read_derailment(t, opts)
   local ok, h = pcall(core.simulation, model, opts, setup, t.track and t.track._h)
   if not ok then fail("%s", h) end
   local sim = setmetatable({ _h = h, vehicle = v, speed = profile and "profile" or speed, dt = dt, time = 0,
@@ -207,7 +243,7 @@ function Sim:record(t)
   return self
 end
 
-local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet" }
+local RUN_FIELDS = util.set { "time", "distance", "progress", "realtime", "rate", "stream", "commands", "quiet", "ramp_to", "envelope" }
 local STREAM_FIELDS = util.set { "host", "port", "channels", "file" }
 
 -- the paced options of sim:run (realtime = factor, rate, stream = {...}, commands = "stdin" | "udp:PORT")
@@ -256,6 +292,14 @@ function Sim:run(t)
     end
   end
   self._target = { time_end, dist_end }
+  self.derailment = nil
+  if t and t.ramp_to ~= nil then        -- the speed ramps linearly to ramp_to over the run's time
+    if t.time == nil then fail("run: 'ramp_to' ramps the speed over the run's time: give { time = }") end
+    if self.speed == "profile" and not self._ramp then fail("run: 'ramp_to' needs a simulation made with speed = a number, not a profile") end
+    local v1 = util.number(t, "ramp_to", "run", { max = MAX_SPEED, hint = "m/s" })
+    h:ramp(time_end, v1)
+    self._ramp, self.speed = v1, "profile"
+  end
   local progress = t and t.progress
   if progress == nil then progress = core.isatty(2) end
   local paced = t and t.realtime ~= nil and paced_options(self, t)
@@ -265,7 +309,12 @@ function Sim:run(t)
     stats, status, msg, pace = h:run_paced(time_end, dist_end, paced)
     stats.last.realtime = pace
   else
-    stats, status, msg = h:run(time_end, dist_end, progress)
+    if t and t.envelope ~= nil and type(t.envelope) ~= "table" then fail("run: field 'envelope' must be { channels = {...}, window = s }") end
+    if t and t.envelope and t.time == nil then fail("run: 'envelope' windows the run's time: give { time = }") end
+    local env
+    stats, status, msg, env = h:run(time_end, dist_end, progress, t and t.envelope)
+    if env then env.channels, env.window, stats.last.envelope = t.envelope.channels, t.envelope.window or 1, env end
+    self.envelope = env                 -- kept when the run stops early (a derailment)
   end
   self.time, self.distance, _, self.distance_run = h:clock()
   self.stats = stats                  -- every run so far; stats.last: this one
@@ -278,11 +327,43 @@ function Sim:run(t)
   elseif status == "off_track" then
     local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
     error("simulation " .. msg .. where, 2)
+  elseif status == "derailed" then
+    self.derailment = h:derailment()
+    local where = self.recording and ("; output up to there is in " .. self.recording.file) or ""
+    error("simulation " .. msg .. where, 2)
   elseif status == "write_error" then
     error(string.format("%s; the run stopped at t = %.6g s", msg, self.time), 2)
   end
   self._target = nil
+  if self._ramp then self:set_speed(self._ramp) end   -- the ramp done: constant speed from here
   return stats.last
+end
+
+-- sim:set_speed(V): a constant running speed from now on [m/s] (ends a ramp); not with a speed profile
+function Sim:set_speed(V)
+  if not util.finite(V) or math.abs(V) > MAX_SPEED then fail("set_speed: expected a speed in m/s (|V| <= %g), got %s", MAX_SPEED, tostring(V)) end
+  local ok, err = pcall(self._h.set_speed, self._h, V)
+  if not ok then fail("%s", err) end
+  self.speed, self._ramp = V, nil
+  return self
+end
+
+-- sim:snapshot(): a copy of the whole state (bodies, connection and contact states, rail masses, track
+-- position, time, speed); the recorder is not part of it
+function Sim:snapshot()
+  return core.snapshot(self._h)
+end
+
+-- sim:restore(snap): the state of a snapshot of this model put back; the next run goes on from it exactly
+-- as the run after the snapshot did. An error for another model's snapshot
+function Sim:restore(snap)
+  local ok, err = pcall(core.restore, self._h, snap)
+  if not ok then fail("%s", err) end
+  local _, _, _, _, V = self._h:clock()
+  self.time, self.distance, _, self.distance_run = self._h:clock()
+  if self.speed ~= "profile" then self.speed = V; pcall(self._h.set_speed, self._h, V) end
+  self._target = nil
+  return self
 end
 
 -- sim:settle{ time = 30 }: the vehicle settles where it stands on the track (held in place, all DOFs
