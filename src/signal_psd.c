@@ -1,0 +1,62 @@
+/* Spectra (see signal.h): an in-place radix-2 FFT and the one-sided power spectral density by
+   Welch's method (averaged periodograms of overlapping windowed segments), scaled so that the
+   integral of the density is the mean square of a segment (Parseval). */
+#include <math.h>
+#include <string.h>
+
+#include "signal.h"
+
+static int power_of_two(long n) { return n > 0 && (n & (n - 1)) == 0; }
+
+void fe_fft(double *re, double *im, long n, int sign) {
+  for (long i = 1, j = 0; i < n; i++) {          // bit reversal
+    long bit = n >> 1;
+    for (; j & bit; bit >>= 1) j ^= bit;
+    j ^= bit;
+    if (i < j) {
+      double t = re[i]; re[i] = re[j]; re[j] = t;
+      t = im[i]; im[i] = im[j]; im[j] = t;
+    }
+  }
+  for (long len = 2; len <= n; len <<= 1) {
+    long half = len / 2;
+    for (long k = 0; k < half; k++) {
+      double ang = sign * 2 * M_PI * (double)k / (double)len, wr = cos(ang), wi = sin(ang);
+      for (long i = k; i < n; i += len) {
+        long j = i + half;
+        double xr = re[j] * wr - im[j] * wi, xi = re[j] * wi + im[j] * wr;
+        re[j] = re[i] - xr; im[j] = im[i] - xi;
+        re[i] += xr; im[i] += xi;
+      }
+    }
+  }
+}
+
+static double window_value(feWindow win, long i, long n) {
+  return win == FE_WIN_HANN ? 0.5 - 0.5 * cos(2 * M_PI * (double)i / (double)n) : 1;
+}
+
+int fe_welch(const double *x, long n, double fs, long nseg, double overlap, feWindow win, int detrend,
+             double *psd, double *scratch, char *err, size_t errlen) {
+  if (!power_of_two(nseg) || nseg < 2 || nseg > n)
+    return fe_fail(FE_ERROR, err, errlen, "psd: the segment length must be a power of 2 from 2 to the %ld samples, got %ld", n, nseg);
+  if (!(overlap >= 0 && overlap < 1)) return fe_fail(FE_ERROR, err, errlen, "psd: the overlap must lie in [0, 1), got %g", overlap);
+  if (!(fs > 0) || !isfinite(fs)) return fe_fail(FE_ERROR, err, errlen, "psd: the sampling rate must be > 0 Hz, got %g", fs);
+  long hop = nseg - (long)floor(overlap * (double)nseg + 0.5), nf = nseg / 2 + 1;
+  if (hop < 1) hop = 1;
+  long nsegs = (n - nseg) / hop + 1;
+  double *re = scratch, *im = scratch + nseg, wsum2 = 0;
+  for (long i = 0; i < nseg; i++) wsum2 += window_value(win, i, nseg) * window_value(win, i, nseg);
+  memset(psd, 0, sizeof(double) * (size_t)nf);
+  for (long k = 0; k < nsegs; k++) {
+    const double *seg = x + k * hop;
+    double mean = 0;
+    if (detrend) { for (long i = 0; i < nseg; i++) mean += seg[i]; mean /= (double)nseg; }
+    for (long i = 0; i < nseg; i++) { re[i] = (seg[i] - mean) * window_value(win, i, nseg); im[i] = 0; }
+    fe_fft(re, im, nseg, -1);
+    for (long i = 0; i < nf; i++) psd[i] += re[i] * re[i] + im[i] * im[i];
+  }
+  double scale = 1 / ((double)nsegs * fs * wsum2);
+  for (long i = 0; i < nf; i++) psd[i] *= scale * (i == 0 || i == nseg / 2 ? 1 : 2);
+  return FE_OK;
+}
