@@ -11,6 +11,7 @@
 #include "lua_geometry.h"
 #include "lua_model.h"
 #include "lua_profile.h"
+#include "lua_series.h"
 #include "lua_sim.h"
 #include "lua_track.h"
 #include "model.h"
@@ -53,6 +54,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaGeometryRegister(L);
   fe_luaContactRegister(L);
   fe_luaTrackRegister(L);
+  fe_luaSeriesRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

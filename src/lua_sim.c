@@ -232,6 +232,16 @@ static int sim_close_record(lua_State *L) {
   return 0;
 }
 
+/* sim:flush_record() -> the recorder's file name (nil when none): every row taken so far is in the
+   file, which stays open (sim:series reads it back) */
+static int sim_flush_record(lua_State *L) {
+  SimHandle *h = check_sim(L, 1);
+  if (!h->rec.file) return 0;
+  if (fe_recorderFlush(&h->rec) != FE_OK) return luaL_error(L, "%s", h->rec.message);
+  lua_pushstring(L, h->rec.path);
+  return 1;
+}
+
 static void push_stats(lua_State *L, const SimHandle *h, const feRunStats *st) {
   lua_createtable(L, 0, 9);
   lua_pushinteger(L, (lua_Integer)st->steps); lua_setfield(L, -2, "steps");
@@ -411,7 +421,8 @@ void fe_luaSimRegister(lua_State *L) {
   static const luaL_Reg sim_methods[] = {
     { "set", sim_set }, { "get", sim_get }, { "unit", sim_unit }, { "record", sim_record },
     { "close_record", sim_close_record }, { "run", sim_run }, { "run_paced", sim_run_paced }, { "clock", sim_clock },
-    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close }, { NULL, NULL }
+    { "set_speed", sim_set_speed }, { "reset", sim_reset }, { "settle", sim_settle }, { "close", sim_close },
+    { "flush_record", sim_flush_record }, { NULL, NULL }
   };
   fe_luaNewclass(L, SIM_MT, sim_methods, sim_free, sim_tostring);
   lua_pushcfunction(L, l_simulation);

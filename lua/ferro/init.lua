@@ -26,6 +26,9 @@ for kind in pairs(connections.registry) do   -- every type of the engine's regis
 end
 ferro.util = util
 ferro.pretty = require "ferro.pretty"
+local series = require "ferro.series"
+ferro.read = series.read
+ferro.series = series.new
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other

@@ -201,6 +201,7 @@ function Sim:record(t)
     io.stderr:write(rec.warning, "\n")
   end
   self.recording = rec
+  self._recorded_file, self._readback = t.file, nil   -- read back by sim:series
   return self
 end
 
@@ -314,6 +315,32 @@ function Sim:reset()
   self.time, self.distance, _, self.distance_run = self._h:clock()
   self._target = nil
   self:_zero_stats()
+end
+
+-- sim:read() -> the table of what the simulation recorded, read back from its file (flushed first);
+-- sim:series(channel) -> one channel of it. Nothing is kept in memory during the run: the file is
+-- the record. The table read is reused until more rows are recorded.
+function Sim:read()
+  local file = self._recorded_file
+  if not file then fail("series: the simulation records nothing; call sim:record{ file = ..., rate = ... } first") end
+  if not self.closed and self.recording then
+    local ok, err = pcall(self._h.flush_record, self._h)
+    if not ok then fail("series: %s", err) end
+  end
+  local rows = self.closed and -1 or select(1, self.stats.rows)
+  if self._readback and self._readback_rows == rows and self._readback_time == self.time then return self._readback end
+  local ok, r = pcall(require("ferro.series").read, file)
+  if not ok then fail("%s", r) end
+  self._readback, self._readback_rows, self._readback_time = r, rows, self.time
+  return r
+end
+
+function Sim:series(channel)
+  if type(channel) ~= "string" then fail("series: expected a channel name such as \"1.1.1.y\"") end
+  local r = self:read()
+  local ok, s = pcall(r.series, r, channel)
+  if not ok then fail("%s", s) end
+  return s
 end
 
 simulation.Sim = Sim
