@@ -29,6 +29,7 @@ ferro.pretty = require "ferro.pretty"
 local series = require "ferro.series"
 ferro.read = series.read
 ferro.series = series.new
+ferro.assess = require "ferro.assess"
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other
