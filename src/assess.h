@@ -8,7 +8,7 @@
 #include <complex.h>
 
 #include "error.h"
-#include "signal.h"
+#include "signal_proc.h"
 
 typedef enum {
   FE_WEIGHT_WB,           // EN 12299 Wb (vertical, comfort): Q4 = 0.63, Q5 = Q6 = 0.8, K = 0.4

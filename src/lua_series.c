@@ -12,7 +12,7 @@
 #include "lua_series.h"
 #include "lua_util.h"
 #include "series.h"
-#include "signal.h"
+#include "signal_proc.h"
 
 #define TABLE_MT "ferro.Table"
 #define SERIES_MT "ferro.Series"
@@ -522,7 +522,7 @@ static int series_psd(lua_State *L) {
   if (nseg < 2 || nseg > s->n) return luaL_error(L, "psd: field 'nseg' must lie in [2, %d] (the samples), got %d", (int)s->n, (int)nseg);
   long nf = nseg / 2 + 1;
   double *psd = lua_newuserdatauv(L, sizeof(double) * (size_t)nf, 0);
-  double *scratch = lua_newuserdatauv(L, sizeof(double) * (size_t)(3 * nseg), 0);
+  double *scratch = lua_newuserdatauv(L, sizeof(double) * (size_t)(4 * nseg), 0);
   char err[FE_ERRLEN];
   if (fe_welch(values(s), s->n, fs, nseg, overlap, (feWindow)win, detrend, psd, scratch, err, sizeof err) != FE_OK)
     return luaL_error(L, "%s (series '%s')", err, sname(s));

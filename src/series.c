@@ -110,6 +110,42 @@ static int read_header(feTable *t, const char *line, const char *path, char *err
   return status;
 }
 
+/* a decimal number at c (Clinger's fast path: at most 19 digits and a power of ten up to 22, both
+   exact in double, so one division or product rounds correctly); anything else goes to strtod */
+static double parse_number(const char *c, char **end) {
+  static const double pow10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12,
+                                    1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+  const char *p = c;
+  int neg = *p == '-';
+  if (*p == '-' || *p == '+') p++;
+  unsigned long long m = 0;
+  int exp10 = 0;
+  const char *d0 = p;
+  for (; *p >= '0' && *p <= '9'; p++) m = m * 10 + (unsigned)(*p - '0');
+  int digits = (int)(p - d0);
+  if (*p == '.') {
+    const char *f0 = ++p;
+    for (; *p >= '0' && *p <= '9'; p++) m = m * 10 + (unsigned)(*p - '0');
+    exp10 = -(int)(p - f0);
+    digits -= exp10;
+  }
+  int any = digits > 0;   // leading zeros count too: past 19 digits strtod takes over
+  if (!any || digits > 19) return strtod(c, end);
+  if (*p == 'e' || *p == 'E') {
+    const char *q = p + 1;
+    int eneg = *q == '-', e = 0;
+    if (*q == '-' || *q == '+') q++;
+    if (!(*q >= '0' && *q <= '9')) return strtod(c, end);
+    for (; *q >= '0' && *q <= '9' && e < 10000; q++) e = e * 10 + (*q - '0');
+    exp10 += eneg ? -e : e;
+    p = q;
+  }
+  if (m >= (1ULL << 53) || exp10 < -22 || exp10 > 22) return strtod(c, end);
+  *end = (char *)p;
+  double v = exp10 < 0 ? (double)m / pow10[-exp10] : (double)m * pow10[exp10];
+  return neg ? -v : v;
+}
+
 /* one data line into row[0..ncol) */
 static int read_row(const feTable *t, char *line, double *row, const char *path, long lineno,
                     char *err, size_t errlen) {
@@ -119,8 +155,7 @@ static int read_row(const feTable *t, char *line, double *row, const char *path,
     if (*c == ',' || *c == '\n' || *c == '\r' || *c == 0) row[j] = NAN;
     else {
       char *end;
-      errno = 0;
-      row[j] = strtod(c, &end);
+      row[j] = parse_number(c, &end);
       while (*end == ' ' || *end == '\r') end++;
       if (end == c || (*end != ',' && *end != '\n' && *end != 0))
         return fe_fail(FE_ERROR, err, errlen, "read '%s': line %ld, column %d ('%s'): expected a number",

@@ -5,7 +5,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "signal.h"
+#include "signal_proc.h"
 
 static const double complex J = CMPLX(0.0, 1.0);   // the imaginary unit in double
 

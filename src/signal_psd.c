@@ -4,11 +4,18 @@
 #include <math.h>
 #include <string.h>
 
-#include "signal.h"
+#include "signal_proc.h"
 
 static int power_of_two(long n) { return n > 0 && (n & (n - 1)) == 0; }
 
-void fe_fft(double *re, double *im, long n, int sign) {
+void fe_fftTable(double *tw, long n) {
+  for (long k = 0; k < n / 2; k++) {
+    tw[k] = cos(2 * M_PI * (double)k / (double)n);
+    tw[n / 2 + k] = -sin(2 * M_PI * (double)k / (double)n);
+  }
+}
+
+void fe_fft(double *re, double *im, long n, int sign, const double *tw) {
   for (long i = 1, j = 0; i < n; i++) {          // bit reversal
     long bit = n >> 1;
     for (; j & bit; bit >>= 1) j ^= bit;
@@ -21,7 +28,8 @@ void fe_fft(double *re, double *im, long n, int sign) {
   for (long len = 2; len <= n; len <<= 1) {
     long half = len / 2;
     for (long k = 0; k < half; k++) {
-      double ang = sign * 2 * M_PI * (double)k / (double)len, wr = cos(ang), wi = sin(ang);
+      double ang = sign * 2 * M_PI * (double)k / (double)len;
+      double wr = tw ? tw[k * (n / len)] : cos(ang), wi = tw ? -sign * tw[n / 2 + k * (n / len)] : sin(ang);
       for (long i = k; i < n; i += len) {
         long j = i + half;
         double xr = re[j] * wr - im[j] * wi, xi = re[j] * wi + im[j] * wr;
@@ -45,15 +53,16 @@ int fe_welch(const double *x, long n, double fs, long nseg, double overlap, feWi
   long hop = nseg - (long)floor(overlap * (double)nseg + 0.5), nf = nseg / 2 + 1;
   if (hop < 1) hop = 1;
   long nsegs = (n - nseg) / hop + 1;
-  double *re = scratch, *im = scratch + nseg, wsum2 = 0;
-  for (long i = 0; i < nseg; i++) wsum2 += window_value(win, i, nseg) * window_value(win, i, nseg);
+  double *re = scratch, *im = scratch + nseg, *w = scratch + 2 * nseg, *tw = scratch + 3 * nseg, wsum2 = 0;
+  for (long i = 0; i < nseg; i++) { w[i] = window_value(win, i, nseg); wsum2 += w[i] * w[i]; }
+  fe_fftTable(tw, nseg);
   memset(psd, 0, sizeof(double) * (size_t)nf);
   for (long k = 0; k < nsegs; k++) {
     const double *seg = x + k * hop;
     double mean = 0;
     if (detrend) { for (long i = 0; i < nseg; i++) mean += seg[i]; mean /= (double)nseg; }
-    for (long i = 0; i < nseg; i++) { re[i] = (seg[i] - mean) * window_value(win, i, nseg); im[i] = 0; }
-    fe_fft(re, im, nseg, -1);
+    for (long i = 0; i < nseg; i++) { re[i] = (seg[i] - mean) * w[i]; im[i] = 0; }
+    fe_fft(re, im, nseg, -1, tw);
     for (long i = 0; i < nf; i++) psd[i] += re[i] * re[i] + im[i] * im[i];
   }
   double scale = 1 / ((double)nsegs * fs * wsum2);

@@ -3,7 +3,7 @@
    2 m sliding means of EN 14363, the 100 m sliding rms of its stability criterion). */
 #include <math.h>
 
-#include "signal.h"
+#include "signal_proc.h"
 
 int fe_resample(const double *s, const double *x, long n, double s0, double ds, long m, double *out,
                 char *err, size_t errlen) {

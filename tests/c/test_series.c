@@ -94,7 +94,38 @@ static void statistics(void) {
   free(x); free(s); free(sc);
 }
 
+/* numbers read exactly as strtod reads them (the reader's fast path rounds correctly) */
+static void numbers_as_strtod(void) {
+  char path[512];
+  snprintf(path, sizeof path, "%s", tmp("series_num.csv"));
+  FILE *f = fopen(path, "w");
+  fprintf(f, "a,b,c\n");
+  unsigned long long r = 99;
+  double want[3000];
+  int n = 0;
+  for (int i = 0; i < 1000; i++) {
+    r = r * 6364136223846793005ULL + 1442695040888963407ULL;
+    double x = ((double)(r >> 11) / 9007199254740992.0 - 0.5) * pow(10, (int)(r % 40) - 20);
+    char a[64], b[64], c[64];
+    snprintf(a, sizeof a, "%.10g", x); snprintf(b, sizeof b, "%.17g", x); snprintf(c, sizeof c, "%.6f", x);
+    fprintf(f, "%s,%s,%s\n", a, b, c);
+    want[n++] = strtod(a, NULL); want[n++] = strtod(b, NULL); want[n++] = strtod(c, NULL);
+  }
+  fprintf(f, "1e300,-0.0000000000000000000000001234,123456789012345678901234\n");
+  fclose(f);
+  feTable t;
+  CHECK(fe_tableRead(&t, path, err, sizeof err) == FE_OK);
+  int bad = 0;
+  for (int i = 0; i < 1000; i++)
+    for (int j = 0; j < 3; j++) bad += t.col[j][i] != want[3 * i + j];
+  CHECK(bad == 0);
+  CHECK(t.col[0][1000] == 1e300 && t.col[1][1000] == strtod("-0.0000000000000000000000001234", NULL) &&
+        t.col[2][1000] == strtod("123456789012345678901234", NULL));
+  fe_tableFree(&t);
+}
+
 int main(void) {
+  T_RUN(numbers_as_strtod);
   T_RUN(csv_round_trip);
   T_RUN(statistics);
   return t_done();

@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "signal.h"
+#include "signal_proc.h"
 #include "t.h"
 
 static char err[FE_ERRLEN];
@@ -125,7 +125,7 @@ static double uniform(void) { rng ^= rng << 13; rng ^= rng >> 7; rng ^= rng << 1
 static void welch_parseval(void) {
   long n = 4096;
   double *x = malloc(sizeof(double) * (size_t)n), *psd = malloc(sizeof(double) * (size_t)(n / 2 + 1));
-  double *sc = malloc(sizeof(double) * (size_t)(3 * n)), ms = 0, fs = 100;
+  double *sc = malloc(sizeof(double) * (size_t)(4 * n)), ms = 0, fs = 100;
   for (long i = 0; i < n; i++) { x[i] = uniform() - 0.3; ms += x[i] * x[i]; }
   ms /= (double)n;
   CHECK(fe_welch(x, n, fs, n, 0, FE_WIN_BOXCAR, 0, psd, sc, err, sizeof err) == FE_OK);

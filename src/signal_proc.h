@@ -2,8 +2,8 @@
    (Butterworth low-, high- and band-pass of any order by the bilinear transform, and the analog
    weightings of assess.h), applied forwards or forwards-backwards; resampling in distance; sliding
    means and rms over a distance window; Welch's power spectral density. Post-processing only. */
-#ifndef FERRO_SIGNAL_H
-#define FERRO_SIGNAL_H
+#ifndef FERRO_SIGNAL_PROC_H
+#define FERRO_SIGNAL_PROC_H
 
 #include <complex.h>
 #include <stddef.h>
@@ -55,10 +55,12 @@ typedef enum { FE_WIN_HANN, FE_WIN_BOXCAR } feWindow;
 // one-sided power spectral density of x[0..n) sampled at fs by Welch's method: segments of nseg
 // samples (a power of 2, <= n), overlapping by `overlap` (0 <= overlap < 1), each with its mean
 // removed if detrend, windowed; nseg/2 + 1 values at k fs/nseg into psd [unit^2/Hz]. Scaled so that
-// sum(psd) fs/nseg is the mean square of a segment (Parseval). scratch: 2 nseg + nseg/2 doubles
+// sum(psd) fs/nseg is the mean square of a segment (Parseval). scratch: 4 nseg doubles
 int fe_welch(const double *x, long n, double fs, long nseg, double overlap, feWindow win, int detrend,
              double *psd, double *scratch, char *err, size_t errlen);
-// in-place radix-2 FFT of re, im (n a power of 2), sign -1 forward
-void fe_fft(double *re, double *im, long n, int sign);
+// in-place radix-2 FFT of re, im (n a power of 2), sign -1 forward; tw: the table of fe_fftTable
+// for n (NULL: the twiddle factors computed as it goes)
+void fe_fft(double *re, double *im, long n, int sign, const double *tw);
+void fe_fftTable(double *tw, long n);   // cos(2 pi k / n), -sin(2 pi k / n), k < n/2 (n doubles)
 
 #endif
