@@ -414,7 +414,7 @@ static int push_filtered(lua_State *L, const SeriesHandle *s, const feFilter *fl
     double *scratch = lua_newuserdatauv(L, sizeof(double) * (size_t)(s->n + 2 * fe_filterPad(flt, s->n) + 1), 0);
     fe_filterZeroPhase(flt, values(s), v, s->n, 0, scratch);
     lua_pop(L, 1);
-  } else fe_filterApply(flt, values(s), v, s->n);
+  } else fe_filterApplyFrom(flt, values(s), v, s->n);
   return 1;
 }
 

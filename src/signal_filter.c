@@ -142,6 +142,10 @@ void fe_filterApply(const feFilter *f, const double *x, double *y, long n) {
   apply_from(f, x, y, n, 0);
 }
 
+void fe_filterApplyFrom(const feFilter *f, const double *x, double *y, long n) {
+  if (n > 0) apply_from(f, x, y, n, x[0]);
+}
+
 long fe_filterPad(const feFilter *f, long n) {
   long pad = 3 * (2 * (long)f->nsos + 1);
   return pad < n - 1 ? pad : (n > 1 ? n - 1 : 0);

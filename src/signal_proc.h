@@ -36,6 +36,9 @@ int fe_filterAddAnalog(feFilter *f, const double num[3], const double den[3], do
 double complex fe_filterResponse(const feFilter *f, double freq);
 // y = filter(x), zero initial state (y may be x)
 void fe_filterApply(const feFilter *f, const double *x, double *y, long n);
+// the same from the steady state of a constant input x[0], as if x had been x[0] before: a signal's
+// constant part (gravity in a felt acceleration) starts no transient
+void fe_filterApplyFrom(const feFilter *f, const double *x, double *y, long n);
 // forwards then backwards (zero phase, gain |H|^2), the ends extended by odd reflection over
 // `pad` samples (0: 6 samples a section, at most n - 1); scratch holds n + 2 pad doubles
 void fe_filterZeroPhase(const feFilter *f, const double *x, double *y, long n, long pad, double *scratch);

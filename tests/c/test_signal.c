@@ -110,6 +110,13 @@ static void zero_phase(void) {
   fe_filterZeroPhase(&flt, x, y, 400, 0, sc);
   NEAR(y[0], 3.25, 1e-9);
   NEAR(y[399], 3.25, 1e-9);
+  fe_filterApplyFrom(&flt, x, y, 400);   // forwards from the steady state: no transient either
+  NEAR(y[0], 3.25, 1e-9);
+  NEAR(y[199], 3.25, 1e-9);
+  fe_butter(&flt, FE_HIGHPASS, 2, 1, 0, 1000, err, sizeof err);
+  fe_filterApplyFrom(&flt, x, y, 400);   // a high-pass of a constant: 0 from the first sample
+  NEAR(y[0], 0, 1e-12);
+  NEAR(y[399], 0, 1e-12);
 }
 
 static void bad_designs(void) {
