@@ -146,8 +146,19 @@ void fe_filterApplyFrom(const feFilter *f, const double *x, double *y, long n) {
   if (n > 0) apply_from(f, x, y, n, x[0]);
 }
 
+/* the largest pole radius of a section: roots of z^2 + a1 z + a2 */
+static double pole_radius(const feBiquad *b) {
+  double disc = b->a1 * b->a1 - 4 * b->a2;
+  if (disc < 0) return sqrt(b->a2);
+  return fmax(fabs(-b->a1 + sqrt(disc)), fabs(-b->a1 - sqrt(disc))) / 2;
+}
+
 long fe_filterPad(const feFilter *f, long n) {
+  double r = 0;
+  for (int k = 0; k < f->nsos; k++) r = fmax(r, pole_radius(&f->sos[k]));
+  double decay = r > 0 && r < 1 ? 8 / -log(r) : 0;   // 8 time constants of the slowest pole
   long pad = 3 * (2 * (long)f->nsos + 1);
+  if (decay > (double)pad) pad = decay < 1e9 ? (long)ceil(decay) : 1000000000L;
   return pad < n - 1 ? pad : (n > 1 ? n - 1 : 0);
 }
 

@@ -40,9 +40,11 @@ void fe_filterApply(const feFilter *f, const double *x, double *y, long n);
 // constant part (gravity in a felt acceleration) starts no transient
 void fe_filterApplyFrom(const feFilter *f, const double *x, double *y, long n);
 // forwards then backwards (zero phase, gain |H|^2), the ends extended by odd reflection over
-// `pad` samples (0: 6 samples a section, at most n - 1); scratch holds n + 2 pad doubles
+// `pad` samples (0: fe_filterPad's, at most n - 1); scratch holds n + 2 pad doubles
 void fe_filterZeroPhase(const feFilter *f, const double *x, double *y, long n, long pad, double *scratch);
-long fe_filterPad(const feFilter *f, long n);   // the pad fe_filterZeroPhase uses for pad = 0
+// the pad fe_filterZeroPhase uses for pad = 0: 3 (2 sections + 1) samples, or 8 time constants of
+// the slowest pole when longer, at most n - 1
+long fe_filterPad(const feFilter *f, long n);
 
 // x sampled at s[0..n) (increasing), linearly interpolated at s0 + k ds, k = 0..m-1, into out;
 // FE_ERROR when s does not increase

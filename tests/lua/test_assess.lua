@@ -45,6 +45,26 @@ function T.sum_y_and_y_over_q_by_hand(t)
   t.check_error(function() ferro.assess.en14363(path, { lowpas = 20 }) end, "unknown field 'lowpas'")
 end
 
+function T.stability_rms_of_a_hunting_sum_y(t)
+  -- 400 m at 40 m/s, every 0.2 m (200 Hz): the left wheel's Y oscillates at 6 Hz with 8 kN amplitude
+  -- (sum Y = YL - YR = 8 kN sin), the right wheel's stays 0. Band-passed around f0 (found as the
+  -- spectrum's peak) forwards-backwards the sine keeps its amplitude: the 100 m sliding rms is
+  -- 8 kN / sqrt 2
+  local path = t.tmpdir .. "/assess_hunting.csv"
+  local A, f0, V = 8e3, 6, 40
+  write_run(path, 0.2, 2001, V, {
+    { "1.1.1.L.Y [N]", function(s) return A * math.sin(2 * math.pi * f0 * s / V) end },
+    { "1.1.1.L.Q [N]", function() return 60e3 end },
+    { "1.1.1.R.Y [N]", function() return 0 end }, { "1.1.1.R.Q [N]", function() return 60e3 end } })
+  local res = ferro.assess.en14363(path, { lowpass = false })
+  t.near_rel(res:get("s(sumY)", "1.1.1"), A / math.sqrt(2), 0.01, "s(sumY): the rms of the hunting sine")
+  t.near(res.rows[3].limit, (10e3 + 2 * 60e3 / 3) / 2, 1e-6, "stability limit: half of Prud'homme's")
+  local found = res.notes[1]:match("band ([%d.]+) %+%- 2 Hz")
+  t.near(tonumber(found), f0, 200 / 1024, "f0 found at the spectrum's peak, within a bin")
+  local given = ferro.assess.en14363(path, { lowpass = false, f0 = 6 })
+  t.near_rel(given:get("s(sumY)", "1.1.1"), A / math.sqrt(2), 0.005, "with f0 given")
+end
+
 local function sine(fs, T_, f, A, name)
   local x, tt = {}, {}
   for i = 1, math.floor(T_ * fs) do tt[i] = (i - 1) / fs; x[i] = A * math.sin(2 * math.pi * f * tt[i]) end
