@@ -105,7 +105,7 @@ static void zero_phase(void) {
     NEAR(g, e * e, 1e-6);
     NEAR(ph, 0, 1e-6);
   }
-  double x[400], y[400], sc[600];   // a constant passes unchanged to its ends
+  double x[400], y[400], sc[1200];   // a constant passes unchanged to its ends (pad < 400)
   for (int i = 0; i < 400; i++) x[i] = 3.25;
   fe_filterZeroPhase(&flt, x, y, 400, 0, sc);
   NEAR(y[0], 3.25, 1e-9);
