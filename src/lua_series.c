@@ -116,7 +116,7 @@ static int l_read(lua_State *L) {
 /* core.series(values, { time = {...}, s = {...}, name = "x", unit = "m" }) -> a series from Lua lists */
 static int l_series(lua_State *L) {
   luaL_checktype(L, 1, LUA_TTABLE);
-  if (lua_isnoneornil(L, 2)) lua_newtable(L);
+  if (lua_isnoneornil(L, 2)) { lua_settop(L, 1); lua_newtable(L); }
   luaL_checktype(L, 2, LUA_TTABLE);
   long n = (long)luaL_len(L, 1);
   const char *name = fe_luaString(L, 2, "name", "value", "series");

@@ -82,6 +82,19 @@ local function sine(n, fs, f, A)
   return ferro.series(x, { time = tt, name = "x", unit = "m/s2" })
 end
 
+function T.bad_input_named(t)
+  local s = ferro.series({ 1, 2, 3 }, { time = { 0, 0.1, 0.2 } })
+  t.equal(#ferro.series({ 1, 2 }), 2, "a series from a list alone")
+  t.check_error(function() return s + ferro.series({ 1, 2 }) end, "has 3 samples, 'value' 2")
+  t.check_error(function() return s:percentile(120) end, "p must lie in %[0, 100%], got 120")
+  t.check_error(function() return s:slice_distance(0, 1) end, "no distance column")
+  t.check_error(function() return s:weight("Wx") end, "unknown weighting 'Wx'")
+  t.check_error(function() return s:lowpass(2, { ordr = 3 }) end, "unknown field 'ordr'")
+  t.check_error(function() return s:psd { nseg = 1024 } end, "field 'nseg' must lie in %[2, 3%]")
+  t.check_error(function() return ferro.series({ 1, "x" }) end, "value 2 is not a number")
+  t.equal(s[4], nil, "past the end: nil")
+end
+
 function T.filters_on_a_sine(t)
   local fs, f, fc, A = 500, 30, 20, 1.5
   local x = sine(5000, fs, f, A)
