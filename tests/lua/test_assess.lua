@@ -122,4 +122,29 @@ function T.manchester_run_mean_wheel_load(t)
   t.check(w:get("Tgamma mean", "1.1.1.L") >= 0, "wear from the recorded creep forces")
 end
 
+function T.sum_y_in_a_curve_balances_the_uncompensated_acceleration(t)
+  -- the Manchester vehicle settled in a left curve (R = 800 m, cant 60 mm) at 30 m/s: the rails carry
+  -- the whole vehicle's uncompensated force, so the four wheelsets' sum Y (Y_L - Y_R, + to the left)
+  -- add up to -M a_q, a_q = V^2/R cos(phi) - g sin(phi), phi = asin(0.06 / 1.5)
+  local v = ferro.model("manchester1", { contact = "multi-hertz" })
+  local tr = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 }, ferro.straight { length = 10 },
+                           ferro.curve { length = 400, radius = 800, cant = 0.06 } }
+  local V = 30
+  local sim = ferro.simulation { vehicle = v, track = tr, speed = V, contact = "multi-hertz", start = 100 }
+  t.check(sim:settle { time = 30 }.converged, "settled in the curve")
+  local list = { "1.1.1", "1.1.2", "1.2.1", "1.2.2" }
+  sim:record { file = t.tmpdir .. "/assess_curve.csv", rate = 200, channels = { "1.ay" }, contact = list }
+  sim:run { distance = 30 }
+  local M = 0
+  for _, b in ipairs(v.bodies) do M = M + (b.mass or 0) end
+  local phi = math.asin(0.06 / 1.5)
+  local aq = V ^ 2 / 800 * math.cos(phi) - 9.81 * math.sin(phi)
+  local total = 0
+  for _, ws in ipairs(list) do total = total + (sim:series(ws .. ".L.Y") - sim:series(ws .. ".R.Y")):percentile(50) end
+  t.near_rel(total, -M * aq, 5e-3, "sum over the wheelsets of sum Y = -M a_q")
+  local res = ferro.assess.en14363(sim, { f0 = 5 })
+  local last = (sim:series("1.2.2.L.Y") - sim:series("1.2.2.R.Y")):percentile(50)
+  t.near_rel(res:get("(sumY)2m", "1.2.2"), math.abs(last), 5e-3, "(sumY)2m of a steady curving run: |sum Y|")
+end
+
 return T
