@@ -100,6 +100,10 @@ double fe_prudhomme(double Q0, double alpha) { return alpha * (10e3 + 2 * Q0 / 3
 
 double fe_nmv(double ax95, double ay95, double az95) { return 6 * sqrt(ax95 * ax95 + ay95 * ay95 + az95 * az95); }
 
+double fe_nvd(double ax50, double ay50, double az50, double ay95) {
+  return 3 * sqrt(16 * ax50 * ax50 + 4 * ay50 * ay50 + az50 * az50) + 5 * ay95;
+}
+
 double fe_sperling(double rms_b) { return pow(2e4 * rms_b * rms_b, 0.15); }
 
 void fe_tgamma(const double *Fx, const double *xi, const double *Fy, const double *eta, long n, double *out) {

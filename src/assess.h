@@ -36,6 +36,9 @@ double fe_prudhomme(double Q0, double alpha);
 // N_MV = 6 sqrt(ax^2 + ay^2 + az^2) of the 95th percentiles of the 5 s rms of the weighted
 // accelerations [m/s2] (Wd, Wd, Wb)
 double fe_nmv(double ax95, double ay95, double az95);
+// N_VD = 3 sqrt(16 ax50^2 + 4 ay50^2 + az50^2) + 5 ay95, standing comfort from the floor's 50th and
+// 95th percentiles of the 5 s rms (Wd, Wd, Wb)
+double fe_nvd(double ax50, double ay50, double az50, double ay95);
 // Sperling's Wz from the rms of the B-weighted acceleration [m/s2]: (2 * 1e4 rms^2)^0.15
 double fe_sperling(double rms_b);
 

@@ -583,6 +583,10 @@ static int l_nmv(lua_State *L) {
   lua_pushnumber(L, fe_nmv(luaL_checknumber(L, 1), luaL_checknumber(L, 2), luaL_checknumber(L, 3)));
   return 1;
 }
+static int l_nvd(lua_State *L) {
+  lua_pushnumber(L, fe_nvd(luaL_checknumber(L, 1), luaL_checknumber(L, 2), luaL_checknumber(L, 3), luaL_checknumber(L, 4)));
+  return 1;
+}
 static int l_sperling(lua_State *L) { lua_pushnumber(L, fe_sperling(luaL_checknumber(L, 1))); return 1; }
 
 /* core.weight_gain(name, f) -> |W(j 2 pi f)| of the analog weighting */
@@ -619,7 +623,7 @@ void fe_luaSeriesRegister(lua_State *L) {
   lua_pop(L, 1);
   static const luaL_Reg funcs[] = {
     { "read", l_read }, { "series", l_series }, { "tgamma", l_tgamma }, { "rcf", l_rcf }, { "nadal", l_nadal },
-    { "prudhomme", l_prudhomme }, { "nmv", l_nmv }, { "sperling", l_sperling }, { "weight_gain", l_weight_gain },
+    { "prudhomme", l_prudhomme }, { "nmv", l_nmv }, { "nvd", l_nvd }, { "sperling", l_sperling }, { "weight_gain", l_weight_gain },
     { NULL, NULL } };
   luaL_setfuncs(L, funcs, 0);
 }

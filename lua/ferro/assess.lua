@@ -216,18 +216,18 @@ local function accel(r, name, opts, key)
   return column(r, name, "en12299")
 end
 
--- the 95th percentile of the 5 s rms of s through weighting w (first `skip` seconds dropped)
+-- the 95th (and 50th) percentiles of the 5 s rms of s through weighting w (first `skip` seconds dropped)
 local function p95(s, w, skip)
   local ok, ws = pcall(s.weight, s, w)
   if not ok then fail("en12299: %s", ws) end
   if skip > 0 then ws = ws:slice_time(ws:times()[1] + skip) end
   local rms = ws:sliding { over = "time", window = 5, step = 5, rms = true }
   if #rms == 0 then fail("en12299: '%s' covers less than 5 s", s.name) end
-  return rms:percentile(95), #rms
+  return rms:percentile(95), #rms, rms:percentile(50)
 end
 
 -- ferro.assess.en12299(sim | table | path | nil, { body = "1", x = series, y = series, z = series, skip = 0 })
--- -> N_MV from the floor accelerations of body (channels <body>.ax, .ay, .az, or the series given)
+-- -> N_MV (mean comfort) and N_VD (standing) from the floor accelerations of body (channels <body>.ax, .ay, .az, or the series given)
 function assess.en12299(src, opts)
   opts = opts or {}
   util.check_fields(opts, util.set { "body", "x", "y", "z", "skip" }, "en12299")
@@ -237,14 +237,15 @@ function assess.en12299(src, opts)
   local ax, ay, az = accel(r, body .. ".ax", opts, "x"), accel(r, body .. ".ay", opts, "y"), accel(r, body .. ".az", opts, "z")
   if not (ax and ay and az) then fail("en12299: give a source with %s.ax, .ay, .az recorded, or x, y, z series", body) end
   local res = result("EN 12299 mean comfort (simplified method)")
-  local x95, nx = p95(ax, "Wd", skip)
-  local y95 = p95(ay, "Wd", skip)
-  local z95 = p95(az, "Wb", skip)
+  local x95, nx, x50 = p95(ax, "Wd", skip)
+  local y95, _, y50 = p95(ay, "Wd", skip)
+  local z95, _, z50 = p95(az, "Wb", skip)
   res:add("aXP95 (Wd)", body, x95, nil, "m/s2")
   res:add("aYP95 (Wd)", body, y95, nil, "m/s2")
   res:add("aZP95 (Wb)", body, z95, nil, "m/s2")
   local n = core.nmv(x95, y95, z95)
   res:add("N_MV", body, n, nil, "-")
+  res:add("N_VD", body, core.nvd(x50, y50, z50, y95), nil, "-")
   local scale = n < 1 and "very comfortable" or n < 2 and "comfortable" or n < 4 and "medium" or n < 5 and "uncomfortable"
                 or "very uncomfortable"
   res.notes[#res.notes + 1] = string.format("95th percentiles of %d windows of 5 s; N_MV %.3g: %s", nx, n, scale)

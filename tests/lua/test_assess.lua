@@ -81,6 +81,8 @@ function T.comfort_of_sines_in_closed_form(t)
   t.near_rel(res:get("aZP95 (Wb)"), az, 2e-3, "5 s rms of the Wb-weighted 5 Hz sine")
   t.near_rel(res:get("N_MV"), 6 * math.sqrt(ax ^ 2 + ay ^ 2 + az ^ 2), 2e-3, "N_MV = 6 sqrt(ax^2 + ay^2 + az^2)")
   t.near(ax, 0.5 * 1.0110 / math.sqrt(2), 1e-4, "Wd at 1 Hz is the tabulated 1.0110")
+  -- every window alike: the 50th percentiles equal the 95th
+  t.near_rel(res:get("N_VD"), 3 * math.sqrt(16 * ax ^ 2 + 4 * ay ^ 2 + az ^ 2) + 5 * ay, 2e-3, "N_VD")
   local wz = ferro.assess.sperling(sine(fs, 60, 1, 0.5, "z"), "vertical", { skip = 10 })
   t.near(wz, 2.6093, 3e-3, "Wz of a 0.5 m/s2 sine at 1 Hz")
   wz = ferro.assess.sperling(sine(fs, 60, 5, 0.5, "z"), "vertical", { skip = 10 })
