@@ -441,7 +441,16 @@ static int series_weight(lua_State *L) {
   const char *w = luaL_checkstring(L, 2);
   int k = 0;
   while (fe_weight_names[k] && strcmp(fe_weight_names[k], w)) k++;
-  if (!fe_weight_names[k]) return luaL_error(L, "weight: unknown weighting '%s' (Wb, Wc, Wd, Wk, Wb_iso, Bz, By)", w);
+  if (!fe_weight_names[k]) {
+    luaL_Buffer b;
+    luaL_buffinit(L, &b);
+    for (int i = 0; fe_weight_names[i]; i++) {
+      if (i) luaL_addstring(&b, ", ");
+      luaL_addstring(&b, fe_weight_names[i]);
+    }
+    luaL_pushresult(&b);
+    return luaL_error(L, "weight: unknown weighting '%s' (one of %s)", w, lua_tostring(L, -1));
+  }
   feFilter flt;
   char err[FE_ERRLEN];
   if (fe_weightFilter(&flt, (feWeight)k, sampling_rate(L, s, lua_istable(L, 3) ? 3 : 0), err, sizeof err) != FE_OK)
@@ -576,7 +585,8 @@ static int l_rcf(lua_State *L) {
   return 1;
 }
 
-/* core.limits{...}: nadal(angle, mu), prudhomme(Q0, alpha), nmv(ax, ay, az), sperling(rms) */
+/* core.nadal(angle, mu), core.prudhomme(Q0, alpha), core.nmv(ax, ay, az), core.nvd(ax50, ay50, az50,
+   ay95), core.sperling(rms): the formulas of assess.h */
 static int l_nadal(lua_State *L) { lua_pushnumber(L, fe_nadal(luaL_checknumber(L, 1), luaL_checknumber(L, 2))); return 1; }
 static int l_prudhomme(lua_State *L) { lua_pushnumber(L, fe_prudhomme(luaL_checknumber(L, 1), luaL_optnumber(L, 2, 1))); return 1; }
 static int l_nmv(lua_State *L) {
@@ -626,4 +636,6 @@ void fe_luaSeriesRegister(lua_State *L) {
     { "prudhomme", l_prudhomme }, { "nmv", l_nmv }, { "nvd", l_nvd }, { "sperling", l_sperling }, { "weight_gain", l_weight_gain },
     { NULL, NULL } };
   luaL_setfuncs(L, funcs, 0);
+  fe_luaPushnames(L, fe_weight_names);
+  lua_setfield(L, -2, "weightings");           // core.weightings: the names s:weight takes
 }
