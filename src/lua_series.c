@@ -489,24 +489,15 @@ static int series_sliding(lua_State *L) {
   if (!x) return luaL_error(L, "sliding: series '%s' has no %s column", sname(s), over[by_time]);
   long m = fe_slidingCount(x, s->n, L_, step);
   double dummy, *t = &dummy, *sd = by_time ? NULL : &dummy, *v;
-  push_derived(L, m, &t, &sd, &v, lua_pushfstring(L, "%s (%s %f m)", sname(s), rms ? "sliding rms" : "sliding mean", L_),
+  push_derived(L, m, &t, &sd, &v, lua_pushfstring(L, "%s (%s %f %s)", sname(s), rms ? "sliding rms" : "sliding mean", L_, by_time ? "s" : "m"),
                s->t->unit[s->col]);
   char err[FE_ERRLEN];
   double *centre = by_time ? t : sd;
   if (fe_sliding(x, values(s), s->n, L_, step, rms, centre, v, err, sizeof err) != FE_OK)
     return luaL_error(L, "%s (series '%s')", err, sname(s));
-  if (!by_time) {   // the time at each centre, when the distance increases strictly
-    const double *tt = times(s);
-    int strict = tt && s->n > 1;
-    for (long i = 1; strict && i < s->n; i++) strict = x[i] > x[i - 1];
+  if (!by_time) {   // the time at each centre (NaN where the distance does not increase strictly)
     for (long k = 0; k < m; k++) t[k] = (double)NAN;
-    if (strict) {
-      long j = 0;
-      for (long k = 0; k < m; k++) {
-        while (j < s->n - 2 && x[j + 1] < centre[k]) j++;
-        t[k] = tt[j] + (centre[k] - x[j]) / (x[j + 1] - x[j]) * (tt[j + 1] - tt[j]);
-      }
-    }
+    if (times(s) && m > 0) fe_resample(x, times(s), s->n, centre[0], step, m, t, err, sizeof err);
   }
   return 1;
 }
