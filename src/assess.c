@@ -104,6 +104,10 @@ double fe_nvd(double ax50, double ay50, double az50, double ay95) {
   return 3 * sqrt(16 * ax50 * ax50 + 4 * ay50 * ay50 + az50 * az50) + 5 * ay95;
 }
 
+double fe_nva(double az95, double ayA95, double azA95, double axD95) {
+  return 4 * az95 + 2 * sqrt(ayA95 * ayA95 + azA95 * azA95) + 4 * axD95;
+}
+
 double fe_sperling(double rms_b) { return pow(2e4 * rms_b * rms_b, 0.15); }
 
 void fe_tgamma(const double *Fx, const double *xi, const double *Fy, const double *eta, long n, double *out) {

@@ -39,6 +39,9 @@ double fe_nmv(double ax95, double ay95, double az95);
 // N_VD = 3 sqrt(16 ax50^2 + 4 ay50^2 + az50^2) + 5 ay95, standing comfort from the floor's 50th and
 // 95th percentiles of the 5 s rms (Wd, Wd, Wb)
 double fe_nvd(double ax50, double ay50, double az50, double ay95);
+// N_VA = 4 az95 + 2 sqrt(ayA95^2 + azA95^2) + 4 axD95, seated comfort: floor vertical (Wb), seat pan
+// lateral (Wd) and vertical (Wb), seat back longitudinal (Wc), 95th percentiles of the 5 s rms
+double fe_nva(double az95, double ayA95, double azA95, double axD95);
 // Sperling's Wz from the rms of the B-weighted acceleration [m/s2]: (2 * 1e4 rms^2)^0.15
 double fe_sperling(double rms_b);
 

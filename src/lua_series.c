@@ -577,7 +577,7 @@ static int l_rcf(lua_State *L) {
 }
 
 /* core.nadal(angle, mu), core.prudhomme(Q0, alpha), core.nmv(ax, ay, az), core.nvd(ax50, ay50, az50,
-   ay95), core.sperling(rms): the formulas of assess.h */
+   ay95), core.nva(az95, ayA95, azA95, axD95), core.sperling(rms): the formulas of assess.h */
 static int l_nadal(lua_State *L) { lua_pushnumber(L, fe_nadal(luaL_checknumber(L, 1), luaL_checknumber(L, 2))); return 1; }
 static int l_prudhomme(lua_State *L) { lua_pushnumber(L, fe_prudhomme(luaL_checknumber(L, 1), luaL_optnumber(L, 2, 1))); return 1; }
 static int l_nmv(lua_State *L) {
@@ -586,6 +586,10 @@ static int l_nmv(lua_State *L) {
 }
 static int l_nvd(lua_State *L) {
   lua_pushnumber(L, fe_nvd(luaL_checknumber(L, 1), luaL_checknumber(L, 2), luaL_checknumber(L, 3), luaL_checknumber(L, 4)));
+  return 1;
+}
+static int l_nva(lua_State *L) {
+  lua_pushnumber(L, fe_nva(luaL_checknumber(L, 1), luaL_checknumber(L, 2), luaL_checknumber(L, 3), luaL_checknumber(L, 4)));
   return 1;
 }
 static int l_sperling(lua_State *L) { lua_pushnumber(L, fe_sperling(luaL_checknumber(L, 1))); return 1; }
@@ -624,7 +628,7 @@ void fe_luaSeriesRegister(lua_State *L) {
   lua_pop(L, 1);
   static const luaL_Reg funcs[] = {
     { "read", l_read }, { "series", l_series }, { "tgamma", l_tgamma }, { "rcf", l_rcf }, { "nadal", l_nadal },
-    { "prudhomme", l_prudhomme }, { "nmv", l_nmv }, { "nvd", l_nvd }, { "sperling", l_sperling }, { "weight_gain", l_weight_gain },
+    { "prudhomme", l_prudhomme }, { "nmv", l_nmv }, { "nvd", l_nvd }, { "nva", l_nva }, { "sperling", l_sperling }, { "weight_gain", l_weight_gain },
     { NULL, NULL } };
   luaL_setfuncs(L, funcs, 0);
   fe_luaPushnames(L, fe_weight_names);

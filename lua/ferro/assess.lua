@@ -226,11 +226,12 @@ local function p95(s, w, skip)
   return rms:percentile(95), #rms, rms:percentile(50)
 end
 
--- ferro.assess.en12299(sim | table | path | nil, { body = "1", x = series, y = series, z = series, skip = 0 })
+-- ferro.assess.en12299(sim | table | path | nil, { body = "1", x = series, y = series, z = series, skip = 0,
+--   seat_y, seat_z, back_x = series (seated comfort N_VA) })
 -- -> N_MV (mean comfort) and N_VD (standing) from the floor accelerations of body (channels <body>.ax, .ay, .az, or the series given)
 function assess.en12299(src, opts)
   opts = opts or {}
-  util.check_fields(opts, util.set { "body", "x", "y", "z", "skip" }, "en12299")
+  util.check_fields(opts, util.set { "body", "x", "y", "z", "skip", "seat_y", "seat_z", "back_x" }, "en12299")
   local skip = util.number(opts, "skip", "en12299", { default = 0, nonneg = true, hint = "s" })
   local r = src and table_of(src, "en12299") or nil
   local body = opts.body or "1"
@@ -246,6 +247,11 @@ function assess.en12299(src, opts)
   local n = core.nmv(x95, y95, z95)
   res:add("N_MV", body, n, nil, "-")
   res:add("N_VD", body, core.nvd(x50, y50, z50, y95), nil, "-")
+  if opts.seat_y or opts.seat_z or opts.back_x then   -- seated: seat pan (Wd, Wb), seat back (Wc)
+    local sy, sz, bx = accel(nil, nil, opts, "seat_y"), accel(nil, nil, opts, "seat_z"), accel(nil, nil, opts, "back_x")
+    if not (sy and sz and bx) then fail("en12299: N_VA needs the three series seat_y, seat_z and back_x") end
+    res:add("N_VA", body, core.nva(z95, p95(sy, "Wd", skip), p95(sz, "Wb", skip), p95(bx, "Wc", skip)), nil, "-")
+  end
   local scale = n < 1 and "very comfortable" or n < 2 and "comfortable" or n < 4 and "medium" or n < 5 and "uncomfortable"
                 or "very uncomfortable"
   res.notes[#res.notes + 1] = string.format("95th percentiles of %d windows of 5 s; N_MV %.3g: %s", nx, n, scale)

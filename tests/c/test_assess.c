@@ -66,6 +66,7 @@ static void limits_and_indices(void) {
   NEAR(fe_prudhomme(112.5e3, 0.85), 72.25e3, 1); // P0 = 225 kN, freight
   NEAR(fe_nmv(0.1, 0.2, 0.3), 2.2450, 1e-4);
   NEAR(fe_nvd(0.1, 0.2, 0.3, 0.25), 3 * sqrt(0.41) + 1.25, 1e-12);   // 3.170937
+  NEAR(fe_nva(0.3, 0.3, 0.4, 0.1), 1.2 + 1.0 + 0.4, 1e-12);           // 4 0.3 + 2 0.5 + 4 0.1
   // a single sine a [m/s2] peak at f: Wz = (2e4 (a |B_z(f)| / sqrt 2)^2)^0.15
   NEAR(fe_sperling(0.5 * cabs(fe_weightResponse(FE_WEIGHT_BZ, 1)) / sqrt(2)), 2.6093, 2e-4);
   NEAR(fe_sperling(0.5 * cabs(fe_weightResponse(FE_WEIGHT_BZ, 5)) / sqrt(2)), 3.0387, 2e-4);
