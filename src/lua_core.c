@@ -18,6 +18,7 @@
 #include "lua_geometry.h"
 #include "lua_model.h"
 #include "lua_profile.h"
+#include "lua_series.h"
 #include "lua_sim.h"
 #include "lua_snapshot.h"
 #include "lua_track.h"
@@ -86,6 +87,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaSnapshotRegister(L);
   fe_luaEnvelopeRegister(L);
   fe_luaContactTableRegister(L);
+  fe_luaSeriesRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

@@ -35,6 +35,10 @@ ferro.help = require "ferro.help"
 ferro.bifurcation = require "ferro.bifurcation"       -- nonlinear critical speed: ramp, ladder, diagrams
 ferro.nonlinear_critical_speed = ferro.bifurcation.critical_speed
 ferro.contact_table = require "ferro.contact_table"   -- pre-computed contact tables: read, write
+local series = require "ferro.series"
+ferro.read = series.read
+ferro.series = series.new
+ferro.assess = require "ferro.assess"
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs
 -- no code (ferro.datafile); every field is checked as the DSL checks it. Profiles read from other
