@@ -81,11 +81,20 @@ int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *
                            const char *name, char *err, size_t errlen) {
   memset(p, 0, sizeof *p);
   if (n < MIN_POINTS) return fail(err, errlen, "%s: %d points, need at least %d", name, n, MIN_POINTS);
+  if (n > FE_PROFILE_POINTS_MAX)
+    return fail(err, errlen, "%s: %d points, at most %d", name, n, FE_PROFILE_POINTS_MAX);
   for (int i = 0; i < n; i++) {
     if (!isfinite(y[i]) || !isfinite(z[i])) return fail(err, errlen, "%s: point %d is not finite", name, i + 1);
     if (i && !(y[i] > y[i - 1]))
       return fail(err, errlen, "%s: lateral coordinate not increasing at point %d", name, i + 1);
   }
+  if (y[n - 1] - y[0] > FE_PROFILE_WIDTH_MAX)
+    return fail(err, errlen, "%s: %g m wide (y from %g to %g m), at most %g m (coordinates in mm read as metres?)",
+                name, y[n - 1] - y[0], y[0], y[n - 1], FE_PROFILE_WIDTH_MAX);
+  for (int i = 0; i < n; i++)
+    if (fabs(y[i]) > FE_PROFILE_COORD_MAX || fabs(z[i]) > FE_PROFILE_COORD_MAX)
+      return fail(err, errlen, "%s: point %d (y = %g m, z = %g m) is more than %g m from the origin "
+                  "(coordinates in mm read as metres?)", name, i + 1, y[i], z[i], FE_PROFILE_COORD_MAX);
   double *buf = malloc(sizeof(double) * 4 * (size_t)n);
   if (!buf) return fail(err, errlen, "%s: out of memory", name);
   p->y = buf;
@@ -415,6 +424,8 @@ static int read_points(FILE *f, const char *path, rawpts *r, double *unit, int *
     double a, b;
     if (parse_point(line, &a, &b, msg, sizeof msg)) return fail(err, errlen, "%s:%d: %s", path, ln, msg);
     if (!isfinite(a) || !isfinite(b)) return fail(err, errlen, "%s:%d: not a finite number", path, ln);
+    if (r->n >= FE_PROFILE_POINTS_MAX)
+      return fail(err, errlen, "%s:%d: more than %d points", path, ln, FE_PROFILE_POINTS_MAX);
     if (raw_push(r, a, b, ln)) return fail(err, errlen, "%s: out of memory", path);
   }
   return 0;

@@ -8,6 +8,12 @@
 
 enum { FE_RAIL = 0, FE_WHEEL = 1 };
 
+/* Limits of a profile (a wheel or rail profile is about 0.15 m wide; a file in mm read as metres
+   is 1000 times that): the cost of a contact geometry grows with the width. */
+#define FE_PROFILE_WIDTH_MAX 1.0       /* lateral extent y_max - y_min [m] */
+#define FE_PROFILE_COORD_MAX 2.0       /* |y| and |z| of every point [m] */
+#define FE_PROFILE_POINTS_MAX 100000   /* points of a profile (0.01 mm steps over 1 m) */
+
 /* A profile. Wheel: z is the height of the running surface above the tape-circle point (z = 0 at y = 0),
    so the flange (on the y < 0 side) has z < 0 and the rolling radius at y is r0 - z(y).
    Rail: z is the height of the head surface, the origin is wherever the builder or file puts it
