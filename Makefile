@@ -111,12 +111,19 @@ fuzz:
 	    || { tail -60 build-fuzz/fuzz_$$f.log; exit 1; }; \
 	  grep -E "stat::number_of_executed_units|cov:" build-fuzz/fuzz_$$f.log | tail -2; done
 
+FUZZERS   += model
 fuzzers: $(FUZZERS:%=$(BUILD)/fuzz/fuzz_%)
 
 $(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(CORE_OBJ) | $(BUILD)
 	@mkdir -p $(BUILD)/fuzz
 	@echo "CC $<"
 	$(Q)$(CC) $(CFLAGS) -fsanitize=fuzzer -Isrc $< $(CORE_OBJ) -o $@ $(LDLIBS) -llapack
+
+# the model-file loader runs in Lua: this harness links the binding and Lua as the ferro binary does
+$(BUILD)/fuzz/fuzz_model: tests/fuzz/fuzz_model.c tests/fuzz/fuzz_util.h $(BIND_OBJ) $(CORE_OBJ) | $(BUILD)
+	@mkdir -p $(BUILD)/fuzz
+	@echo "CC $<"
+	$(Q)$(CC) $(CFLAGS) $(LUA_CFLAGS) -fsanitize=fuzzer -Isrc $< $(BIND_OBJ) $(CORE_OBJ) -o $@ $(LUA_LIBS) $(LDLIBS) -llapack
 
 clean:
 	rm -rf build build-asan build-fuzz ferro ferro.so

@@ -5,6 +5,7 @@ local datafile = {}
 
 datafile.MAX_BYTES = 256 * 1024 * 1024   -- a 256-car train saves to a few MB
 datafile.MAX_DEPTH = 64
+local CHUNK = 1024 * 1024                -- bytes read at a time
 
 local find, sub, byte, char = string.find, string.sub, string.byte, string.char
 
@@ -212,17 +213,26 @@ end
 function datafile.read(path)
   local f, msg = io.open(path, "rb")
   if not f then return nil, msg end
-  local text, rerr = f:read(datafile.MAX_BYTES + 1)
-  f:close()
-  if text == nil and rerr then
-    if rerr:find("directory") then return nil, path .. ": is a directory, not a model file" end
-    return nil, path .. ": " .. rerr
+  -- in pieces of at most 1 MiB: f:read(n) allocates n bytes at once, 256 MB for a small file
+  local parts, size = {}, 0
+  while size <= datafile.MAX_BYTES do
+    local piece, rerr = f:read(math.min(CHUNK, datafile.MAX_BYTES + 1 - size))
+    if piece == nil then
+      if rerr then
+        f:close()
+        if rerr:find("directory") then return nil, path .. ": is a directory, not a model file" end
+        return nil, path .. ": " .. rerr
+      end
+      break
+    end
+    parts[#parts + 1] = piece
+    size = size + #piece
   end
-  text = text or ""
-  if #text > datafile.MAX_BYTES then
+  f:close()
+  if size > datafile.MAX_BYTES then
     return nil, string.format("%s: larger than %d MB: not a model file", path, datafile.MAX_BYTES // (1024 * 1024))
   end
-  return text
+  return table.concat(parts)
 end
 
 -- datafile.load(path) -> the data of a model file, or raises with the file and line named
