@@ -229,6 +229,9 @@ int fe_compile(feModel *m, const feBodySpec *body, int nbody, const feConnSpec *
                const feOption *opt, char *err, size_t errlen) {
   memset(m, 0, sizeof(*m));
   if (nbody < 2) return fail(err, errlen, "a vehicle needs at least one body besides the track");
+  if (nbody - 1 > FE_BODY_MAX)
+    return fail(err, errlen, "%d bodies, at most %d (besides the track)", nbody - 1, FE_BODY_MAX);
+  if (nconn < 0 || nconn > FE_CONN_MAX) return fail(err, errlen, "%d connections, at most %d", nconn, FE_CONN_MAX);
   for (int i = 0; i < nbody; i++)
     if (check_body(body, i, nbody, err, errlen)) return FE_ERROR;
   for (int i = 0; i < nconn; i++)

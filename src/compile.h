@@ -26,6 +26,8 @@ typedef struct {
   double par[FE_NPAR];    // type parameters
 } feConnSpec;
 
+#define FE_BODY_MAX 100000    // bodies of a model besides the track (a train of 14 000 cars)
+#define FE_CONN_MAX 1000000   // connections of a model
 #define FE_DT_MAX 0.1   // largest time step accepted [s] (the explicit scheme is stable to about 1e-3 s)
 
 void fe_defaultOption(feOption *opt);

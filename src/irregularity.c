@@ -79,6 +79,7 @@ int fe_irrMake(feIrregularity *irr, int n, const double *s, const double *v, int
                 char *err, size_t errlen) {
   memset(irr, 0, sizeof *irr);
   if (n < 2) return fail(err, errlen, "irregularities: %d samples, at least 2 needed", n);
+  if (n > FE_IRR_SAMPLES_MAX) return fail(err, errlen, "irregularities: %d samples, at most %d", n, FE_IRR_SAMPLES_MAX);
   if (columns != FE_IRR_COLS_COMBINED && columns != FE_IRR_COLS_RAILS)
     return fail(err, errlen, "irregularities: unknown column layout %d", columns);
   for (int i = 0; i < n; i++) {
@@ -219,6 +220,8 @@ static int read_rows(FILE *f, const char *path, const feIrrOptions *o, int *colu
                   x[0], r->s[r->n - 1]);
     double scale = *unit == FE_IRR_UNIT_MM ? 1e-3 : 1;
     for (int c = 1; c < 5; c++) x[c] *= scale;
+    if (r->n >= FE_IRR_SAMPLES_MAX)
+      return fail(err, errlen, "%s:%d: more than %d data lines", path, line, FE_IRR_SAMPLES_MAX);
     if (push_row(r, x)) return fail(err, errlen, "%s: out of memory", path);
   }
   if (r->n < 2) return fail(err, errlen, "%s: %d data lines, at least 2 needed", path, r->n);

@@ -13,6 +13,11 @@
 #include <stddef.h>
 
 typedef enum { FE_IRR_ALIGN, FE_IRR_LEVEL, FE_IRR_CROSS, FE_IRR_GAUGE, FE_IRR_NCHAN } feIrrChannel;
+
+/* Limits of an irregularity: samples of a table (rows of a file, points of a synthesis, and the
+   synthesis' FFT grid), 1000 km at the usual 0.25 m; the longest wavelength synthesised. */
+#define FE_IRR_SAMPLES_MAX 4000000
+#define FE_IRR_LAMBDA_MAX 1000.0   /* [m] (track irregularity spectra end at 150-300 m) */
 typedef enum { FE_IRR_COLS_NONE, FE_IRR_COLS_COMBINED, FE_IRR_COLS_RAILS } feIrrColumns;
 typedef enum { FE_IRR_UNIT_NONE, FE_IRR_UNIT_M, FE_IRR_UNIT_MM } feIrrUnit;
 

@@ -142,8 +142,14 @@ static int check_synth(const feIrrSynth *sy, double lmin, double lmax, double ds
   if (!(ds > 0) || !(ds < lmin / 2))
     return fail(err, errlen, "irregularity synthesis: ds = %g m must be below lambda_min / 2 = %g m",
                 ds, lmin / 2);
-  if (sy->length / ds > 1e8)
-    return fail(err, errlen, "irregularity synthesis: %g samples is too many", sy->length / ds);
+  if (lmax > FE_IRR_LAMBDA_MAX)
+    return fail(err, errlen, "irregularity synthesis: lambda_max = %g m, at most %g m", lmax, FE_IRR_LAMBDA_MAX);
+  if (sy->length / ds + 1 > FE_IRR_SAMPLES_MAX)
+    return fail(err, errlen, "irregularity synthesis: length %g m at ds = %g m is %.4g samples, at most %d "
+                "(a shorter length or a coarser step)", sy->length, ds, sy->length / ds + 1, FE_IRR_SAMPLES_MAX);
+  if (8 * lmax / ds > FE_IRR_SAMPLES_MAX)
+    return fail(err, errlen, "irregularity synthesis: lambda_max = %g m at ds = %g m needs %.4g samples, at most %d",
+                lmax, ds, 8 * lmax / ds, FE_IRR_SAMPLES_MAX);
   return FE_OK;
 }
 

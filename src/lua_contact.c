@@ -152,8 +152,9 @@ static void push_wheel(lua_State *L, const feWheelResult *r) {
    -> { z, phi, omega, iterations, left = {...}, right = {...} } */
 static int contact_solve(lua_State *L) {
   const feContact *c = fe_luaCheckcontact(L, 1);
-  int w = (int)luaL_checkinteger(L, 2) - 1;
-  luaL_argcheck(L, w >= 0 && w < c->nwheelset, 2, "wheelset index");
+  lua_Integer wi = luaL_checkinteger(L, 2);   // range-checked before the conversion to int
+  luaL_argcheck(L, wi >= 1 && wi <= c->nwheelset, 2, "wheelset index");
+  int w = (int)wi - 1;
   luaL_checktype(L, 3, LUA_TTABLE);
   feSolveSpec s = { fe_luaNumber(L, 3, "y", 0, "solve"), fe_luaNumber(L, 3, "yaw", 0, "solve"), fe_luaNumber(L, 3, "load", 0, "solve"),
                     fe_luaNumber(L, 3, "speed", 0, "solve"), fe_luaNumber(L, 3, "r0", 0.46, "solve"), 0, 0, 0, 0, FE_LEFT };

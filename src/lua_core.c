@@ -16,6 +16,11 @@
 #include "model.h"
 #include "run.h"
 #include "savefile.h"
+#include "compile.h"
+#include "irregularity.h"
+#include "output.h"
+#include "profile.h"
+#include "track.h"
 
 static int l_isatty(lua_State *L) {
   lua_pushboolean(L, isatty((int)luaL_optinteger(L, 1, 2)));
@@ -43,9 +48,28 @@ static int l_save_file(lua_State *L) {
   return 0;
 }
 
+/* core.limits() -> the sizes the engine accepts at most (compile.h, profile.h, irregularity.h,
+   track.h, output.h) */
+static int l_limits(lua_State *L) {
+  static const struct { const char *key; double value; } lim[] = {
+    { "bodies", FE_BODY_MAX }, { "connections", FE_CONN_MAX }, { "dt_max", FE_DT_MAX },
+    { "profile_width", FE_PROFILE_WIDTH_MAX }, { "profile_coord", FE_PROFILE_COORD_MAX },
+    { "profile_points", FE_PROFILE_POINTS_MAX }, { "irregularity_samples", FE_IRR_SAMPLES_MAX },
+    { "irregularity_wavelength", FE_IRR_LAMBDA_MAX }, { "track_rows", FE_TRACK_ROWS_MAX },
+    { "record_channels", FE_REC_CHANNELS_MAX }, { "record_interval_min", FE_REC_INTERVAL_MIN },
+  };
+  lua_createtable(L, 0, (int)(sizeof lim / sizeof lim[0]));
+  for (size_t i = 0; i < sizeof lim / sizeof lim[0]; i++) {
+    if (lim[i].value == (double)(lua_Integer)lim[i].value) lua_pushinteger(L, (lua_Integer)lim[i].value);
+    else lua_pushnumber(L, lim[i].value);
+    lua_setfield(L, -2, lim[i].key);
+  }
+  return 1;
+}
+
 int luaopen_ferro_core(lua_State *L) {
   static const luaL_Reg funcs[] = { { "isatty", l_isatty }, { "clock", l_clock }, { "state_bytes", l_state_bytes },
-                                    { "save_file", l_save_file }, { NULL, NULL } };
+                                    { "save_file", l_save_file }, { "limits", l_limits }, { NULL, NULL } };
   luaL_newlib(L, funcs);
   fe_luaModelRegister(L);
   fe_luaSimRegister(L);

@@ -180,8 +180,9 @@ static int geo_conicity(lua_State *L) {
 static int geo_gaps(lua_State *L) {
   GeoHandle *h = check_geo(L, 1);
   int side = luaL_checkinteger(L, 2) ? 1 : 0;
-  int n = (int)luaL_checkinteger(L, 8);
-  luaL_argcheck(L, n > 0 && n <= 100000, 8, "strip count");
+  lua_Integer ni = luaL_checkinteger(L, 8);   // range-checked before the conversion to int
+  luaL_argcheck(L, ni > 0 && ni <= 100000, 8, "strip count");
+  int n = (int)ni;
   double *gap = lua_newuserdatauv(L, sizeof(double) * (size_t)n, 0);
   fe_wheelrailGaps(&h->g, side, luaL_checknumber(L, 3), luaL_checknumber(L, 4), luaL_checknumber(L, 5),
                     luaL_checknumber(L, 6), luaL_checknumber(L, 7), n, gap);

@@ -114,9 +114,11 @@ static void read_equilibrium(lua_State *L, int t, feModel *m) {
 static int array_length(lua_State *L, int t, const char *key) {
   lua_getfield(L, t, key);
   if (!lua_istable(L, -1)) luaL_error(L, "model spec: field '%s' must be a table", key);
-  int n = (int)luaL_len(L, -1);
+  lua_Integer n = luaL_len(L, -1);
   lua_pop(L, 1);
-  return n;
+  lua_Integer max = key[0] == 'b' ? FE_BODY_MAX + 1 : FE_CONN_MAX;
+  if (n > max) luaL_error(L, "model spec: field '%s' has %I entries, at most %I", key, (LUAI_UACINT)n, (LUAI_UACINT)max);
+  return (int)n;
 }
 
 /* core.compile(spec) -> model handle */

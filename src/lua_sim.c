@@ -203,7 +203,10 @@ static int sim_record(lua_State *L) {
   int by_distance = lua_toboolean(L, 4);
   long long nsteps;
   double interval = fe_recorderGrid(luaL_checknumber(L, 5), luaL_optnumber(L, 6, 0), &nsteps);
-  int n = (int)luaL_len(L, 3);
+  lua_Integer len = luaL_len(L, 3);
+  if (len > FE_REC_CHANNELS_MAX)
+    return luaL_error(L, "record: %I channels, at most %d", (LUAI_UACINT)len, FE_REC_CHANNELS_MAX);
+  int n = (int)len;
   feChannel *ch = lua_newuserdatauv(L, sizeof(feChannel) * (size_t)(n + 1), 0);
   const char **names = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);
   const char **units = lua_newuserdatauv(L, sizeof(char *) * (size_t)(n + 1), 0);

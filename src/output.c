@@ -190,6 +190,11 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
   if (!(interval > 0) || !isfinite(interval)) {
     return fe_fail(FE_ERROR, err, errlen, "record: the sampling interval must be > 0, got %g", interval);
   }
+  if (interval < FE_REC_INTERVAL_MIN)   // the row counter floor(x / interval) must stay an integer
+    return fe_fail(FE_ERROR, err, errlen, "record: the sampling interval must be at least %g (s or m), got %g",
+                   FE_REC_INTERVAL_MIN, interval);
+  if (n < 0 || n > FE_REC_CHANNELS_MAX)
+    return fe_fail(FE_ERROR, err, errlen, "record: %d channels, at most %d", n, FE_REC_CHANNELS_MAX);
   r->file = fopen(path, "w");
   if (!r->file) {
     return fe_fail(FE_ERROR, err, errlen, "record: cannot open '%s' for writing: %s", path, strerror(errno));

@@ -266,6 +266,8 @@ static int table_channel(feTrackChannel *ch, const double *s, const double *v, i
 static int check_table(const feTrackTable *tb, double b0, char *err, size_t errlen) {
   if (tb->n < 2 || !tb->s || !tb->kappa)
     return fail(err, errlen, "track table: needs s and kappa with at least 2 rows (%d rows)", tb->n);
+  if (tb->n > FE_TRACK_ROWS_MAX)
+    return fail(err, errlen, "track table: %d rows, at most %d", tb->n, FE_TRACK_ROWS_MAX);
   for (int i = 0; i < tb->n; i++) {
     const char *bad = !isfinite(tb->s[i]) ? "s" : !isfinite(tb->kappa[i]) ? "kappa"
       : tb->cant && !isfinite(tb->cant[i]) ? "cant" : tb->kappav && !isfinite(tb->kappav[i]) ? "kappav"
@@ -391,6 +393,7 @@ void fe_trackGeometric(const feTrack *t, double s_c, double r_ax, double r_bx, f
 }
 
 void fe_trackXy(const feTrack *t, double s, double *X, double *Y) {
+  if (s != s) { *X = *Y = NAN; return; }   // no position (and no steps) for NaN
   const double *q = t->knot;
   int n = t->nknot, lo = 0, hi = n - 1;
   if (s <= q[0]) {

@@ -18,6 +18,7 @@
 #include "track_channel.h"
 
 #define FE_TRACK_MIN_RADIUS 10.0   // smallest radius accepted [m]
+#define FE_TRACK_ROWS_MAX 4000000  // rows of a recorded track table (1000 km at 0.25 m)
 #define FE_TRACK_WARN_CANT  0.2    // cant above which the build warns [m]
 
 typedef enum { FE_SEG_STRAIGHT, FE_SEG_TRANSITION, FE_SEG_CURVE } feSegKind;

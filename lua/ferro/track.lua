@@ -203,6 +203,8 @@ function irregularities.psd(t)
   if seed ~= math.floor(seed) or seed >= 2 ^ 63 then fail("%s: field 'seed' must be an integer >= 0", where) end
   local band = util.vector(t, "band", 2, where, { positive = true, default = { 3, 150 } })
   if not (band[1] < band[2]) then fail("%s: field 'band' = {%g, %g}: the shortest wavelength comes first", where, band[1], band[2]) end
+  local lmax = core.limits().irregularity_wavelength
+  if band[2] > lmax then fail("%s: field 'band' = {%g, %g}: the longest wavelength is at most %g m", where, band[1], band[2], lmax) end
   local step = t.step ~= nil and util.number(t, "step", where, { positive = true }) or nil
   if step and step >= band[1] / 2 then
     fail("%s: field 'step' = %g m must be below half the shortest wavelength (%g m)", where, step, band[1] / 2)
@@ -353,6 +355,7 @@ local function check_table(tab, where)
   end
   local n, out = #tab.s, {}
   if n < 2 then fail("%s: %d rows, at least 2 needed", w, n) end
+  if n > core.limits().track_rows then fail("%s: %d rows, at most %d", w, n, core.limits().track_rows) end
   for _, c in ipairs(TABLE_COLUMNS) do
     local col = tab[c]
     if col ~= nil then
@@ -377,7 +380,7 @@ end
 local function read_table_file(path, where)
   local f, err = io.open(path, "r")
   if not f then fail("%s: field 'file': %s", where, err) end
-  local cols, tab, line = { "s", "kappa", "cant" }, {}, 0
+  local cols, tab, line, rows, max_rows = { "s", "kappa", "cant" }, {}, 0, 0, core.limits().track_rows
   for l in f:lines() do
     line = line + 1
     local dir = l:match("^%s*#%s*columns:%s*(.-)%s*$")
@@ -388,6 +391,8 @@ local function read_table_file(path, where)
         cols[#cols + 1] = c
       end
     elseif not l:find("^%s*#") and l:find("%S") then
+      rows = rows + 1
+      if rows > max_rows then f:close(); fail("%s: %s:%d: more than %d rows", where, path, line, max_rows) end
       local k = 0
       for x in l:gmatch("[^%s,]+") do
         k = k + 1
@@ -621,8 +626,14 @@ function Track:geometric(s_c, r_ax, r_bx)
   return self._h:geometric(s_c, r_ax, r_bx)
 end
 
-function Track:xy(s) return self._h:xy(s) end
-function Track:z(s) return self._h:z(s) end
+function Track:xy(s)
+  if not util.finite(s) then fail("track:xy: expected an abscissa s in m, got %s", util.show(s)) end
+  return self._h:xy(s)
+end
+function Track:z(s)
+  if not util.finite(s) then fail("track:z: expected an abscissa s in m, got %s", util.show(s)) end
+  return self._h:z(s)
+end
 
 -- irregularities at s: yl, yr, zl, zr, their d/ds, and align, level, cross, gauge [m] (zero if none)
 function Track:irregularity(s)

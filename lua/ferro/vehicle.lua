@@ -709,6 +709,13 @@ function vehicle.from_data(d, where, opts)
   local v = vehicle.new { name = d.name }
   v.option = load_option(d, where)
   local byindex = { [0] = v.track }
+  local limits = core.limits()
+  if #list(d, "bodies", where) > limits.bodies then
+    fail("%s: field 'bodies' has %d bodies, at most %d", where, #d.bodies, limits.bodies)
+  end
+  if #list(d, "conns", where) > limits.connections then
+    fail("%s: field 'conns' has %d connections, at most %d", where, #d.conns, limits.connections)
+  end
   for i, b in ipairs(list(d, "bodies", where)) do
     if type(b) ~= "table" then fail("%s: body %d is not a table", where, i) end
     byindex[i] = load_body(v, i, b, byindex, where, opts)

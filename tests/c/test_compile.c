@@ -222,6 +222,22 @@ static void test_parents_and_options_checked(void) {
   fe_freeModel(&m);
 }
 
+/* body and connection counts bounded (FE_BODY_MAX, FE_CONN_MAX), checked before any body is read */
+static void test_count_limits(void) {
+  int nb = FE_BODY_MAX + 2;   // the track and one body more than the limit
+  feBodySpec *b = calloc((size_t)nb, sizeof *b);
+  CHECK(b != NULL);
+  b[0] = (feBodySpec){ .name = "track", .level = FE_TRACK, .parent = -1 };
+  for (int i = 1; i < nb; i++)
+    b[i] = (feBodySpec){ .name = "c", .level = FE_CARBODY, .parent = -1, .mass = 1e4, .inertia = { 1, 1, 1 } };
+  CHECK(refused(b, nb, NULL, 0, "100001 bodies, at most 100000 (besides the track)"));
+  int nc = FE_CONN_MAX + 1;
+  feConnSpec *c = calloc((size_t)nc, sizeof *c);
+  CHECK(c != NULL);
+  CHECK(refused(b, 2, c, nc, "1000001 connections, at most 1000000"));
+  free(b); free(c);
+}
+
 int main(void) {
   T_RUN(test_sizes_and_bodies);
   T_RUN(test_arms_and_pitch);
@@ -230,5 +246,6 @@ int main(void) {
   T_RUN(test_refused_with_the_field_named);
   T_RUN(test_counts_and_indices_checked);
   T_RUN(test_parents_and_options_checked);
+  T_RUN(test_count_limits);
   return t_done();
 }

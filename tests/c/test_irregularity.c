@@ -190,6 +190,58 @@ static void test_cost(void) {
   fe_irrFree(&lin); fe_irrFree(&cub);
 }
 
+/* outside the samples, NaN and 1e300 included, the irregularity is zero (the lookup's index is
+   range-checked before its conversion to int) */
+static void test_lookup_far_outside(void) {
+  double s[3] = { 0, 1, 2 }, v[12] = { 1, 2, 3, 4, 2, 3, 4, 5, 3, 4, 5, 6 };
+  feIrregularity irr;
+  CHECK(fe_irrMake(&irr, 3, s, v, FE_IRR_COLS_RAILS, 0, err, sizeof err) == FE_OK);
+  const double far[] = { NAN, 1e300, -1e300, INFINITY, 2.5 };
+  for (int i = 0; i < 5; i++) {
+    feIrrPoint p;
+    int hint = 0;
+    fe_irrAt(&irr, far[i], &hint, &p);
+    CHECK(p.yl == 0 && p.zr == 0 && p.dyl == 0 && p.align == 0 && p.gauge == 0);
+  }
+  feIrrPoint p;
+  fe_irrAt(&irr, 2, NULL, &p);   // the last sample itself
+  NEAR(p.yl, 3, 1e-15);
+  fe_irrFree(&irr);
+}
+
+/* sizes an input sets: samples of a table, of a synthesis, its longest wavelength, rows of a file */
+static void test_limits(void) {
+  int n = FE_IRR_SAMPLES_MAX + 1;
+  double *s = calloc((size_t)n, sizeof *s), *v = calloc((size_t)n * 4, sizeof *v);
+  CHECK(s && v);
+  for (int i = 0; i < n; i++) s[i] = i;
+  feIrregularity irr;
+  CHECK(fe_irrMake(&irr, n, s, v, FE_IRR_COLS_RAILS, 0, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "4000001 samples, at most 4000000") != NULL);
+  free(s); free(v);
+  // a band to 1e12 m: the FFT grid doubled past INT_MAX before (an endless loop)
+  feIrrSynth sy = { .spectrum = FE_PSD_GERMAN_LOW, .seed = 1, .length = 300, .lambda_min = 3, .lambda_max = 1e12 };
+  CHECK(fe_irrSynth(&irr, &sy, NULL, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "lambda_max = 1e+12 m, at most 1000 m") != NULL);
+  sy.lambda_max = 1000; sy.ds = 1e-3;   // 8 lambda_max / ds = 8e6 FFT points
+  CHECK(fe_irrSynth(&irr, &sy, NULL, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "needs 8e+06 samples, at most 4000000") != NULL);
+  sy.lambda_max = 150; sy.ds = 0; sy.length = 2e6;   // 2000 km at 0.25 m: 8e6 samples
+  CHECK(fe_irrSynth(&irr, &sy, NULL, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "length 2e+06 m at ds = 0.25 m is 8e+06 samples, at most 4000000") != NULL);
+  // a file of 4 000 001 rows: refused at the line past the limit
+  strcpy(path, "/tmp/ferro_irr_XXXXXX");
+  FILE *f = fdopen(mkstemp(path), "w");
+  CHECK(f != NULL);
+  fputs("# columns: s align level cross gauge\n# unit: mm\n", f);
+  for (int i = 0; i <= FE_IRR_SAMPLES_MAX; i++) fprintf(f, "%d 0 0 0 0\n", i);
+  fclose(f);
+  feIrrOptions o = { 0 };
+  CHECK(fe_irrRead(&irr, path, &o, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, ":4000003: more than 4000000 data lines") != NULL);
+  unlink(path);
+}
+
 int main(void) {
   T_RUN(test_conventions);
   T_RUN(test_interpolation);
@@ -197,5 +249,7 @@ int main(void) {
   T_RUN(test_read_errors);
   T_RUN(test_round_trip);
   T_RUN(test_cost);
+  T_RUN(test_lookup_far_outside);
+  T_RUN(test_limits);
   return t_done();
 }

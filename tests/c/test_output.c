@@ -85,6 +85,13 @@ static void test_open_errors(void) {
   CHECK(fe_recorderOpen(&r, "/nonexistent-dir/x.csv", &ch, names, units, 1, 0, 0.1, err, sizeof(err)) == FE_ERROR);
   CHECK(strstr(err, "cannot open '/nonexistent-dir/x.csv' for writing") != NULL);
   CHECK(r.file == NULL);
+  // the row counter floor(x / interval) must stay in range: 1e-300 would overflow it
+  CHECK(fe_recorderOpen(&r, tmp_path("x.csv"), &ch, names, units, 1, 1, 1e-300, err, sizeof(err)) == FE_ERROR);
+  CHECK(strstr(err, "the sampling interval must be at least 1e-06 (s or m), got 1e-300") != NULL);
+  CHECK(fe_recorderOpen(&r, tmp_path("x.csv"), &ch, names, units, FE_REC_CHANNELS_MAX + 1, 0, 0.1, err,
+                        sizeof(err)) == FE_ERROR);
+  CHECK(strstr(err, "record: 1000001 channels, at most 1000000") != NULL);
+  CHECK(r.file == NULL);
 }
 
 /* counts the lines of a file and reads its first line */

@@ -215,6 +215,24 @@ static void loader_rejects_misreads(void) {
   CHECK(load_text("0 0 # tip\n1 0\n2 0\n3 0\n4 0\n", path) == FE_OK);   // a comment after the point
 }
 
+/* sizes: at most FE_PROFILE_WIDTH_MAX wide, points within FE_PROFILE_COORD_MAX; a built-in rail
+   with a NaN or huge inclination is refused, not built from an undefined arc count */
+static void profile_limits(void) {
+  static double y[11], z[11];
+  feProfile p;
+  for (int i = 0; i < 11; i++) { y[i] = -0.065 + 0.013 * i; z[i] = 0.05 * y[i]; }
+  CHECK(fe_profileFromPoints(&p, FE_WHEEL, y, z, 11, "ok", err, sizeof err) == FE_OK);
+  fe_profileFree(&p);
+  for (int i = 0; i < 11; i++) { y[i] = -65 + 13 * i; z[i] = 0.05 * y[i]; }   // mm given as m
+  CHECK(fe_profileFromPoints(&p, FE_WHEEL, y, z, 11, "wide", err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "wide: 130 m wide (y from -65 to 65 m), at most 1 m") != NULL);
+  for (int i = 0; i < 11; i++) { y[i] = 5 + 0.01 * i; z[i] = 0; }
+  CHECK(fe_profileFromPoints(&p, FE_RAIL, y, z, 11, "far", err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "far: point 1 (y = 5 m, z = 0 m) is more than 2 m from the origin") != NULL);
+  CHECK(fe_profileUic60(&p, NAN, err, sizeof err) == FE_ERROR);
+  CHECK(fe_profileUic60(&p, 1e300, err, sizeof err) == FE_ERROR);
+}
+
 int main(void) {
   T_RUN(spline_reproduces_smooth_data);
   T_RUN(s1002_analytic_spot_values);
@@ -225,5 +243,6 @@ int main(void) {
   T_RUN(en15302_profiles_load);
   T_RUN(loader_reports_bad_files);
   T_RUN(loader_rejects_misreads);
+  T_RUN(profile_limits);
   return t_done();
 }

@@ -408,6 +408,31 @@ static void test_cost(void) {
   fe_trackFree(&t);
 }
 
+/* far outside its knots the plane position follows the track's ends (a straight: X = s), with a
+   defined number of steps; a NaN abscissa gives NaN at once; a table has at most FE_TRACK_ROWS_MAX rows */
+static void test_far_outside_and_limits(void) {
+  feSegSpec seg[1] = { straight(100) };
+  feTrack t;
+  CHECK(build(&t, seg, 1) == FE_OK);
+  double X, Y;
+  fe_trackXy(&t, 1e12, &X, &Y);   // before: ceil(2e11) cast to int, no step taken, X = 100
+  NEAR_REL(X, 1e12, 1e-9);
+  NEAR(Y, 0, 1e-6);
+  fe_trackXy(&t, -1e12, &X, &Y);
+  NEAR_REL(X, -1e12, 1e-9);
+  fe_trackXy(&t, NAN, &X, &Y);
+  CHECK(isnan(X) && isnan(Y));
+  fe_trackFree(&t);
+  int n = FE_TRACK_ROWS_MAX + 1;
+  double *s = calloc((size_t)n, sizeof *s), *k = calloc((size_t)n, sizeof *k);
+  CHECK(s && k);
+  for (int i = 0; i < n; i++) s[i] = 0.25 * i;
+  feTrackTable tb = { .n = n, .s = s, .kappa = k };
+  CHECK(fe_trackFromTable(&t, &tb, err, sizeof err) == FE_ERROR);
+  CHECK(strstr(err, "4000001 rows, at most 4000000") != NULL);
+  free(s); free(k);
+}
+
 int main(void) {
   T_RUN(test_clothoid);
   T_RUN(test_bloss_cosine);
@@ -422,5 +447,6 @@ int main(void) {
   T_RUN(test_table);
   T_RUN(test_errors);
   T_RUN(test_cost);
+  T_RUN(test_far_outside_and_limits);
   return t_done();
 }

@@ -51,4 +51,55 @@ function T.profile_point_count_bounded(t)
                 "limits_many.txt:100001: more than 100000 points", "point count")
 end
 
+---------------------------------------------------------------- bodies and connections
+
+function T.body_and_connection_counts_bounded(t)
+  local lim = ferro.core.limits()
+  t.equal(lim.bodies, 100000, "bodies besides the track")
+  t.equal(lim.connections, 1000000, "connections")
+  -- a spec whose lists claim 1e9 entries: refused before 1e9 body records are allocated
+  local huge = setmetatable({}, { __len = function() return 1000000000 end })
+  t.check_error(function() ferro.core.compile { bodies = huge, conns = {} } end,
+                "field 'bodies' has 1000000000 entries, at most 100001", "1e9 bodies")
+  t.check_error(function() ferro.core.compile { bodies = {}, conns = huge } end,
+                "field 'conns' has 1000000000 entries, at most 1000000", "1e9 connections")
+end
+
+---------------------------------------------------------------- irregularities and tracks
+
+function T.irregularity_band_and_samples_bounded(t)
+  -- a band to 1e12 m looped for ever doubling the FFT grid; 2000 km at 0.25 m is 8e6 samples
+  t.check_error(function() ferro.irregularities.psd { spectrum = "FRA4", band = { 3, 1e12 } } end,
+                "field 'band' = {3, 1e%+12}: the longest wavelength is at most 1000 m", "band to 1e12 m")
+  t.check_error(function()
+    ferro.track { ferro.straight { length = 300 },
+                  irregularities = ferro.irregularities.psd { spectrum = "FRA4", length = 2e6 } }
+  end, "length 2e%+06 m at ds = 0.25 m is 8e%+06 samples, at most 4000000", "2000 km of irregularities")
+  local tr = ferro.track { ferro.straight { length = 300 },
+                           irregularities = ferro.irregularities.psd { spectrum = "FRA4", band = { 3, 1000 } } }
+  t.check(tr:info().length == 300, "a band to 1000 m builds")
+end
+
+function T.track_abscissa_finite(t)
+  local tr = ferro.track { ferro.straight { length = 100 } }
+  t.check_error(function() tr:xy(0 / 0) end, "track:xy: expected an abscissa s in m", "xy(NaN)")
+  t.check_error(function() tr:z(1 / 0) end, "track:z: expected an abscissa s in m", "z(inf)")
+  local X = tr:xy(1e12)   -- far beyond the end: the straight continued
+  t.near(X / 1e12, 1, 1e-9, "xy(1e12) on the straight's extension")
+end
+
+---------------------------------------------------------------- recorder
+
+function T.recorder_channels_bounded(t)
+  local v = ferro.vehicle { name = "rec" }
+  local car = v:carbody { mass = 30000, inertia = { 5e4, 1e6, 1e6 }, h = 1.8 }
+  v:connect(v.track, car, ferro.spring { at = { 5, 1, -1 }, k = { 1e6, 1e6, 1e6 } }, { mirror = "xy" })
+  local sim = ferro.simulation { vehicle = v, dt = 1e-3 }
+  local names = {}
+  for i = 1, 1000000 do names[i] = "x" end   -- after time and s: 1 000 002 channels
+  t.check_error(function() sim:record { file = t.tmpdir .. "/limits_rec.csv", rate = 100, channels = names } end,
+                "record: 1000002 channels, at most 1000000", "a million channels")
+  sim:close()
+end
+
 return T
