@@ -437,8 +437,11 @@ void fe_contactForces(const feModel *m, feData *d) {
       jump = fmax(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
       d->wheel_Nnext[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];   // wheel_N once fe_step commits
     }
-    int n = (int)ceil(fmax(wdt / 0.5, jump / d->run.contact->jerk_tol));
-    if (d->equilibrating || d->nstep == 0) n = (int)ceil(wdt / 0.5);
+    // sub-steps counted in double and bounded by max_substeps before the conversion (a tiny
+    // jerk_tol or a diverging force would overflow an int)
+    double nd = ceil(fmax(wdt / 0.5, jump / d->run.contact->jerk_tol));
+    if (d->equilibrating || d->nstep == 0) nd = ceil(wdt / 0.5);
+    int n = nd < d->run.contact->max_substeps ? (int)nd : d->run.contact->max_substeps;
     // a wheelset whose creep damping is stiff for the step (c dt / m > 0.1) is integrated linearly
     // implicitly with its creep damping and normal contact stiffness (step_wheelset.c): no sub-steps
     if (d->ws_implicit[w]) n = 1;

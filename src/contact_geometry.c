@@ -692,6 +692,11 @@ int fe_wheelrailBuild(feWheelRail *g, const feWheelRailSpec *spec, char *err, si
   g->spec = *spec;
   fill_defaults(&g->spec);
   const feWheelRailSpec *s = &g->spec;
+  if (!(s->dy_max > 0 && s->dy_max <= FE_GEO_DY_MAX))   // checked before the table size is converted to int
+    return fail(err, errlen, "wheelrail: dy_max = %g m, expected > 0 and at most %g m", s->dy_max, FE_GEO_DY_MAX);
+  if (!(s->ddy >= s->dy_max / FE_GEO_STEPS_MAX && s->ddy <= s->dy_max))
+    return fail(err, errlen, "wheelrail: ddy = %g m, expected dy_max / %d = %g m to dy_max = %g m", s->ddy,
+                FE_GEO_STEPS_MAX, s->dy_max / FE_GEO_STEPS_MAX, s->dy_max);
   g->ndy = 2 * (int)lround(s->dy_max / s->ddy) + 1;
   g->ddy = s->ddy;
   g->dy_lo = -(g->ndy / 2) * s->ddy;

@@ -8,6 +8,8 @@
 
 #include "profile.h"
 
+#define FE_GEO_DY_MAX 1.0       /* largest lateral reach dy_max of the tables [m] */
+#define FE_GEO_STEPS_MAX 10000  /* most steps ddy in dy_max (tables of 2 x 10 000 + 1 nodes at most) */
 #define FE_MAXZONE 4    /* contact zones kept per wheel and table node */
 #define FE_MAXCONTACT 8 /* zones in contact per wheel (the deepest) */
 #define FE_MAXBLEND 16  /* zones of a blended lookup (zones of neighbouring nodes that do not match are

@@ -130,6 +130,7 @@ double fe_recorderGrid(double interval, double step, long long *nsteps) {
   *nsteps = 0;
   if (!(step > 0) || !isfinite(step) || !(interval > 0) || !isfinite(interval)) return interval;
   double n = fmax(1, floor(interval / step + 0.5));
+  if (!(n <= 1e15)) return interval;   // beyond any run: no grid (and no undefined conversion)
   *nsteps = (long long)n;
   return n * step;
 }
@@ -193,6 +194,9 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
   if (interval < FE_REC_INTERVAL_MIN)   // the row counter floor(x / interval) must stay an integer
     return fe_fail(FE_ERROR, err, errlen, "record: the sampling interval must be at least %g (s or m), got %g",
                    FE_REC_INTERVAL_MIN, interval);
+  if (interval > FE_REC_INTERVAL_MAX)
+    return fe_fail(FE_ERROR, err, errlen, "record: the sampling interval must be at most %g (s or m), got %g",
+                   FE_REC_INTERVAL_MAX, interval);
   if (n < 0 || n > FE_REC_CHANNELS_MAX)
     return fe_fail(FE_ERROR, err, errlen, "record: %d channels, at most %d", n, FE_REC_CHANNELS_MAX);
   r->file = fopen(path, "w");

@@ -40,6 +40,7 @@ typedef struct {
 #define FE_RECBUF (1 << 20)   // recorder buffer [bytes]
 #define FE_REC_CHANNELS_MAX 1000000   // channels of a recorder (twelve for each of 80 000 bodies)
 #define FE_REC_INTERVAL_MIN 1e-6      // shortest sampling interval [s or m]
+#define FE_REC_INTERVAL_MAX 1e9       // longest sampling interval [s or m]
 
 // parse "time", "s", "<body>.<dof>", "<body>.d<dof>", "<body>.dd<dof>", "<conn>.<Fx|Fy|Fz|Mx|My|Mz>",
 // "<conn>.<dx|...>" (conn displacement), "<body>.<ax|ay|az>" (acceleration felt in the track frame:

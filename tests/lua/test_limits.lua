@@ -88,6 +88,17 @@ function T.track_abscissa_finite(t)
   t.near(X / 1e12, 1, 1e-9, "xy(1e12) on the straight's extension")
 end
 
+---------------------------------------------------------------- contact geometry tables
+
+function T.geometry_reach_and_step_bounded(t)
+  local w, r = ferro.profile.s1002(), ferro.profile.uic60 { incline = 1 / 40 }
+  -- dy_max / ddy sets the table size, converted to an int: 1e300 or 1e-300 made it undefined
+  t.check_error(function() ferro.contact_geometry { wheel = w, rail = r, dy_max = 1e300 } end,
+                "field 'dy_max' = .* m must be > 0 and below 1 m", "dy_max = 1e300")
+  t.check_error(function() ferro.contact_geometry { wheel = w, rail = r, ddy = 1e-300 } end,
+                "ddy = 1e%-300 m, expected dy_max / 10000 = 2e%-06 m to dy_max = 0.02 m", "ddy = 1e-300")
+end
+
 ---------------------------------------------------------------- recorder
 
 function T.recorder_channels_bounded(t)
@@ -99,6 +110,9 @@ function T.recorder_channels_bounded(t)
   for i = 1, 1000000 do names[i] = "x" end   -- after time and s: 1 000 002 channels
   t.check_error(function() sim:record { file = t.tmpdir .. "/limits_rec.csv", rate = 100, channels = names } end,
                 "record: 1000002 channels, at most 1000000", "a million channels")
+  -- a rate of 1e-300 Hz is an interval of 1e300 s: its step count overflowed a long long before
+  t.check_error(function() sim:record { file = t.tmpdir .. "/limits_rec.csv", rate = 1e-300 } end,
+                "the sampling interval must be at most 1e%+09 %(s or m%), got 1e%+300", "rate = 1e-300 Hz")
   sim:close()
 end
 
