@@ -90,7 +90,7 @@ bench: deps
 asan: deps
 	$(Q)FERRO_SKIP_STOCK_LUA=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	  $(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
-	  SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
+	  SAN="-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow" test
 
 # libFuzzer harnesses (tests/fuzz) of the file readers, built with clang under ASan and UBSan, each
 # run FUZZ_TIME seconds from the committed seed corpus (tests/fuzz/corpus/<name>); new inputs go to
