@@ -99,6 +99,34 @@ function T.geometry_reach_and_step_bounded(t)
                 "ddy = 1e%-300 m, expected dy_max / 10000 = 2e%-06 m to dy_max = 0.02 m", "ddy = 1e-300")
 end
 
+---------------------------------------------------------------- model files
+
+function T.model_file_read_in_pieces(t)
+  -- a model file is read up to 256 MB; reading it with one f:read(256 MB) reserved the whole
+  -- buffer for every file, however small (the peak virtual size grew by 256 MB per load).
+  -- Measured in a fresh process, whose peak no earlier test has raised.
+  if not io.open("/proc/self/status", "r") then t.skip("no /proc/self/status") end
+  local path = t.tmpdir .. "/limits_small.model"
+  local v = ferro.vehicle { name = "small" }
+  local car = v:carbody { mass = 30000, inertia = { 5e4, 1e6, 1e6 }, h = 1.8 }
+  v:connect(v.track, car, ferro.spring { at = { 5, 1, -1 }, k = { 1e6, 1e6, 1e6 } }, { mirror = "xy" })
+  v:save(path)
+  local script = t.tmpdir .. "/limits_vmpeak.lua"
+  local f = assert(io.open(script, "w"))
+  f:write([[
+local function peak() return tonumber(io.open("/proc/self/status"):read("a"):match("VmPeak:%s*(%d+)")) end
+local before = peak()
+local v = ferro.load(arg[1])
+print(#v.bodies, peak() - before)
+]])
+  f:close()
+  local p = assert(io.popen(string.format("'%s' '%s' '%s'", os.getenv("FERRO") or "./ferro", script, path)))
+  local nb, grew = p:read("n", "n")
+  p:close()
+  t.check(nb == #v.bodies, "the model loads")
+  t.check(grew and grew < 64 * 1024, string.format("the peak virtual size grew by %.1f MB (before: 256 MB)", (grew or 0) / 1024))
+end
+
 ---------------------------------------------------------------- recorder
 
 function T.recorder_channels_bounded(t)
