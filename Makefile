@@ -90,7 +90,7 @@ bench: deps
 asan: deps
 	$(Q)FERRO_SKIP_STOCK_LUA=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	  $(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
-	  SAN="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined" test
+	  SAN="-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow" test
 
 # libFuzzer harnesses (tests/fuzz) of the file readers, built with clang under ASan and UBSan, each
 # run FUZZ_TIME seconds from the committed seed corpus (tests/fuzz/corpus/<name>); new inputs go to
@@ -111,12 +111,19 @@ fuzz:
 	    || { tail -60 build-fuzz/fuzz_$$f.log; exit 1; }; \
 	  grep -E "stat::number_of_executed_units|cov:" build-fuzz/fuzz_$$f.log | tail -2; done
 
+FUZZERS   += model
 fuzzers: $(FUZZERS:%=$(BUILD)/fuzz/fuzz_%)
 
 $(BUILD)/fuzz/fuzz_%: tests/fuzz/fuzz_%.c tests/fuzz/fuzz_util.h $(CORE_OBJ) | $(BUILD)
 	@mkdir -p $(BUILD)/fuzz
 	@echo "CC $<"
 	$(Q)$(CC) $(CFLAGS) -fsanitize=fuzzer -Isrc $< $(CORE_OBJ) -o $@ $(LDLIBS) -llapack
+
+# the model-file loader runs in Lua: this harness links the binding and Lua as the ferro binary does
+$(BUILD)/fuzz/fuzz_model: tests/fuzz/fuzz_model.c tests/fuzz/fuzz_util.h $(BIND_OBJ) $(CORE_OBJ) | $(BUILD)
+	@mkdir -p $(BUILD)/fuzz
+	@echo "CC $<"
+	$(Q)$(CC) $(CFLAGS) $(LUA_CFLAGS) -fsanitize=fuzzer -Isrc $< $(BIND_OBJ) $(CORE_OBJ) -o $@ $(LUA_LIBS) $(LDLIBS) -llapack
 
 clean:
 	rm -rf build build-asan build-fuzz ferro ferro.so
