@@ -2,6 +2,7 @@
    arrays derived from them. Nothing here runs in the time loop. */
 #include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 
 #include "compile.h"
@@ -177,6 +178,43 @@ static double end_pitch(const feModel *m, int body) {
   return body && m->body_level[body] == FE_WHEELSET ? 0.0 : 1.0;
 }
 
+/* the key by which connections share their track geometric terms: the two bodies and the
+   abscissae of both ends, and the connection's index */
+typedef struct { int a, b; double ra, rb; int c; } GeoKey;
+
+static int geo_key_cmp(const GeoKey *p, const GeoKey *q) {
+  if (p->a != q->a) return p->a < q->a ? -1 : 1;
+  if (p->b != q->b) return p->b < q->b ? -1 : 1;
+  if (p->ra != q->ra) return p->ra < q->ra ? -1 : 1;
+  if (p->rb != q->rb) return p->rb < q->rb ? -1 : 1;
+  return 0;
+}
+
+static int geo_less(const void *pp, const void *pq) {
+  const GeoKey *p = pp, *q = pq;
+  int k = geo_key_cmp(p, q);
+  return k ? k : (p->c > q->c) - (p->c < q->c);
+}
+
+/* connections between the same two bodies at the same abscissa share their track geometric terms:
+   each takes the first connection of its group as its source. A sort, not a pairwise search, so
+   that compiling costs n log n in the connections */
+static int share_geometry(feModel *m) {
+  int n = m->nconn;
+  if (n == 0) return FE_OK;
+  GeoKey *key = malloc(sizeof(*key) * (size_t)n);
+  if (!key) return FE_ERROR;
+  for (int c = 0; c < n; c++)
+    key[c] = (GeoKey){ m->conn_body[2 * c], m->conn_body[2 * c + 1], m->conn_ra[3 * c], m->conn_rb[3 * c], c };
+  qsort(key, (size_t)n, sizeof(*key), geo_less);
+  for (int i = 0, first = key[0].c; i < n; i++) {
+    if (i > 0 && geo_key_cmp(&key[i - 1], &key[i])) first = key[i].c;
+    m->conn_geosrc[key[i].c] = first;
+  }
+  free(key);
+  return FE_OK;
+}
+
 static void fill_conns(feModel *m, const feConnSpec *conn, int *used) {
   int stateadr = 0, order = 0;
   for (int c = 0; c < m->nconn; c++) {
@@ -207,18 +245,10 @@ static void fill_conns(feModel *m, const feConnSpec *conn, int *used) {
       add_kdiag(m, s->b, m->conn_rb + 3 * c, k6, m->conn_pitch[2 * c + 1]);
     }
   }
-  // connections between the same two bodies at the same abscissa share their track geometric terms
   for (int c = 0; c < m->nconn; c++) {
     int a = m->conn_body[2 * c];
     m->conn_rho[2 * c] = m->body_pos[3 * a + 1] + m->conn_ra[3 * c + 1];
     m->conn_rho[2 * c + 1] = m->body_pos[3 * a + 2] + m->conn_ra[3 * c + 2];
-    m->conn_geosrc[c] = c;
-    for (int e = 0; e < c; e++)
-      if (m->conn_body[2 * e] == m->conn_body[2 * c] && m->conn_body[2 * e + 1] == m->conn_body[2 * c + 1] &&
-          m->conn_ra[3 * e] == m->conn_ra[3 * c] && m->conn_rb[3 * e] == m->conn_rb[3 * c]) {
-        m->conn_geosrc[c] = e;
-        break;
-      }
   }
   // loading connections first, then the ones they load
   for (int c = 0; c < m->nconn; c++) if (conn[c].load < 0) m->conn_order[order++] = c;
@@ -250,5 +280,6 @@ int fe_compile(feModel *m, const feBodySpec *body, int nbody, const feConnSpec *
   fill_bodies(m, body, &used);
   for (int i = 0; i < nbody; i++) if (body[i].level == FE_WHEELSET) m->wheelset_body[w++] = i;
   fill_conns(m, conn, &used);
+  if (share_geometry(m) != FE_OK) return fail(err, errlen, "out of memory");
   return FE_OK;
 }

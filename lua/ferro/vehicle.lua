@@ -14,8 +14,10 @@ Vehicle.__name, Body.__name, Conn.__name = "ferro.Vehicle", "ferro.Body", "ferro
 local LEVEL = { track = 0, carbody = 1, bogie = 2, wheelset = 3 }
 local LEVEL_NAME = { [0] = "track", "carbody", "bogie", "wheelset" }
 local EPS = 1e-9
+local XBUCKET = 1e-3   -- width of the buckets of body abscissae that find a body standing at x [m]
 
 local function is_body(b) return getmetatable(b) == Body end
+local index, children_at   -- the look-up tables of a vehicle (section duplication)
 
 ---------------------------------------------------------------- bodies
 
@@ -73,17 +75,11 @@ local CARBODY_FIELDS = util.set { "mass", "inertia", "h", "x" }
 local BOGIE_FIELDS = util.set { "mass", "inertia", "h", "x" }
 local WHEELSET_FIELDS = util.set { "mass", "inertia", "x", "r0", "wheel", "flange_back" }
 
-local function next_number(v, test)
-  local n = 0
-  for _, b in ipairs(v.bodies) do if test(b) then n = math.max(n, b.number) end end
-  return n + 1
-end
-
 function Vehicle:carbody(t)
   local where = "carbody"
   util.check_fields(t, CARBODY_FIELDS, where)
   local f = body_fields(LEVEL.carbody, t, where)
-  local I = next_number(self, function(b) return b.level == LEVEL.carbody end)
+  local I = ((index(self).maxnum[self.track] or {})[LEVEL.carbody] or 0) + 1
   return add_body(self, { level = LEVEL.carbody, number = I, I = I, J = 0, K = 0, name = tostring(I),
     mass = f.mass, inertia = f.inertia, h = f.h, x = f.x })
 end
@@ -94,12 +90,10 @@ function Body:bogie(t)
   util.check_fields(t, BOGIE_FIELDS, where)
   local f = body_fields(LEVEL.bogie, t, where)
   local v, x = self.vehicle, f.x
-  for _, b in ipairs(v.bodies) do
-    if b.parent == self and b.level == LEVEL.bogie and math.abs(b.x - x) < EPS then
-      fail("bogie: bogie %s already stands at x = %g", b.name, x)
-    end
+  for _, b in ipairs(children_at(v, self, x)) do
+    if b.level == LEVEL.bogie then fail("bogie: bogie %s already stands at x = %g", b.name, x) end
   end
-  local J = next_number(v, function(b) return b.level == LEVEL.bogie and b.parent == self end)
+  local J = ((index(v).maxnum[self] or {})[LEVEL.bogie] or 0) + 1
   return add_body(v, { level = LEVEL.bogie, parent = self, number = J, I = self.I, J = J, K = 0,
     name = self.I .. "." .. J, mass = f.mass, inertia = f.inertia, x = x, h = f.h })
 end
@@ -117,13 +111,11 @@ function Body:wheelset(t)
   util.check_fields(t, WHEELSET_FIELDS, where)
   local f = body_fields(LEVEL.wheelset, t, where, self.level == 0)
   local v, x = self.vehicle, f.x
-  for _, b in ipairs(v.bodies) do
-    if b.level > 0 and b.parent == (self.level > 0 and self or nil) and math.abs(b.x - x) < EPS then
-      fail("wheelset: wheelset %s already stands at x = %g", b.name, x)
-    end
-  end
   local parent = self.level > 0 and self or nil
-  local K = next_number(v, function(b) return b.level == LEVEL.wheelset and b.parent == parent end)
+  for _, b in ipairs(children_at(v, parent, x)) do
+    fail("wheelset: wheelset %s already stands at x = %g", b.name, x)
+  end
+  local K = ((index(v).maxnum[parent or v.track] or {})[LEVEL.wheelset] or 0) + 1
   local J = self.level == LEVEL.bogie and self.J or 0
   local I = parent and self.I or 0
   return add_body(v, { level = LEVEL.wheelset, parent = parent, number = K, I = I, J = J, K = K,
@@ -248,10 +240,10 @@ end
 -- lookup tables kept up to date with v.bodies and v.conns (appended to only), so that duplicating
 -- costs the size of the copy, not of the vehicle: children by parent (the track for carbodies),
 -- the connections of each body, the largest number by parent and level, creation order
-local function index(v)
+function index(v)
   local ix = v._index
   if not ix then
-    ix = { nb = 0, nc = 0, children = {}, conns_of = {}, maxnum = {}, seq = {} }
+    ix = { nb = 0, nc = 0, children = {}, conns_of = {}, maxnum = {}, seq = {}, near = {} }
     v._index = ix
   end
   for i = ix.nb + 1, #v.bodies do
@@ -265,6 +257,11 @@ local function index(v)
       local m = ix.maxnum[p] or {}
       ix.maxnum[p] = m
       m[b.level] = math.max(m[b.level] or 0, b.number or 0)
+      local nx = ix.near[p] or {}
+      ix.near[p] = nx
+      local key = math.floor(b.x / XBUCKET)
+      nx[key] = nx[key] or {}
+      table.insert(nx[key], b)
     end
   end
   ix.nb = #v.bodies
@@ -279,6 +276,19 @@ local function index(v)
   end
   ix.nc = #v.conns
   return ix
+end
+
+-- the children of parent p (nil: the track) standing within EPS of x: a look-up in buckets of x
+function children_at(v, p, x)
+  local ix, found = index(v), {}
+  local nx = ix.near[p or v.track] or {}
+  local key = math.floor(x / XBUCKET)
+  for k = key - 1, key + 1 do
+    for _, b in ipairs(nx[k] or {}) do
+      if math.abs(b.x - x) < EPS then found[#found + 1] = b end
+    end
+  end
+  return found
 end
 
 local function by_creation(ix, list)
@@ -304,8 +314,24 @@ end
 -- copies the bodies of root's subtree with root moved to x, and the connections inside the
 -- subtree or from it to the track or to root's parent; `at` keeps the absolute attachment point
 -- moved with the copy
-local function duplicate(v, root, x, make_root)
+-- chain (a carbody, root a carbody): the connections between root's subtree and chain's are
+-- copied too, between the copy's subtree and root's, each body of chain's subtree standing for the
+-- body of the same level and numbers J, K under root: the copy joins root as root joins chain
+local function counterparts(v, from, to, list)
+  local by_jk, map = {}, {}
+  for _, b in ipairs(list) do by_jk[b.level .. ":" .. b.J .. ":" .. b.K] = b end
+  local from_inside, from_list = subtree(v, from)
+  for _, b in ipairs(from_list) do
+    local c = b == from and to or by_jk[b.level .. ":" .. b.J .. ":" .. b.K]
+    map[b] = c or false
+  end
+  return from_inside, map
+end
+
+local function duplicate(v, root, x, make_root, chain)
   local inside, list = subtree(v, root)
+  local prev, prev_map
+  if chain then prev, prev_map = counterparts(v, chain, root, list) end
   local dx = x - root.x
   local map = {}
   map[root] = make_root()
@@ -331,10 +357,23 @@ local function duplicate(v, root, x, make_root)
   end
   by_creation(ix, conns)
   local cmap = {}
+  local function image(b)   -- the body a copied connection joins in place of b
+    if inside[b] then return map[b] end
+    if prev and prev[b] then
+      local c = prev_map[b]
+      if not c then
+        fail("duplicate: car %s chained to car %s: %s has no counterpart (same level, J and K) in car %s",
+             root.name, chain.name, tostring(b), root.name)
+      end
+      return c
+    end
+    return b
+  end
   for _, c in ipairs(conns) do
     local ia, ib = inside[c.a], inside[c.b]
-    if (ia or ib) and (ia or outside_ok[c.a]) and (ib or outside_ok[c.b]) then
-      local a2, b2 = map[c.a] or c.a, map[c.b] or c.b
+    local pa, pb = prev and prev[c.a], prev and prev[c.b]
+    if (ia or ib) and (ia or pa or outside_ok[c.a]) and (ib or pb or outside_ok[c.b]) then
+      local a2, b2 = image(c.a), image(c.b)
       local at = { c.at[1], c.at[2], c.at[3] }
       if c.a.level ~= 0 then  -- absolute point moves with the copy
         at[1] = body_pos(c.a)[1] + c.at[1] + dx - body_pos(a2)[1]
@@ -351,7 +390,7 @@ local function duplicate(v, root, x, make_root)
   return map[root]
 end
 
-local DUP_FIELDS = util.set { "x" }
+local DUP_FIELDS = util.set { "x", "chain" }
 
 function Body:duplicate(t)
   local v = self.vehicle
@@ -359,10 +398,17 @@ function Body:duplicate(t)
   local x = util.number(t, "x", "duplicate", { hint = "position of the copy" })
   -- the copy may not stand where a body of the same kind under the same parent already is
   local ix = index(v)
-  for _, b in ipairs(self.level > 0 and ix.children[self.parent or v.track] or {}) do
-    if self.level > 0 and b.level > 0 and b.parent == self.parent and math.abs(b.x - x) < EPS and
-       (b.level == self.level or self.level == LEVEL.wheelset) then
+  for _, b in ipairs(self.level > 0 and children_at(v, self.parent, x) or {}) do
+    if b.level == self.level or self.level == LEVEL.wheelset then
       fail("duplicate: the copy of %s would collide with %s at x = %g", tostring(self), tostring(b), x)
+    end
+  end
+  local chain = t.chain
+  if chain ~= nil then
+    if self.level ~= LEVEL.carbody then fail("duplicate: field 'chain' joins carbodies; %s is not one", tostring(self)) end
+    if not is_body(chain) or chain.vehicle ~= v or chain.level ~= LEVEL.carbody or chain == self then
+      fail("duplicate: field 'chain' must be another carbody of the same vehicle (the car before %s), got %s",
+           tostring(self), is_body(chain) and tostring(chain) or type(chain))
     end
   end
   if self.level == LEVEL.bogie then
@@ -377,7 +423,7 @@ function Body:duplicate(t)
       local I = (ix.maxnum[v.track] or {})[LEVEL.carbody] + 1
       return add_body(v, { level = LEVEL.carbody, number = I, I = I, J = 0, K = 0, name = tostring(I),
         mass = self.mass, inertia = { table.unpack(self.inertia) }, x = x, h = self.h })
-    end)
+    end, chain)
   elseif self.level == LEVEL.wheelset then
     return duplicate(v, self, x, function()
       local p = self.parent
@@ -498,31 +544,52 @@ end
 
 ---------------------------------------------------------------- printing
 
+-- the car (carbody number I) a body belongs to, 0 for the track and bare wheelsets
+local function car_of(b) return b.level > 0 and b.I or 0 end
+
 function Vehicle:__tostring()
   local out = {}
   local nb = #self.bodies - 1
-  out[1] = string.format("vehicle %s: %d bodies, %d DOF, %d connections%s", util.show(self.name), nb, 6 * nb,
-                         #self.conns, self.equilibrium and ", equilibrated" or "")
+  local ncar = (index(self).maxnum[self.track] or {})[LEVEL.carbody] or 0
+  out[1] = string.format("vehicle %s: %d bodies, %d DOF, %d connections%s%s", util.show(self.name), nb, 6 * nb,
+                         #self.conns, ncar > 1 and string.format(", %d cars", ncar) or "",
+                         self.equilibrium and ", equilibrated" or "")
+  local kids = {}           -- children in creation order, built once: printing costs the model's size
+  for _, b in ipairs(self.bodies) do
+    if b.level > 0 then
+      local p = b.parent or self.track
+      kids[p] = kids[p] or {}
+      table.insert(kids[p], b)
+    end
+  end
   local function walk(parent, indent)
-    for _, b in ipairs(self.bodies) do
-      if b.parent == parent and b.level > 0 then
-        local p = body_pos(b)
-        out[#out + 1] = string.format("%s%-8s %-8s x = %-7.4g z = %-6.4g m = %-7.6g kg  I = %s%s", indent,
-          util.printable(b.name), LEVEL_NAME[b.level], p[1], p[3], b.mass, util.fmtvec(b.inertia),
-          b.r0 and string.format("  r0 = %g", b.r0) or "")
-        walk(b, indent .. "  ")
-      end
+    for _, b in ipairs(kids[parent] or {}) do
+      local p = body_pos(b)
+      out[#out + 1] = string.format("%s%-8s %-8s x = %-7.4g z = %-6.4g m = %-7.6g kg  I = %s%s", indent,
+        util.printable(b.name), LEVEL_NAME[b.level], p[1], p[3], b.mass, util.fmtvec(b.inertia),
+        b.r0 and string.format("  r0 = %g", b.r0) or "")
+      walk(b, indent .. "  ")
     end
   end
   out[#out + 1] = "  track    (body 0)"
-  walk(nil, "  ")
-  if #self.conns > 0 then out[#out + 1] = "  connections:" end
+  walk(self.track, "  ")
+  local inner, between = {}, {}
   for _, c in ipairs(self.conns) do
-    local def = connections.types[c.kind]
-    local p = util.printable
-    out[#out + 1] = string.format("    %-28s %-7s %s -> %s at %s  %s", p(c.name), c.kind, p(c.a.name), p(c.b.name),
-      util.fmtvec(c.at), def.describe and def.describe(c.params) or "")
+    local ca, cb = car_of(c.a), car_of(c.b)
+    table.insert((ca ~= cb and ca > 0 and cb > 0) and between or inner, c)
   end
+  local function conn_lines(list)
+    for _, c in ipairs(list) do
+      local def = connections.types[c.kind]
+      local p = util.printable
+      out[#out + 1] = string.format("    %-28s %-7s %s -> %s at %s  %s", p(c.name), c.kind, p(c.a.name), p(c.b.name),
+        util.fmtvec(c.at), def.describe and def.describe(c.params) or "")
+    end
+  end
+  if #inner > 0 then out[#out + 1] = "  connections:" end
+  conn_lines(inner)
+  if #between > 0 then out[#out + 1] = "  connections between cars:" end
+  conn_lines(between)
   return table.concat(out, "\n")
 end
 
