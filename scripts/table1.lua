@@ -1,0 +1,142 @@
+-- The runs of Table 1 of the VOCO paper (Chollet, Ayasse et al., "The VOCO multibody software in the
+-- context of real time simulation"): the TGV Duplex train (models/tgv_duplex.lua, 26 wheelsets)
+-- against its power car alone (models/tgv_powercar.lua, 4 wheelsets), 1 km at 25 m/s (40 s) on a
+-- sinuous track with irregularities, dt = 2.5e-4 s, 50 Hz output, contact details of wheelset 1.1.1
+-- only; then the paper's figure 4: the time step raised until the train diverges in the first curve.
+--   ./ferro scripts/table1.lua [time]      time: simulated seconds per run (default 40)
+-- Rows need their contact model registered (require "ferro.contact".models): a row whose model or
+-- option this ferro lacks says so and is not run.
+local contact = require "ferro.contact"
+local T_RUN = tonumber(arg and arg[1]) or 40
+local V, DT, OUT = 25, 2.5e-4, "build/table1"
+os.execute("mkdir -p " .. OUT)
+
+-- the sinuous track: 250 m of straight to hold the train, then two reverse curves R = 600 m with
+-- 100 mm of cant and 50 m Bloss transitions, then straight; ERRI B176 low-level irregularities
+-- (a realisation of the spectrum fitted to measured European track) over the whole 1.4 km
+local R, CANT = 600, 0.10
+local function sinuous(rail_support)
+  return ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 }, rail_support = rail_support or nil,
+    ferro.straight { length = 250 },
+    ferro.transition { length = 50, radius = R, cant = CANT, shape = "bloss" },
+    ferro.curve { length = 200, radius = R, cant = CANT },
+    ferro.transition { length = 50, radius = math.huge, cant = 0, shape = "bloss" },
+    ferro.straight { length = 80 },
+    ferro.transition { length = 50, radius = -R, cant = CANT, shape = "bloss" },
+    ferro.curve { length = 200, radius = -R, cant = CANT },
+    ferro.transition { length = 50, radius = math.huge, cant = 0, shape = "bloss" },
+    ferro.straight { length = 470 },
+    irregularities = ferro.irregularities.psd { spectrum = "ERRI-B176-low", seed = 11, length = 1400, fade = 20 } }
+end
+local START = 220            -- the leading power car's CoG: the whole train stands on the track
+
+local function registered(model)
+  for _, m in ipairs(contact.models) do if m == model then return true end end
+  return false
+end
+
+-- rows of the paper: contact model, rail roll, contact options, step; seed figures [s]
+local ROWS = {
+  { label = "Multi-Hz", model = "multi-hertz", seed = { "38", "6.4", "42" } },
+  { label = "Semi-Hz", model = "semi-hertz", seed = { "99", "16", "104" } },
+  { label = "Semi-Hz + rail roll", model = "semi-hertz", roll = true, seed = { "154", "24", "156" } },
+  { label = "Semi-Hz +rr +plast.", model = "semi-hertz", roll = true, options = { sigma_max = 400e6 },
+    seed = { "168", "26", "169" } },
+  { label = "  same, dt = 1e-3", model = "semi-hertz", roll = true, options = { sigma_max = 400e6 }, dt = 1e-3,
+    seed = { "56", "-", "-" } },
+}
+
+local models = {}   -- equilibrated vehicles by model name, contact model and rail roll
+local function vehicle(name, row, track)
+  local key = name .. "/" .. row.model .. (row.roll and "/rr" or "")
+  if not models[key] then
+    local v = ferro.model(name, { contact = row.model, equilibrate = false })
+    local opts = { contact = row.model, track = track, creep = "polach" }
+    if name == "tgv_duplex" then opts.tol = 1e-6 end
+    v:equilibrate(opts)
+    models[key] = v
+  end
+  return models[key]
+end
+
+-- one run: wall time [s] and the simulation's statistics, or nil and the error
+local function run(name, row, track, t_run, record)
+  local v = vehicle(name, row, track)
+  local ok, sim = pcall(ferro.simulation, { vehicle = v, track = track, speed = V, dt = row.dt or DT, start = START,
+    contact = row.model, creep = "polach", contact_options = row.options })
+  if not ok then return nil, sim end
+  if record then
+    sim:record { file = string.format("%s/%s_%s.csv", OUT, name, record), rate = 50, contact = { "1.1.1" } }
+  end
+  local okr, st = pcall(sim.run, sim, { time = t_run, progress = false })
+  local stats = sim.stats
+  sim:close()
+  if not okr then return nil, st end
+  return stats.wall, stats
+end
+
+print(string.format("Table 1 - simulations of a %g s run at %g m/s (%g m), dt = %g s, 50 Hz output, contact details of wheelset 1.1.1",
+                    T_RUN, V, V * T_RUN, DT))
+print("ferro: wall seconds on this machine (seed: VOCO's figures, in its layout); the last column: train / (power car x 26/4)")
+print(string.format("%-22s %-22s %-22s %-22s %s", "< " .. T_RUN .. "\" real time:", "TGV Duplex, 10 cars", "TGV Duplex, power car",
+                    "power car x 26/4", "train / (x 26/4)"))
+local track_plain, track_roll = sinuous(false), sinuous(true)
+for i, row in ipairs(ROWS) do
+  local why
+  if not registered(row.model) then
+    why = string.format("contact model %q not registered in this ferro (models: %s)", row.model, table.concat(contact.models, ", "))
+  end
+  if why then
+    print(string.format("%-22s not run: %s  [seed %s\" / %s\" / %s\"]", row.label, why, row.seed[1], row.seed[2], row.seed[3]))
+  else
+    local track = row.roll and track_roll or track_plain
+    local tt, et = run("tgv_duplex", row, track, T_RUN, "row" .. i)
+    local tp, ep = run("tgv_powercar", row, track, T_RUN, "row" .. i)
+    local function cell(t, seed) return string.format("%8.2f\" (seed %s\")", t, seed) end
+    if tt and tp then
+      print(string.format("%-22s %-22s %-22s %-22s %.3f", row.label, cell(tt, row.seed[1]), cell(tp, row.seed[2]),
+                          cell(tp * 26 / 4, row.seed[3]), tt / (tp * 26 / 4)))
+    else
+      print(string.format("%-22s failed: %s", row.label, tostring(et or ep):gsub("\n.*", "")))
+    end
+  end
+end
+
+-- figure 4: the train through the first curve at larger steps; wheelset 1.1.1's lateral
+-- displacement against its flange contact, and the first step that diverges
+print()
+print("figure 4 - the train (multi-Hertzian, Polach) through the first curve at larger time steps:")
+local row = ROWS[1]
+-- the flange limit: the wheelset shift at which the contact of S1002 on 60E1 at 1:40 jumps onto the
+-- flange (the rolling radius difference passes 10 mm), from ferro's own contact geometry
+local flange
+do
+  local g = ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 { incline = 1 / 40 }, r0 = 0.46 }
+  for i = 1, 200 do
+    if g:delta_r(i * 1e-4) > 0.010 then flange = i * 1e-4; break end
+  end
+end
+local T_CURVE = math.min(T_RUN, 20)     -- through the first transition and into the curve
+for _, dt in ipairs { 2.5e-4, 1e-3, 2e-3, 4e-3 } do
+  local v = vehicle("tgv_duplex", row, track_plain)
+  local sim = ferro.simulation { vehicle = v, track = track_plain, speed = V, dt = dt, start = START,
+                                 contact = row.model, creep = "polach" }
+  local file = string.format("%s/figure4_dt%g.csv", OUT, dt)
+  sim:record { file = file, rate = 50, channels = { "1.1.1.y" } }
+  local ok, err = pcall(sim.run, sim, { time = T_CURVE, progress = false })
+  sim:close()
+  local ymax = 0
+  for line in io.lines(file) do
+    local y = tonumber(line:match(",([^,]+)$"))
+    if y then ymax = math.max(ymax, math.abs(y)) end
+  end
+  if ok then
+    print(string.format("  dt = %-7g holds over %g s: max |y| of wheelset 1.1.1 = %.2f mm (flange contact at %.1f mm)",
+                        dt, T_CURVE, ymax * 1e3, flange * 1e3))
+  else
+    local t = tonumber(tostring(err):match("at t = ([%d.e+-]+) s"))
+    print(string.format("  dt = %-7g diverges at step %s: %s", dt, t and string.format("%d", math.floor(t / dt + 0.5)) or "?",
+                        tostring(err):gsub("\n.*", "")))
+    print(string.format("             max |y| of wheelset 1.1.1 before = %.2f mm (flange contact at %.1f mm)", ymax * 1e3, flange * 1e3))
+  end
+end
