@@ -182,4 +182,77 @@ function T.long_train_costs_are_linear(t)
   t.check(p2 / p1 < 8 * 1.25, string.format("print: 512 / 64 cars = %.2f x the work", p2 / p1))
 end
 
+---------------------------------------------------------------- the TGV Duplex model
+
+local contact = require "ferro.contact"
+local built = {}
+local function tgv(model)        -- built and equilibrated once per contact model
+  if not built[model] then built[model] = ferro.model("tgv_duplex", { contact = model }) end
+  return built[model]
+end
+local function plain_track(irregular)
+  return ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 }, ferro.straight { length = 1000 },
+    irregularities = irregular and ferro.irregularities.psd { spectrum = "ERRI-B176-low", seed = 3, length = 1000, fade = 20 } or nil }
+end
+
+local function counts(v)
+  local n, mass = { 0, 0, 0 }, 0
+  for _, b in ipairs(v.bodies) do
+    if b.level > 0 then n[b.level] = n[b.level] + 1; mass = mass + b.mass end
+  end
+  return n, mass
+end
+
+-- 2 power cars + 8 trailers on 13 bogies (2 x 2 + 9 Jacobs), 26 wheelsets, 380 t (public figures);
+-- at rest each Jacobs bogie carries half of each trailer next to it, the couplers nothing
+function T.tgv_duplex_topology_and_static_loads(t)
+  local v = ferro.model("tgv_duplex")
+  local n, mass = counts(v)
+  t.equal(n[1], 10, "10 carbodies")
+  t.equal(n[2], 13, "13 bogies: 2 per power car, 9 Jacobs bogies")
+  t.equal(n[3], 26, "26 wheelsets")
+  t.near_rel(mass, 380e3, 1e-3, "380 t")
+  local trailer = v:body("2").mass * G / 2
+  for i = 3, 9 do
+    for _, name in ipairs { "secondary/" .. (i - 1) .. "-" .. i .. ".1", "secondary/" .. i .. "-" .. i .. ".1" } do
+      local fz = math.abs(v:preload(name .. "/L")[3]) + math.abs(v:preload(name .. "/R")[3])
+      t.near_rel(fz, trailer, 5e-3, "Jacobs bogie " .. i .. ".1: " .. name .. " carries half a trailer")
+    end
+  end
+  for _, name in ipairs { "coupler/1-2", "coupler/9-10" } do
+    local f = v:preload(name)
+    t.near(math.abs(f[1]) + math.abs(f[2]) + math.abs(f[3]), 0, 1e-9, name .. ": no force at rest")
+  end
+end
+
+-- on its wheels (multi-Hertzian contact): the 52 wheel loads sum to the weight within 0.1 %
+function T.tgv_duplex_wheel_loads_sum_to_the_weight(t)
+  local v = tgv("multi-hertz")
+  local _, mass = counts(v)
+  local sim = ferro.simulation { vehicle = v, track = plain_track(false), speed = 0.0, start = 300,
+                                 contact = "multi-hertz", creep = "polach" }
+  local sum = 0
+  for _, b in ipairs(v.bodies) do
+    if b.level == 3 then sum = sum + sim:get(b.name .. ".L.Q") + sim:get(b.name .. ".R.Q") end
+  end
+  sim:close()
+  t.near_rel(sum, mass * G, 1e-3, string.format("sum of the 52 wheel loads %.6g N = weight %.6g N", sum, mass * G))
+end
+
+-- 10 s at 25 m/s over irregularities without divergence, on each registered contact model
+function T.tgv_duplex_runs_10_s_on_each_contact_model(t)
+  for _, model in ipairs(contact.models) do
+    local v = tgv(model)
+    local sim = ferro.simulation { vehicle = v, track = plain_track(true), speed = 25, start = 300,
+                                   contact = model, creep = "polach" }
+    local ok, err = pcall(sim.run, sim, { time = 10, progress = false })
+    local y = ok and sim:get("1.1.1.y") or 0 / 0
+    local simulated = sim.stats.simulated
+    sim:close()
+    t.near(simulated, 10, 1e-6, model .. ": 10 s simulated")
+    t.check(ok, string.format("%s: 10 s at 25 m/s without divergence%s", model, ok and "" or (": " .. tostring(err))))
+    t.check(math.abs(y) < 0.01, string.format("%s: leading wheelset within 10 mm of the track centre (%.3g mm)", model, y * 1e3))
+  end
+end
+
 return T
