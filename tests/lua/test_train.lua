@@ -255,4 +255,47 @@ function T.tgv_duplex_runs_10_s_on_each_contact_model(t)
   end
 end
 
+-- only the power cars driven (a torque T on each of their 8 axles, the train free: no speed hold):
+-- the train accelerates at a = 8 T / r0 / M_eff (M_eff: masses plus the wheelsets' spin inertia
+-- I / r0^2) and each power car's coupler carries the trailers' share of its traction,
+-- 4 T / r0 x (1 - 2 M_eff(power car) / M_eff): tension ahead, compression behind, nothing in the middle
+function T.tgv_duplex_couplers_balance_the_traction(t)
+  local v = tgv("multi-hertz")
+  local sim = ferro.simulation { vehicle = v, track = plain_track(false), speed = 25, start = 300,
+                                 contact = "multi-hertz", creep = "polach", hold_speed = false }
+  t.near(sim:get("coupler/1-2.Fx"), 0, 1e-6, "coupler 1-2: no force at rest")
+  local torque, set, r0 = 2000, {}, 0.46
+  local M, M_pc = 0, 0
+  for _, b in ipairs(v.bodies) do
+    if b.level > 0 then
+      local m = b.mass + (b.level == 3 and b.inertia[2] / b.r0 ^ 2 or 0)
+      M = M + m
+      if b.I == 1 then M_pc = M_pc + m end
+      if b.level == 3 and (b.I == 1 or b.I == 10) then set[b.name .. ".torque"] = torque end
+    end
+  end
+  sim:set(set)
+  local file = t.tmpdir .. "/train_traction.csv"
+  sim:record { file = file, rate = 200, channels = { "coupler/1-2.Fx", "coupler/9-10.Fx", "articulation/5-6.Fx", "5.dx" } }
+  sim:run { time = 3, progress = false }
+  sim:close()
+  local n, f1, f2, fm, dv0, dv1, t0, t1 = 0, 0, 0, 0
+  for line in io.lines(file) do
+    local c = {}
+    for x in line:gmatch("[^,]+") do c[#c + 1] = tonumber(x) end
+    if c[1] and c[1] >= 1 then
+      n, f1, f2, fm = n + 1, f1 + c[3], f2 + c[4], fm + c[5]
+      if not dv0 then dv0, t0 = c[6], c[1] end
+      dv1, t1 = c[6], c[1]
+    end
+  end
+  f1, f2, fm = f1 / n, f2 / n, fm / n
+  local a = 8 * torque / r0 / M
+  local share = 4 * torque / r0 * (1 - 2 * M_pc / M)
+  t.near_rel((dv1 - dv0) / (t1 - t0), a, 0.02, string.format("the train accelerates at 8 T / r0 / M_eff = %.4g m/s2", a))
+  t.near_rel(f1, share, 0.03, string.format("coupler 1-2 pulls the trailers: mean %.5g N over 1-3 s", f1))
+  t.near_rel(-f2, share, 0.03, string.format("coupler 9-10 pushes them: mean %.5g N", f2))
+  t.near(fm, 0, 0.03 * share, string.format("the middle articulation 5-6 carries nothing on average (%.3g N)", fm))
+end
+
 return T
