@@ -116,27 +116,40 @@ do
     if g:delta_r(i * 1e-4) > 0.010 then flange = i * 1e-4; break end
   end
 end
-local T_CURVE = math.min(T_RUN, 20)     -- through the first transition and into the curve
-for _, dt in ipairs { 2.5e-4, 1e-3, 2e-3, 4e-3 } do
+local T_CURVE = math.min(T_RUN, 20)     -- through the first curve (250-550 m) and into the second
+local function curve_run(dt, options)
   local v = vehicle("tgv_duplex", row, track_plain)
   local sim = ferro.simulation { vehicle = v, track = track_plain, speed = V, dt = dt, start = START,
-                                 contact = row.model, creep = "polach" }
-  local file = string.format("%s/figure4_dt%g.csv", OUT, dt)
+                                 contact = row.model, creep = "polach", contact_options = options }
+  local file = string.format("%s/figure4_dt%g%s.csv", OUT, dt, options and "_nosub" or "")
   sim:record { file = file, rate = 50, channels = { "1.1.1.y" } }
   local ok, err = pcall(sim.run, sim, { time = T_CURVE, progress = false })
   sim:close()
-  local ymax = 0
+  local y = {}
   for line in io.lines(file) do
-    local y = tonumber(line:match(",([^,]+)$"))
-    if y then ymax = math.max(ymax, math.abs(y)) end
+    local tt, yy = line:match("^([^,]+),[^,]+,([^,]+)$")
+    if tonumber(tt) then y[#y + 1] = { tonumber(tt), tonumber(yy) } end
   end
-  if ok then
-    print(string.format("  dt = %-7g holds over %g s: max |y| of wheelset 1.1.1 = %.2f mm (flange contact at %.1f mm)",
-                        dt, T_CURVE, ymax * 1e3, flange * 1e3))
-  else
-    local t = tonumber(tostring(err):match("at t = ([%d.e+-]+) s"))
-    print(string.format("  dt = %-7g diverges at step %s: %s", dt, t and string.format("%d", math.floor(t / dt + 0.5)) or "?",
-                        tostring(err):gsub("\n.*", "")))
-    print(string.format("             max |y| of wheelset 1.1.1 before = %.2f mm (flange contact at %.1f mm)", ymax * 1e3, flange * 1e3))
+  return ok, err, y
+end
+local function ymax(y) local m = 0; for _, p in ipairs(y) do m = math.max(m, math.abs(p[2])) end; return m end
+local _, _, ref = curve_run(DT)
+print(string.format("  reference dt = %g s: max |y| of wheelset 1.1.1 = %.2f mm over %g s (flange contact from %.1f mm)",
+                    DT, ymax(ref) * 1e3, T_CURVE, flange * 1e3))
+for _, mode in ipairs { { "contact sub-steps on (ferro's default)", nil }, { "no contact sub-steps (max_substeps = 1)", { max_substeps = 1 } } } do
+  print("  " .. mode[1] .. ":")
+  for _, dt in ipairs { 1e-3, 2e-3, 4e-3, 8e-3, 16e-3 } do
+    local ok, err, y = curve_run(dt, mode[2])
+    local dev = 0     -- largest distance from the reference trajectory at the same sample times
+    for i, p in ipairs(y) do if ref[i] and math.abs(ref[i][1] - p[1]) < 1e-9 then dev = math.max(dev, math.abs(p[2] - ref[i][2])) end end
+    if ok then
+      print(string.format("    dt = %-6g holds: max |y| %.2f mm, at most %.2f mm from the reference", dt, ymax(y) * 1e3, dev * 1e3))
+    else
+      local t = tonumber(tostring(err):match("at t = ([%d.e+-]+) s"))
+      print(string.format("    dt = %-6g diverges at step %s: %s", dt, t and string.format("%d", math.floor(t / dt + 0.5)) or "?",
+                          (tostring(err):gsub("\n.*", ""))))
+      print(string.format("              before it: max |y| %.2f mm, at most %.2f mm from the reference", ymax(y) * 1e3, dev * 1e3))
+      break
+    end
   end
 end

@@ -182,6 +182,28 @@ function T.long_train_costs_are_linear(t)
   t.check(p2 / p1 < 8 * 1.25, string.format("print: 512 / 64 cars = %.2f x the work", p2 / p1))
 end
 
+-- one carbody carrying n wheelsets, each on a track spring (the widest sibling list): building and
+-- printing cost n, not n^2 (each new wheelset's collision check looks at its neighbours in x only)
+function T.many_siblings_cost_linear(t)
+  local function costs(n)
+    local v = ferro.vehicle { name = "siblings" }
+    local build = work(function()
+      local car = v:carbody(copy(CAR, 0))
+      for i = 1, n do
+        local w = car:wheelset(copy(WS, i * 0.01))
+        v:connect(v.track, w, track)
+      end
+    end)
+    return build, work(function() tostring(v) end), work(function() v:spec() end)
+  end
+  costs(10)
+  local b1, p1, s1 = costs(500)
+  local b2, p2, s2 = costs(4000)
+  t.check(b2 / b1 < 8 * 1.25, string.format("build: 4000 / 500 wheelsets = %.2f x the work", b2 / b1))
+  t.check(p2 / p1 < 8 * 1.25, string.format("print: 4000 / 500 wheelsets = %.2f x the work", p2 / p1))
+  t.check(s2 / s1 < 8 * 1.25, string.format("spec: 4000 / 500 wheelsets = %.2f x the work", s2 / s1))
+end
+
 ---------------------------------------------------------------- the TGV Duplex model
 
 local contact = require "ferro.contact"
