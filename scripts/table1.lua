@@ -138,7 +138,7 @@ print(string.format("  reference dt = %g s: max |y| of wheelset 1.1.1 = %.2f mm 
                     DT, ymax(ref) * 1e3, T_CURVE, flange * 1e3))
 for _, mode in ipairs { { "contact sub-steps on (ferro's default)", nil }, { "no contact sub-steps (max_substeps = 1)", { max_substeps = 1 } } } do
   print("  " .. mode[1] .. ":")
-  for _, dt in ipairs { 1e-3, 2e-3, 4e-3, 8e-3, 16e-3 } do
+  for _, dt in ipairs { 1e-3, 2e-3, 4e-3, 5e-3, 1e-2 } do   -- whole divisors of the 50 Hz output
     local ok, err, y = curve_run(dt, mode[2])
     local dev = 0     -- largest distance from the reference trajectory at the same sample times
     for i, p in ipairs(y) do if ref[i] and math.abs(ref[i][1] - p[1]) < 1e-9 then dev = math.max(dev, math.abs(p[2] - ref[i][2])) end end
