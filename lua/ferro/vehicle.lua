@@ -562,12 +562,24 @@ function Vehicle:__tostring()
       table.insert(kids[p], b)
     end
   end
+  local shared = {}         -- a bogie that carries another car too (a Jacobs bogie): those cars
+  for _, c in ipairs(self.conns) do
+    for _, e in ipairs { { c.a, c.b }, { c.b, c.a } } do
+      local bog, other = e[1], e[2]
+      if bog.level == LEVEL.bogie and other.level == LEVEL.carbody and other.I ~= bog.I then
+        local l = shared[bog] or { seen = {} }
+        shared[bog] = l
+        if not l.seen[other.I] then l.seen[other.I] = true; l[#l + 1] = other.I end
+      end
+    end
+  end
   local function walk(parent, indent)
     for _, b in ipairs(kids[parent] or {}) do
       local p = body_pos(b)
-      out[#out + 1] = string.format("%s%-8s %-8s x = %-7.4g z = %-6.4g m = %-7.6g kg  I = %s%s", indent,
+      out[#out + 1] = string.format("%s%-8s %-8s x = %-7.4g z = %-6.4g m = %-7.6g kg  I = %s%s%s", indent,
         util.printable(b.name), LEVEL_NAME[b.level], p[1], p[3], b.mass, util.fmtvec(b.inertia),
-        b.r0 and string.format("  r0 = %g", b.r0) or "")
+        b.r0 and string.format("  r0 = %g", b.r0) or "",
+        shared[b] and ("  shared with car " .. table.concat(shared[b], ", ")) or "")
       walk(b, indent .. "  ")
     end
   end

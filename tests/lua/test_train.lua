@@ -152,6 +152,8 @@ function T.print_shows_the_cars(t)
   t.check(between and between:find("secondary/1-2.1/L", 1, true) and between:find("link/2-3", 1, true),
           "the secondary of car 1 on bogie 2.1 and the link 2-3 are between cars")
   t.check(not (between or ""):find("primary", 1, true), "no connection inside a car listed between cars")
+  t.check(s:find("\n    2.1 +bogie [^\n]*shared with car 1\n") ~= nil, "bogie 2.1 marked as shared with car 1")
+  t.check(s:find("\n    1.1 +bogie [^\n]*shared") == nil, "the end bogie 1.1 is not marked shared")
 end
 
 -- Lua VM instructions of f (a count hook every 100 instructions)
