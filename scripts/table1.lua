@@ -59,7 +59,8 @@ local function vehicle(name, row, track)
   return models[key]
 end
 
--- one run: wall time [s] and the simulation's statistics, or nil and the error
+-- one run: the processor time of the run [s] (on a shared machine steadier than the wall clock,
+-- which the simulation's statistics keep) and those statistics, or nil and the error
 local function run(name, row, track, t_run, record)
   local v = vehicle(name, row, track)
   local ok, sim = pcall(ferro.simulation, { vehicle = v, track = track, speed = V, dt = row.dt or DT, start = START,
@@ -68,16 +69,18 @@ local function run(name, row, track, t_run, record)
   if record then
     sim:record { file = string.format("%s/%s_%s.csv", OUT, name, record), rate = 50, contact = { "1.1.1" } }
   end
+  local c0 = os.clock()
   local okr, st = pcall(sim.run, sim, { time = t_run, progress = false })
+  local cpu = os.clock() - c0
   local stats = sim.stats
   sim:close()
   if not okr then return nil, st end
-  return stats.wall, stats
+  return cpu, stats
 end
 
 print(string.format("Table 1 - simulations of a %g s run at %g m/s (%g m), dt = %g s, 50 Hz output, contact details of wheelset 1.1.1",
                     T_RUN, V, V * T_RUN, DT))
-print("ferro: wall seconds on this machine (seed: VOCO's figures, in its layout); the last column: train / (power car x 26/4)")
+print("ferro: processor seconds of each run on this machine (seed: VOCO's figures, in its layout); the last column: train / (power car x 26/4)")
 print(string.format("%-22s %-22s %-22s %-22s %s", "< " .. T_RUN .. "\" real time:", "TGV Duplex, 10 cars", "TGV Duplex, power car",
                     "power car x 26/4", "train / (x 26/4)"))
 local track_plain, track_roll = sinuous(false), sinuous(true)
