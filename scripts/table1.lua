@@ -15,18 +15,34 @@ os.execute("mkdir -p " .. OUT)
 -- 100 mm of cant and 50 m Bloss transitions, then straight; ERRI B176 low-level irregularities
 -- (a realisation of the spectrum fitted to measured European track) over the whole 1.4 km
 local R, CANT = 600, 0.10
+local SECTIONS = {   -- kind, length [m], radius, name (for the diagnosis of a divergence)
+  { "straight", 250, nil, "the first straight" },
+  { "transition", 50, R, "the entry transition of the first curve" },
+  { "curve", 200, R, "the first curve (R = 600 m, left)" },
+  { "transition", 50, math.huge, "the exit transition of the first curve" },
+  { "straight", 80, nil, "the straight between the curves" },
+  { "transition", 50, -R, "the entry transition of the second curve" },
+  { "curve", 200, -R, "the second curve (R = 600 m, right)" },
+  { "transition", 50, math.huge, "the exit transition of the second curve" },
+  { "straight", 470, nil, "the last straight" },
+}
 local function sinuous(rail_support)
-  return ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 }, rail_support = rail_support or nil,
-    ferro.straight { length = 250 },
-    ferro.transition { length = 50, radius = R, cant = CANT, shape = "bloss" },
-    ferro.curve { length = 200, radius = R, cant = CANT },
-    ferro.transition { length = 50, radius = math.huge, cant = 0, shape = "bloss" },
-    ferro.straight { length = 80 },
-    ferro.transition { length = 50, radius = -R, cant = CANT, shape = "bloss" },
-    ferro.curve { length = 200, radius = -R, cant = CANT },
-    ferro.transition { length = 50, radius = math.huge, cant = 0, shape = "bloss" },
-    ferro.straight { length = 470 },
+  local t = { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 }, rail_support = rail_support or nil,
     irregularities = ferro.irregularities.psd { spectrum = "ERRI-B176-low", seed = 11, length = 1400, fade = 20 } }
+  for _, e in ipairs(SECTIONS) do
+    if e[1] == "straight" then t[#t + 1] = ferro.straight { length = e[2] }
+    elseif e[1] == "curve" then t[#t + 1] = ferro.curve { length = e[2], radius = e[3], cant = CANT }
+    else t[#t + 1] = ferro.transition { length = e[2], radius = e[3], cant = e[3] == math.huge and 0 or CANT, shape = "bloss" } end
+  end
+  return ferro.track(t)
+end
+local function section_at(s)
+  local s0 = 0
+  for _, e in ipairs(SECTIONS) do
+    if s < s0 + e[2] then return e[4] end
+    s0 = s0 + e[2]
+  end
+  return "beyond the track"
 end
 local START = 220            -- the leading power car's CoG: the whole train stands on the track
 
@@ -152,6 +168,12 @@ for _, mode in ipairs { { "contact sub-steps on (ferro's default)", nil }, { "no
       print(string.format("    dt = %-6g diverges at step %s: %s", dt, t and string.format("%d", math.floor(t / dt + 0.5)) or "?",
                           (tostring(err):gsub("\n.*", ""))))
       print(string.format("              before it: max |y| %.2f mm, at most %.2f mm from the reference", ymax(y) * 1e3, dev * 1e3))
+      local body, sv = tostring(err):match("body (%S+) DOF"), tonumber(tostring(err):match("s = ([%d.e+-]+) m"))
+      local b = body and vehicle("tgv_duplex", row, track_plain):body(body)
+      if b and sv then
+        print(string.format("              diagnosis: body %s stood at s = %.1f m, in %s", body, sv + b:pos()[1],
+                            section_at(sv + b:pos()[1])))
+      end
       break
     end
   end
