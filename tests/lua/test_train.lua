@@ -249,6 +249,17 @@ function T.tgv_duplex_topology_and_static_loads(t)
   end
 end
 
+-- a saved train loads back with the same compiled arrays and the same print
+function T.tgv_duplex_save_load(t)
+  local v = ferro.model("tgv_duplex")
+  local path = t.tmpdir .. "/tgv_duplex.model"
+  v:save(path)
+  local w = ferro.load(path)
+  t.equal(body_rows(w), body_rows(v), "bodies after save and load")
+  t.equal(conn_rows(w), conn_rows(v), "connections after save and load")
+  t.equal(tostring(w), tostring(v), "the same print, Jacobs bogies and links between cars included")
+end
+
 -- on its wheels (multi-Hertzian contact): the 52 wheel loads sum to the weight within 0.1 %
 function T.tgv_duplex_wheel_loads_sum_to_the_weight(t)
   local v = tgv("multi-hertz")
