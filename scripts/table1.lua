@@ -51,15 +51,15 @@ local function registered(model)
   return false
 end
 
--- rows of the paper: contact model, rail roll, contact options, step; seed figures [s]
+-- rows of the paper: contact model, rail roll, contact options, step; the paper's figures [s]
 local ROWS = {
-  { label = "Multi-Hz", model = "multi-hertz", seed = { "38", "6.4", "42" } },
-  { label = "Semi-Hz", model = "semi-hertz", seed = { "99", "16", "104" } },
-  { label = "Semi-Hz + rail roll", model = "semi-hertz", roll = true, seed = { "154", "24", "156" } },
+  { label = "Multi-Hz", model = "multi-hertz", paper = { "38", "6.4", "42" } },
+  { label = "Semi-Hz", model = "semi-hertz", paper = { "99", "16", "104" } },
+  { label = "Semi-Hz + rail roll", model = "semi-hertz", roll = true, paper = { "154", "24", "156" } },
   { label = "Semi-Hz +rr +plast.", model = "semi-hertz", roll = true, options = { sigma_max = 400e6 },
-    seed = { "168", "26", "169" } },
+    paper = { "168", "26", "169" } },
   { label = "  same, dt = 1e-3", model = "semi-hertz", roll = true, options = { sigma_max = 400e6 }, dt = 1e-3,
-    seed = { "56", "-", "-" } },
+    paper = { "56", "-", "-" } },
 }
 
 local models = {}   -- equilibrated vehicles by model name, contact model and rail roll
@@ -96,7 +96,7 @@ end
 
 print(string.format("Table 1 - simulations of a %g s run at %g m/s (%g m), dt = %g s, 50 Hz output, contact details of wheelset 1.1.1",
                     T_RUN, V, V * T_RUN, DT))
-print("ferro: processor seconds of each run on this machine (seed: VOCO's figures, in its layout); the last column: train / (power car x 26/4)")
+print("ferro: processor seconds of each run on this machine (VOCO's figures beside, in its layout); the last column: train / (power car x 26/4)")
 print(string.format("%-22s %-22s %-22s %-22s %s", "< " .. T_RUN .. "\" real time:", "TGV Duplex, 10 cars", "TGV Duplex, power car",
                     "power car x 26/4", "train / (x 26/4)"))
 local track_plain, track_roll = sinuous(false), sinuous(true)
@@ -106,15 +106,15 @@ for i, row in ipairs(ROWS) do
     why = string.format("contact model %q not registered in this ferro (models: %s)", row.model, table.concat(contact.models, ", "))
   end
   if why then
-    print(string.format("%-22s not run: %s  [seed %s\" / %s\" / %s\"]", row.label, why, row.seed[1], row.seed[2], row.seed[3]))
+    print(string.format("%-22s not run: %s  [VOCO %s\" / %s\" / %s\"]", row.label, why, row.paper[1], row.paper[2], row.paper[3]))
   else
     local track = row.roll and track_roll or track_plain
     local tt, et = run("tgv_duplex", row, track, T_RUN, "row" .. i)
     local tp, ep = run("tgv_powercar", row, track, T_RUN, "row" .. i)
-    local function cell(t, seed) return string.format("%8.2f\" (seed %s\")", t, seed) end
+    local function cell(t, paper) return string.format("%8.2f\" (VOCO %s\")", t, paper) end
     if tt and tp then
-      print(string.format("%-22s %-22s %-22s %-22s %.3f", row.label, cell(tt, row.seed[1]), cell(tp, row.seed[2]),
-                          cell(tp * 26 / 4, row.seed[3]), tt / (tp * 26 / 4)))
+      print(string.format("%-22s %-22s %-22s %-22s %.3f", row.label, cell(tt, row.paper[1]), cell(tp, row.paper[2]),
+                          cell(tp * 26 / 4, row.paper[3]), tt / (tp * 26 / 4)))
     else
       print(string.format("%-22s failed: %s", row.label, tostring(et or ep):gsub("\n.*", "")))
     end
