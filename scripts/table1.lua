@@ -116,7 +116,12 @@ for i, row in ipairs(ROWS) do
       print(string.format("%-22s %-22s %-22s %-22s %.3f", row.label, cell(tt, row.paper[1]), cell(tp, row.paper[2]),
                           cell(tp * 26 / 4, row.paper[3]), tt / (tp * 26 / 4)))
     else
-      print(string.format("%-22s failed: %s", row.label, tostring(et or ep):gsub("\n.*", "")))
+      local msg = tostring(et or ep):gsub("\n.*", "")
+      if row.options and msg:find("sigma_max", 1, true) then   -- the option, not the run, is missing
+        print(string.format("%-22s not run: the plasticity option sigma_max is not known here (%s)", row.label, msg))
+      else
+        print(string.format("%-22s failed: %s", row.label, msg))
+      end
     end
   end
 end
