@@ -311,12 +311,8 @@ local function subtree(v, root)
   return inside, list
 end
 
--- copies the bodies of root's subtree with root moved to x, and the connections inside the
--- subtree or from it to the track or to root's parent; `at` keeps the absolute attachment point
--- moved with the copy
--- chain (a carbody, root a carbody): the connections between root's subtree and chain's are
--- copied too, between the copy's subtree and root's, each body of chain's subtree standing for the
--- body of the same level and numbers J, K under root: the copy joins root as root joins chain
+-- the bodies of from's subtree mapped to their counterparts under `to` (list: to's subtree): from
+-- itself to `to`, the others to the body of the same level, J and K (false: none)
 local function counterparts(v, from, to, list)
   local by_jk, map = {}, {}
   for _, b in ipairs(list) do by_jk[b.level .. ":" .. b.J .. ":" .. b.K] = b end
@@ -328,6 +324,11 @@ local function counterparts(v, from, to, list)
   return from_inside, map
 end
 
+-- copies the bodies of root's subtree with root moved to x, and the connections inside the
+-- subtree or from it to the track or to root's parent; `at` keeps the absolute attachment point
+-- moved with the copy. chain (a carbody, root a carbody): the connections between root's subtree
+-- and chain's are copied too, between the copy's subtree and root's, each body of chain's subtree
+-- standing for its counterpart under root: the copy joins root as root joins chain
 local function duplicate(v, root, x, make_root, chain)
   local inside, list = subtree(v, root)
   local prev, prev_map
