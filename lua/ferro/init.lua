@@ -130,7 +130,8 @@ local function watched(opts)
 end
 
 -- ferro.model(name, opts): a vehicle from <dir>/<name>.lua (ferro.model_dirs), which returns
--- function(opts) -> vehicle and, optionally, a table of its options { name = "what it does" }.
+-- function(opts) -> vehicle (and any parts it hands back) and, optionally, a table of its options
+-- { name = "what it does" }.
 -- Options are checked like every constructor's fields: a name the model does not know is an error
 function ferro.model(name, opts)
   if type(name) ~= "string" then util.fail("ferro.model: expected a model name") end
@@ -142,24 +143,25 @@ function ferro.model(name, opts)
   local make, options = chunk()
   if type(make) ~= "function" then util.fail("ferro.model: %s must return function(opts) -> vehicle", path) end
   local where = string.format("ferro.model(%q)", name)
-  local v
+  local made
   if options ~= nil then
     if type(options) ~= "table" then util.fail("ferro.model: %s: its second value must be a table of options", path) end
     local allowed = util.set(option_names(options))
     util.check_fields(opts, allowed, where)
-    v = make(opts)
+    made = table.pack(make(opts))
   else
     local proxy, read = watched(opts)
-    v = make(proxy)
+    made = table.pack(make(proxy))
     for k in pairs(opts) do
       if not read[k] then util.fail("%s: unknown option '%s' (the model does not use it)", where, tostring(k)) end
     end
   end
+  local v = made[1]
   if type(v) == "table" and v.model then   -- what made it, for the metadata of recordings
     v.made_by = { name = name, file = path, options = require("ferro.meta").plain(opts, 0),
                   option_docs = options }
   end
-  return v
+  return table.unpack(made, 1, made.n)     -- a model may return more than its vehicle (its parts)
 end
 
 return ferro

@@ -277,6 +277,8 @@ end
 -- 10 s at 25 m/s over irregularities without divergence, on each registered contact model
 function T.tgv_duplex_runs_10_s_on_each_contact_model(t)
   for _, model in ipairs(contact.models) do
+    -- "table" runs on a table another program wrote (test_contact_table.lua runs it)
+    if model ~= "table" then
     local v = tgv(model)
     local sim = ferro.simulation { vehicle = v, track = plain_track(true), speed = 25, start = 300,
                                    contact = model, creep = "polach" }
@@ -287,6 +289,7 @@ function T.tgv_duplex_runs_10_s_on_each_contact_model(t)
     t.near(simulated, 10, 1e-6, model .. ": 10 s simulated")
     t.check(ok, string.format("%s: 10 s at 25 m/s without divergence%s", model, ok and "" or (": " .. tostring(err))))
     t.check(math.abs(y) < 0.01, string.format("%s: leading wheelset within 10 mm of the track centre (%.3g mm)", model, y * 1e3))
+    end
   end
 end
 
