@@ -5,6 +5,7 @@
 #include <lua.h>
 #include <unistd.h>
 
+#include "lua_campaign.h"
 #include "lua_contact.h"
 #include "lua_core.h"
 #include "lua_ferro.h"
@@ -53,6 +54,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaGeometryRegister(L);
   fe_luaContactRegister(L);
   fe_luaTrackRegister(L);
+  fe_luaCampaignRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

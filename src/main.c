@@ -40,8 +40,10 @@ static void print_usage(FILE *f, const char *badoption) {
           "  --version show version information\n"
           "or: %s listen PORT [--host ADDR] [--out FILE] [--frames N] [--timeout S]\n"
           "  receives a ferro state stream (binds 127.0.0.1 unless --host is given)\n"
+          "or: %s campaign FILE [--on local|slurm|parallel] [--jobs N] [--dir D] [...]\n"
+          "  runs a campaign (parameter sweep) file; %s campaign --help for its options\n"
           "With no script, ferro opens the prompt when stdin is a terminal, else runs stdin.\n",
-          progname, progname);
+          progname, progname, progname, progname);
   fflush(f);
 }
 
@@ -215,8 +217,53 @@ static int pmain(lua_State *L) {
   return 1;
 }
 
+/* ferro campaign ...: the arguments after "campaign" to require("ferro.campaign").main, which
+   returns the exit status */
+static int pcampaign(lua_State *L) {
+  int argc = (int)lua_tointeger(L, 1);
+  char **argv = (char **)lua_touserdata(L, 2);
+  luaL_openlibs(L);
+  open_ferro(L);
+  create_arg_table(L, argv, argc, 0);
+  lua_getglobal(L, "require");
+  lua_pushliteral(L, "ferro.campaign");
+  lua_call(L, 1, 1);
+  lua_getfield(L, -1, "main");
+  lua_createtable(L, argc, 0);
+  for (int i = 2; i < argc; i++) {
+    lua_pushstring(L, argv[i]);
+    lua_rawseti(L, -2, i - 1);
+  }
+  int status = fe_replDocall(L, 1, 1);
+  if (fe_replReport(L, progname, status) != LUA_OK) {
+    lua_pushinteger(L, EXIT_FAILURE);
+    return 1;
+  }
+  return 1;
+}
+
+static int campaign_main(int argc, char **argv) {
+  lua_State *L = luaL_newstate();
+  if (L == NULL) {
+    fprintf(stderr, "%s: cannot create state: not enough memory\n", progname);
+    return EXIT_FAILURE;
+  }
+  lua_pushcfunction(L, pcampaign);
+  lua_pushinteger(L, argc);
+  lua_pushlightuserdata(L, argv);
+  int status = lua_pcall(L, 2, 1, 0);
+  int code = status == LUA_OK && lua_isinteger(L, -1) ? (int)lua_tointeger(L, -1) : EXIT_FAILURE;
+  fe_replReport(L, progname, status);
+  lua_close(L);
+  return code;
+}
+
 int main(int argc, char **argv) {
   if (argc >= 2 && strcmp(argv[1], "listen") == 0) return fe_listenMain(argc - 1, argv + 1);
+  if (argc >= 2 && strcmp(argv[1], "campaign") == 0) {
+    fe_interruptInstall();
+    return campaign_main(argc, argv);
+  }
   fe_interruptInstall();   // SIGTERM, SIGHUP: a run writes its rows out before the process ends
   lua_State *L = luaL_newstate();
   if (L == NULL) {

@@ -25,6 +25,7 @@ for kind in pairs(connections.registry) do   -- every type of the engine's regis
   ferro[kind] = connections[kind] or error("connection type '" .. kind .. "' has no Lua constructor")
 end
 ferro.util = util
+ferro.campaign = require("ferro.campaign").new   -- parameter sweeps, one process a case (doc/campaigns.md)
 ferro.pretty = require "ferro.pretty"
 
 -- ferro.load(path, { allow_files = true }): a saved model file, read as data by a parser that runs

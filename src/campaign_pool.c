@@ -1,0 +1,86 @@
+/* Worker processes of a campaign (see campaign_pool.h): fork/exec into their own process group,
+   waitpid with the interrupt flags of interrupt.h so Ctrl-C or SIGTERM wakes the pool. */
+#include <errno.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <stdio.h>
+#include <string.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "campaign_pool.h"
+#include "interrupt.h"
+
+/* in the child, between fork and exec: only async-signal-safe calls */
+static void start_child(char *const argv[], const char *log) {
+  setpgid(0, 0);
+  signal(SIGINT, SIG_DFL);
+  signal(SIGTERM, SIG_DFL);
+  signal(SIGHUP, SIG_DFL);
+  int in = open("/dev/null", O_RDONLY);
+  int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in >= 0) dup2(in, 0);
+  if (out >= 0) { dup2(out, 1); dup2(out, 2); }
+  execv(argv[0], argv);
+  const char *msg = "ferro campaign: cannot start the worker program\n";
+  if (write(2, msg, strlen(msg)) < 0) _exit(127);
+  _exit(127);
+}
+
+pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen) {
+  int probe = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (probe < 0) {
+    snprintf(err, errlen, "cannot open the log file '%s': %s", log, strerror(errno));
+    return -1;
+  }
+  close(probe);
+  if (access(argv[0], X_OK) != 0) {
+    snprintf(err, errlen, "cannot run '%s': %s", argv[0], strerror(errno));
+    return -1;
+  }
+  fflush(NULL);
+  pid_t pid = fork();
+  if (pid < 0) {
+    snprintf(err, errlen, "cannot start a worker: fork: %s", strerror(errno));
+    return -1;
+  }
+  if (pid == 0) start_child(argv, log);
+  setpgid(pid, pid);   // also here, so a kill right after the fork reaches the group
+  return pid;
+}
+
+int fe_poolWait(pid_t *pid, int *code, int *sig) {
+  int status;
+  if (fe_interrupt) return FE_POOL_INTERRUPTED;
+  fe_running = 1;   // the signal handlers only set the flags while the pool waits
+  pid_t p = waitpid(-1, &status, 0);
+  int e = errno;
+  fe_running = 0;
+  if (p < 0) {
+    if (e == ECHILD) return FE_POOL_NONE;
+    if (e == EINTR && fe_interrupt) return FE_POOL_INTERRUPTED;
+    if (e == EINTR) return fe_poolWait(pid, code, sig);
+    return FE_POOL_ERROR;
+  }
+  *pid = p;
+  *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  *sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
+  return FE_POOL_EXITED;
+}
+
+int fe_poolKill(pid_t pid, int sig) {
+  if (pid <= 0) return -1;
+  return kill(-pid, sig);
+}
+
+int fe_poolExe(char *buf, size_t len) {
+  ssize_t n = readlink("/proc/self/exe", buf, len - 1);
+  if (n <= 0 || (size_t)n >= len - 1) return -1;
+  buf[n] = '\0';
+  return 0;
+}
+
+int fe_poolCores(void) {
+  long n = sysconf(_SC_NPROCESSORS_ONLN);
+  return n > 0 ? (int)n : 1;
+}
