@@ -503,7 +503,10 @@ function C:run(opts)
   end
   local summary = self:merge(notes)
   summary.job, summary.interrupted = job, interrupted
-  if opts.progress ~= false then
+  if interrupted then
+    io.stderr:write(string.format("campaign %s: interrupted; %d of %d cases finished (rerun to resume)\n", self.name,
+                                  summary.done, summary.cases))
+  elseif opts.progress ~= false then
     for _, f in ipairs(summary.failed) do io.stderr:write(string.format("  case %d failed: %s\n", f.index, f.error)) end
     io.stderr:write(string.format("campaign %s: %d of %d cases finished%s; table %s\n", self.name, summary.done, summary.cases,
                                   interrupted and " (interrupted: rerun to resume)" or "", summary.file))
@@ -605,6 +608,7 @@ function campaign.main(args)
     summary = c:run(ropts)
     if summary.job and o.wait == false then print(summary.job); return 0 end
   end
+  if summary.interrupted then return 130 end
   return #summary.failed == 0 and 0 or 1
 end
 

@@ -1,0 +1,280 @@
+-- Campaigns (ferro.campaign, ferro campaign FILE): a 20-case sweep of a mass on a spring checked
+-- against the free vibration z0 cos(w t), run by the local pool, by a one-node Slurm started here
+-- and by GNU parallel, with identical merged tables; failures, killed workers, Ctrl-C and resume.
+local T = {}
+
+local core = ferro.core
+local FERRO = core.realpath(os.getenv("FERRO") or "./ferro")
+local here = core.realpath(".")
+
+local function sh(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
+
+local function read_all(path)
+  local f = io.open(path, "rb")
+  if not f then return nil end
+  local s = f:read("a")
+  f:close()
+  return s
+end
+
+local function write(path, text)
+  local f = assert(io.open(path, "w"))
+  f:write(text)
+  f:close()
+end
+
+local function rows(csv)
+  local out = {}
+  for line in (csv or ""):gmatch("[^\n]+") do out[#out + 1] = line end
+  return out
+end
+
+local function split(line)
+  local out = {}
+  for field in (line .. ","):gmatch("([^,]*),") do out[#out + 1] = field end
+  return out
+end
+
+-- a fresh folder under the test output
+local function fresh(t, name)
+  core.mkdir(t.tmpdir)
+  local dir = core.realpath(t.tmpdir) .. "/campaign_" .. name
+  os.execute("rm -rf " .. sh(dir))
+  core.mkdir(dir)
+  return dir
+end
+
+-- the mass-spring campaign: 5 stiffnesses x 4 masses, z after 0.1 s of free vibration from 10 mm
+local OSC = [[
+return ferro.campaign { name = "osc", dir = DIR, vary = { k = { 2e5, 5e5, 1e6, 2e6, 4e6 }, m = { 250, 500, 1000, 2000 } },
+  run = function(case)
+    local v = ferro.vehicle { name = "osc", gravity = 0 }
+    local body = v:carbody { mass = case.m, inertia = { 1, 1, 1 }, h = 1 }
+    v:connect(v.track, body, ferro.spring { k = { 0, 0, case.k } })
+    local sim = ferro.simulation { vehicle = v, dt = 5e-5 }
+    sim:set { ["1.z"] = 0.01 }
+    sim:run { time = 0.1 }
+    return { z = sim:get("1.z"), f = math.sqrt(case.k / case.m) / (2 * math.pi) }
+  end }
+]]
+
+local function osc_file(dir)
+  local path = dir .. "/osc.lua"
+  write(path, "local DIR = " .. string.format("%q", dir .. "/out") .. "\n" .. OSC)
+  return path
+end
+
+local function run(cmd)
+  local ok, _, code = os.execute("cd " .. sh(here) .. " && " .. cmd)
+  return ok and 0 or code
+end
+
+local function check_osc_table(t, csv, what)
+  local r = rows(csv)
+  t.equal(#r, 21, what .. ": a header and 20 rows")
+  t.equal(r[1], "case,k,m,f,z,error", what .. ": the case's parameters first, then the quantities, then the error")
+  local worst = 0
+  for i = 2, #r do
+    local f = split(r[i])
+    local k, m, z = tonumber(f[2]), tonumber(f[3]), tonumber(f[5])
+    local exact = 0.01 * math.cos(math.sqrt(k / m) * 0.1)
+    worst = math.max(worst, z and math.abs(z - exact) or math.huge)
+  end
+  t.near(worst, 0, 2e-5, what .. ": every z(0.1 s) within 2 um of z0 cos(w t)")
+end
+
+-- the local run of the 20 cases, shared by the Slurm and parallel comparisons
+local function local_table(t)
+  if T._local then return T._local end
+  local dir = fresh(t, "local")
+  local st = run(sh(FERRO) .. " campaign " .. sh(osc_file(dir)) .. " --jobs 2 --quiet")
+  T._local = { status = st, csv = read_all(dir .. "/out/osc.csv") }
+  return T._local
+end
+
+function T.local_pool_twenty_cases(t)
+  local r = local_table(t)
+  t.equal(r.status, 0, "ferro campaign exits 0 when every case finished")
+  check_osc_table(t, r.csv, "local")
+end
+
+function T.slurm_job_array_matches_local(t)
+  local reference = local_table(t)
+  local dir = fresh(t, "slurm")
+  local node = dir .. "/node"
+  core.mkdir(node)
+  local p = io.popen("sh tests/slurm/node.sh start " .. sh(node) .. " 2>&1")
+  local out = p:read("a")
+  local up = p:close()
+  if not up then
+    os.execute("sh tests/slurm/node.sh stop " .. sh(node) .. " >/dev/null 2>&1")
+    t.skip("a one-node Slurm cannot start here: " .. out:gsub("%s+$", ""))
+  end
+  local conf = out:match("SLURM_CONF=(%S+)")
+  local ok, err = pcall(function()
+    local st = run("SLURM_CONF=" .. sh(conf) .. " " .. sh(FERRO) .. " campaign " .. sh(osc_file(dir)) ..
+                   " --on slurm --throttle 2 --chunk 3 --quiet")
+    t.equal(st, 0, "the job array ran every case")
+    local script = read_all(dir .. "/out/slurm/campaign.sbatch") or ""
+    t.check(script:find("#SBATCH --array=1-7%2", 1, true) ~= nil, "20 cases in chunks of 3: 7 array tasks, 2 at a time")
+    t.equal(read_all(dir .. "/out/osc.csv"), reference.csv, "the merged table is identical to the local run's")
+  end)
+  os.execute("sh tests/slurm/node.sh stop " .. sh(node) .. " >/dev/null 2>&1")
+  local left = io.popen("for f in " .. sh(node) .. "/*.pid; do [ -f \"$f\" ] && echo \"$f\"; done"):read("a")
+  t.equal(left, "", "the daemons are stopped (no pid file left)")
+  if not ok then error(err, 0) end
+end
+
+function T.gnu_parallel_matches_local(t)
+  if not os.execute("command -v parallel >/dev/null 2>&1") then t.skip("GNU parallel is not installed (Debian: parallel)") end
+  local reference = local_table(t)
+  local dir = fresh(t, "parallel")
+  local st = run(sh(FERRO) .. " campaign " .. sh(osc_file(dir)) .. " --on parallel --jobs 2 --quiet")
+  t.equal(st, 0, "GNU parallel ran every case")
+  local log = rows(read_all(dir .. "/out/parallel/joblog"))
+  t.equal(#log, 21, "the joblog has a header and a line a case (for --resume-failed)")
+  t.equal(read_all(dir .. "/out/osc.csv"), reference.csv, "the merged table is identical to the local run's")
+end
+
+-- case 2 raises, case 3 exits without a result, case 4 kills its own worker until a marker exists
+local FAILING = [[
+local DIR = %q
+return ferro.campaign { name = "fail", dir = DIR .. "/out", cases = DIR .. "/jobs.txt",
+  run = function(case)
+    local f = io.open(DIR .. "/ran.txt", "a"); f:write(case.n, "\n"); f:close()
+    if case.what == "raise" then error("spring " .. case.n .. " broke") end
+    if case.what == "exit" then os.exit(3) end
+    if case.what == "kill" and not io.open(DIR .. "/marker") then
+      local pid = io.open("/proc/self/stat"):read("l"):match("^(%%d+)")
+      os.execute("kill -KILL " .. pid)
+    end
+    return { twice = 2 * case.n }
+  end }
+]]
+
+function T.failures_reported_others_finish_killed_rerun(t)
+  local dir = fresh(t, "fail")
+  write(dir .. "/jobs.txt", "# one case a line\nn=1 what=ok\nn=2 what=raise\nn=3 what=exit\n\nn=4 what=kill\nn=5 what=ok\n")
+  local file = dir .. "/fail.lua"
+  write(file, string.format(FAILING, dir))
+  local st = run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet")
+  t.equal(st, 1, "ferro campaign exits 1 when cases failed")
+  local r = rows(read_all(dir .. "/out/fail.csv"))
+  t.equal(#r, 6, "one row a case, the failed ones included")
+  t.equal(r[1], "case,n,what,twice,error", "job-list parameters in their order, then the quantities, then the error")
+  t.equal(r[2], "1,1,ok,2,", "case 1 finished")
+  t.check(r[3]:find("^2,2,raise,,.*spring 2 broke$") ~= nil, "case 2 is listed with its error: " .. tostring(r[3]))
+  t.check(r[4]:find("^3,3,exit,,.*exited with status 3") ~= nil, "case 3: its worker's exit status: " .. tostring(r[4]))
+  t.check(r[5]:find("^4,4,kill,,.*killed by signal 9") ~= nil, "case 4: the signal that killed its worker: " .. tostring(r[5]))
+  t.equal(r[6], "5,5,ok,10,", "case 5 finished after the failures")
+  local failed = rows(read_all(dir .. "/out/failed.csv"))
+  t.equal(#failed, 4, "failed.csv lists the three failed cases")
+  write(dir .. "/marker", "")
+  write(dir .. "/ran.txt", "")
+  run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet")
+  local again = rows(read_all(dir .. "/ran.txt"))
+  table.sort(again)
+  t.equal(table.concat(again, " "), "3 4", "on resume only the killed workers' cases run again (not the finished, not the raised)")
+  r = rows(read_all(dir .. "/out/fail.csv"))
+  t.equal(r[5], "4,4,kill,8,", "the killed case finished on resume")
+  write(dir .. "/ran.txt", "")
+  run(sh(FERRO) .. " campaign " .. sh(file) .. " --retry-failed --quiet")
+  again = rows(read_all(dir .. "/ran.txt"))
+  table.sort(again)
+  t.equal(table.concat(again, " "), "2 3", "--retry-failed reruns the failed cases alone")
+end
+
+-- SIGINT to the pool: the workers stop, the finished cases stay, a rerun finishes the others
+function T.interrupt_keeps_finished_cases(t)
+  local dir = fresh(t, "interrupt")
+  local file = dir .. "/slow.lua"
+  write(file, string.format([[
+return ferro.campaign { name = "slow", dir = %q, vary = { n = { 1, 2, 3, 4, 5, 6, 7, 8 } },
+  run = function(case)
+    local t0 = os.clock()
+    while os.clock() - t0 < 0.4 do end
+    return { square = case.n * case.n }
+  end }
+]], dir .. "/out"))
+  local pidfile = dir .. "/pid"
+  local inner = "echo $$ > " .. sh(pidfile) .. "; exec " .. sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet"
+  run("(sh -c " .. sh(inner) .. " > " .. sh(dir .. "/log") .. " 2>&1; echo $? > " .. sh(dir .. "/status") .. ") &")
+  for _ = 1, 100 do
+    if (read_all(pidfile) or ""):find("%d") then break end
+    os.execute("sleep 0.05")
+  end
+  local pid = read_all(pidfile):match("%d+")
+  -- wait until a case has finished, then Ctrl-C
+  for _ = 1, 200 do
+    if io.open(dir .. "/out/cases/00001.lua") or io.open(dir .. "/out/cases/00002.lua") then break end
+    os.execute("sleep 0.05")
+  end
+  os.execute("kill -INT " .. pid)
+  for _ = 1, 200 do
+    if not os.execute("kill -0 " .. pid .. " 2>/dev/null") then break end
+    os.execute("sleep 0.05")
+  end
+  t.check(not os.execute("kill -0 " .. pid .. " 2>/dev/null"), "the pool ended after Ctrl-C")
+  for _ = 1, 100 do
+    if read_all(dir .. "/status") then break end
+    os.execute("sleep 0.05")
+  end
+  t.equal(tonumber(read_all(dir .. "/status")), 130, "ferro campaign exits 130 (interrupted)")
+  local busy = io.popen("pgrep -f -- " .. sh("[c]ampaign " .. file) .. " | wc -l"):read("a")
+  t.equal(tonumber(busy), 0, "no worker left running")
+  local r = rows(read_all(dir .. "/out/slow.csv"))
+  local done = 0
+  for i = 2, #r do if r[i]:find(",$") then done = done + 1 end end
+  t.check(done >= 1 and done < 8, "some cases finished before the interrupt, not all: " .. done)
+  t.check((read_all(dir .. "/log") or ""):find("interrupted", 1, true) ~= nil, "the pool says it was interrupted")
+  run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet")
+  r = rows(read_all(dir .. "/out/slow.csv"))
+  t.equal(r[9], "8,8,64,", "the rerun finished the rest")
+end
+
+-- a campaign's model is built and equilibrated once and saved; each case loads it
+function T.saved_model_shared_by_cases(t)
+  local dir = fresh(t, "model")
+  local file = dir .. "/model.lua"
+  write(file, string.format([[
+return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
+  model = function()
+    local v = ferro.vehicle { name = "block" }
+    local b = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+    v:connect(v.track, b, ferro.spring { name = "s", k = { 1e6, 1e6, 2e6 } })
+    v:equilibrate()
+    return v
+  end,
+  run = function(case, info)
+    local v = info.vehicle()
+    local sim = ferro.simulation { vehicle = v }
+    return { z = sim:get("1.z") }
+  end }
+]], dir .. "/out"))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --quiet"), 0, "both cases finished")
+  t.check(io.open(dir .. "/out/model.lua") ~= nil, "the model was saved in the campaign folder")
+  local r = rows(read_all(dir .. "/out/load.csv"))
+  local z = tonumber(split(r[2])[3])
+  t.near(z, -1000 * 9.81 / 2e6, 1e-6, "the loaded model is the equilibrated one: z = -m g / k")
+end
+
+function T.bad_input_is_named(t)
+  local ok_run = function() return {} end
+  t.check_error(function() ferro.campaign { name = "a b", vary = { x = { 1 } }, run = ok_run } end, "field 'name'")
+  t.check_error(function() ferro.campaign { name = "a", run = ok_run } end, "give either 'vary' or 'cases'")
+  t.check_error(function() ferro.campaign { name = "a", vary = { x = {} }, run = ok_run } end, "vary.x must be a non%-empty list")
+  t.check_error(function() ferro.campaign { name = "a", vary = { x = { 0 / 0 } }, run = ok_run } end, "vary.x%[1%] must be a finite number")
+  t.check_error(function() ferro.campaign { name = "a", vary = { x = { 1 } } } end, "field 'run' must be a function")
+  t.check_error(function() ferro.campaign { name = "a", vary = { x = { 1 }, y = { 2 } }, order = { "x" }, run = ok_run } end,
+                "order: 'y' of 'vary' is missing")
+  local c = ferro.campaign { name = "a", vary = { x = { 1, 2 }, y = { "p", "q", "r" } }, order = { "y", "x" }, run = ok_run }
+  t.equal(#c.cases, 6, "every combination")
+  t.equal(c.cases[2].y .. c.cases[2].x, "p2", "the first name of order varies slowest")
+  t.check_error(function() c:run { on = "cloud" } end, "field 'on' must be \"local\", \"slurm\" or \"parallel\"")
+  local p = io.popen(sh(FERRO) .. " campaign --bogus 2>&1")
+  local msg = p:read("a")
+  p:close()
+  t.check(msg:find("unknown option '--bogus'", 1, true) ~= nil, "ferro campaign names a bad option")
+end
+
+return T

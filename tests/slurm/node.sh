@@ -1,0 +1,105 @@
+#!/bin/sh
+# A one-node Slurm cluster in a temporary folder, for the campaign tests: munged, slurmctld and slurmd
+# on loopback with a generated slurm.conf (free ports, no accounting, no cgroups).
+#   node.sh start DIR   -> prints "SLURM_CONF=DIR/slurm.conf" when the node is up, or a reason and exit 1
+#   node.sh stop DIR    -> stops the three daemons (by their pid files) and waits for them to end
+set -u
+cmd=${1:-}; dir=${2:-}
+[ -n "$dir" ] || { echo "usage: node.sh start|stop DIR"; exit 2; }
+
+alive() {  # a running process (a zombie left for a parent that does not reap counts as ended)
+  kill -0 "$1" 2>/dev/null || return 1
+  st=$(sed -n 's/^[0-9]* ([^)]*) \(.\).*/\1/p' "/proc/$1/stat" 2>/dev/null)
+  [ "$st" != Z ]
+}
+
+stop() {
+  for d in slurmd slurmctld munged; do
+    f="$dir/$d.pid"
+    [ -f "$f" ] || continue
+    pid=$(cat "$f" 2>/dev/null)
+    [ -n "$pid" ] && kill "$pid" 2>/dev/null
+    n=0
+    while [ -n "$pid" ] && alive "$pid" && [ $n -lt 50 ]; do sleep 0.1; n=$((n + 1)); done
+    [ -n "$pid" ] && alive "$pid" && kill -9 "$pid" 2>/dev/null
+    rm -f "$f"
+  done
+}
+
+free_port() {  # a TCP port nobody listens on, from $1 upwards
+  p=$1
+  while [ $p -lt 65000 ]; do
+    if ! (ss -ltn 2>/dev/null || netstat -ltn 2>/dev/null) | grep -q ":$p "; then echo $p; return; fi
+    p=$((p + 1))
+  done
+}
+
+start() {
+  for prog in munged mungekey slurmctld slurmd sbatch squeue; do
+    command -v $prog >/dev/null 2>&1 || [ -x /usr/sbin/$prog ] || { echo "$prog not installed (Debian: slurm-wlm, munge)"; exit 1; }
+  done
+  PATH=$PATH:/usr/sbin
+  mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
+  chmod 700 "$dir/munge"
+  mungekey -c -f -k "$dir/munge/munge.key" >/dev/null 2>&1 || { echo "mungekey cannot create a key"; exit 1; }
+  chmod 600 "$dir/munge/munge.key"
+  munged --force --socket="$dir/munge/munge.sock" --key-file="$dir/munge/munge.key" \
+         --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munge/seed" \
+         >"$dir/munged.out" 2>&1 || { echo "munged did not start: $(tail -2 "$dir/munged.log" "$dir/munged.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
+  base=$(( 20000 + $$ % 20000 ))
+  cport=$(free_port $base); dport=$(free_port $((cport + 1)))
+  user=$(id -un)
+  cpus=$(nproc)
+  cat > "$dir/slurm.conf" <<CONF
+ClusterName=ferrotest
+SlurmctldHost=localhost(127.0.0.1)
+SlurmctldPort=$cport
+SlurmdPort=$dport
+SlurmUser=$user
+SlurmdUser=$user
+AuthType=auth/munge
+AuthInfo=socket=$dir/munge/munge.sock
+CredType=cred/munge
+StateSaveLocation=$dir/state
+SlurmdSpoolDir=$dir/spool/%n
+SlurmctldPidFile=$dir/slurmctld.pid
+SlurmdPidFile=$dir/slurmd.pid
+SlurmctldLogFile=$dir/slurmctld.log
+SlurmdLogFile=$dir/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+AccountingStorageType=accounting_storage/none
+SchedulerType=sched/builtin
+SchedulerParameters=sched_min_interval=0,batch_sched_delay=0
+SelectType=select/cons_tres
+SelectTypeParameters=CR_CPU
+MpiDefault=none
+ReturnToService=2
+SlurmctldTimeout=30
+SlurmdTimeout=30
+InactiveLimit=0
+MinJobAge=2
+MaxArraySize=100000
+NodeName=ferro1 NodeAddr=127.0.0.1 NodeHostname=localhost CPUs=$cpus State=UNKNOWN
+PartitionName=test Nodes=ferro1 Default=YES MaxTime=INFINITE State=UP
+CONF
+  export SLURM_CONF="$dir/slurm.conf"
+  slurmctld -i >"$dir/slurmctld.out" 2>&1 || { echo "slurmctld did not start: $(tail -3 "$dir/slurmctld.log" "$dir/slurmctld.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
+  slurmd -N ferro1 >"$dir/slurmd.out" 2>&1 || { echo "slurmd did not start: $(tail -3 "$dir/slurmd.log" "$dir/slurmd.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
+  n=0
+  while [ $n -lt 100 ]; do
+    st=$(sinfo -h -N -o %t 2>/dev/null | head -1)
+    case "$st" in idle*|mix*|alloc*) echo "SLURM_CONF=$SLURM_CONF"; exit 0;; esac
+    sleep 0.2; n=$((n + 1))
+  done
+  echo "the Slurm node did not come up (state '$st'): $(tail -3 "$dir/slurmd.log" 2>/dev/null | tr '\n' ' ')"
+  stop
+  exit 1
+}
+
+case "$cmd" in
+  start) start ;;
+  stop) stop ;;
+  *) echo "usage: node.sh start|stop DIR"; exit 2 ;;
+esac
