@@ -308,7 +308,8 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
         end
       else
         local conicity = opts.conicity
-        local geo = contact.is_profile(b.wheel) and contact.wheelset_geometry(b, track, dy_max)
+        -- the wheel-rail geometry only when it gives the conicity (its tables take a second to build)
+        local geo = not conicity and contact.is_profile(b.wheel) and contact.wheelset_geometry(b, track, dy_max)
         if not conicity then
           if not geo then fail("%s: cone contact needs contact_options.conicity or wheel profiles", where) end
           conicity = geo:conicity(0.003)
