@@ -256,8 +256,20 @@ local function progress_printer(self, total, skipped, enabled)
   end
 end
 
+-- the ferro program the workers run: this one, or FERRO_PROGRAM (when the library runs inside
+-- another Lua host, e.g. the stock lua5.4 with ferro.so)
+function campaign.program()
+  local p = os.getenv("FERRO_PROGRAM")
+  if p and p ~= "" then return core.realpath(p) or fail("campaign: FERRO_PROGRAM '%s' not found", p) end
+  p = core.exe_path()
+  if not p:match("ferro[^/]*$") then
+    fail("campaign: this host (%s) is not the ferro program: the workers run 'ferro campaign'; set FERRO_PROGRAM to it", p)
+  end
+  return p
+end
+
 local function worker_argv(self, cases)
-  return { core.exe_path(), "campaign", self.file, "--dir", self.dir, "--case", cases }
+  return { campaign.program(), "campaign", self.file, "--dir", self.dir, "--case", cases }
 end
 
 -- the local pool: jobs processes at a time; Ctrl-C stops the workers (their cases stay pending)
@@ -337,7 +349,7 @@ function C:write_slurm(pending, opts)
   for _, extra in ipairs(opts.sbatch or {}) do s[#s + 1] = "#SBATCH " .. extra end
   s[#s + 1] = "# one task a line of jobs.txt: the cases it runs; each writes DIR/cases/<case>.lua"
   s[#s + 1] = "cases=$(sed -n \"${SLURM_ARRAY_TASK_ID}p\" " .. sh(jobs) .. ")"
-  s[#s + 1] = table.concat({ "exec", sh(core.exe_path()), "campaign", sh(self.file), "--dir", sh(self.dir), "--case" }, " ")
+  s[#s + 1] = table.concat({ "exec", sh(campaign.program()), "campaign", sh(self.file), "--dir", sh(self.dir), "--case" }, " ")
               .. " \"$cases\""
   local script = self.dir .. "/slurm/campaign.sbatch"
   core.save_file(script, table.concat(s, "\n") .. "\n")
@@ -381,7 +393,7 @@ end
 -- sequence numbers) and DIR/parallel/run.sh; --resume-failed reruns the killed ones
 function C:write_parallel(opts)
   core.mkdir(self.dir .. "/parallel")
-  local exe = core.exe_path()
+  local exe = campaign.program()
   local lines = {}
   for i = 1, #self.cases do
     lines[i] = table.concat({ sh(exe), "campaign", sh(self.file), "--dir", sh(self.dir), "--case", tostring(i),
