@@ -165,7 +165,7 @@ end
 function C:run_one(i)
   local case = self.cases[i]
   if not case then error(string.format("campaign %s: no case %s (it has %d)", self.name, tostring(i), #self.cases), 0) end
-  if exists(self:result_file(i)) then return true end
+  if self:status(i) == "done" then return true end
   local copy = {}
   for k, v in pairs(case) do copy[k] = v end
   local info = { index = i, dir = self.dir, model_file = self:model_file() }
@@ -202,8 +202,12 @@ function C:run_one(i)
 end
 
 -- state of case i from its files: "done", "failed" (with the message) or nil (pending)
+-- (a result file that does not read back whole, which no ferro worker writes, counts as pending)
 function C:status(i)
-  if exists(self:result_file(i)) then return "done" end
+  if exists(self:result_file(i)) then
+    local ok, d = pcall(datafile.load, self:result_file(i))
+    if ok and type(d) == "table" and type(d.result) == "table" then return "done", d end
+  end
   if exists(self:error_file(i)) then
     local ok, d = pcall(datafile.load, self:error_file(i))
     return "failed", ok and d.error or "unreadable error file"
@@ -443,14 +447,9 @@ function C:merge(notes)
   for i = 1, #self.cases do
     local st, msg = self:status(i)
     if st == "done" then
-      local ok, d = pcall(datafile.load, self:result_file(i))
-      if ok and type(d) == "table" and type(d.result) == "table" then
-        results[i] = d.result
-        for k in pairs(d.result) do
-          if not seen[k] then seen[k] = true; names[#names + 1] = k end
-        end
-      else
-        failed[#failed + 1] = { index = i, error = "unreadable result file " .. self:result_file(i) }
+      results[i] = msg.result
+      for k in pairs(msg.result) do
+        if not seen[k] then seen[k] = true; names[#names + 1] = k end
       end
     elseif st == "failed" then
       failed[#failed + 1] = { index = i, error = msg }
