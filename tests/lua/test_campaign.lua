@@ -73,14 +73,18 @@ local function check_osc_table(t, csv, what)
   local r = rows(csv)
   t.equal(#r, 21, what .. ": a header and 20 rows")
   t.equal(r[1], "case,k,m,f,z,error", what .. ": the case's parameters first, then the quantities, then the error")
+  -- the explicit integrator (symplectic Euler, dt = 5e-5 s) staggers position and velocity by half a
+  -- step: z departs from z0 cos(w t) by z0 w dt / 2 |sin(w t)| (32 um at most, the stiffest case),
+  -- plus a phase error of order (w dt)^2 w t / 24
   local worst = 0
   for i = 2, #r do
     local f = split(r[i])
     local k, m, z = tonumber(f[2]), tonumber(f[3]), tonumber(f[5])
-    local exact = 0.01 * math.cos(math.sqrt(k / m) * 0.1)
-    worst = math.max(worst, z and math.abs(z - exact) or math.huge)
+    local w = math.sqrt(k / m)
+    local bound = 0.01 * w * 5e-5 / 2
+    worst = math.max(worst, z and math.abs(z - 0.01 * math.cos(w * 0.1)) / bound or math.huge)
   end
-  t.near(worst, 0, 2e-5, what .. ": every z(0.1 s) within 2 um of z0 cos(w t)")
+  t.check(worst <= 1.05, what .. string.format(": every z(0.1 s) within 1.05 z0 w dt / 2 of z0 cos(w t) (worst: %.4f of it)", worst))
 end
 
 -- the local run of the 20 cases, shared by the Slurm and parallel comparisons
