@@ -11,6 +11,17 @@
 #include "campaign_pool.h"
 #include "interrupt.h"
 
+/* the workers started and not yet reaped, so that an interrupted pool can stop every one of them
+   (even one whose pid the caller never received) */
+#define MAX_WORKERS 1024
+static pid_t workers[MAX_WORKERS];
+static int nworkers;
+
+static void forget(pid_t pid) {
+  for (int i = 0; i < nworkers; i++)
+    if (workers[i] == pid) { workers[i] = workers[--nworkers]; return; }
+}
+
 /* in the child, between fork and exec: only async-signal-safe calls */
 static void start_child(char *const argv[], const char *log) {
   setpgid(0, 0);
@@ -38,6 +49,10 @@ pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen
     snprintf(err, errlen, "cannot run '%s': %s", argv[0], strerror(errno));
     return -1;
   }
+  if (nworkers == MAX_WORKERS) {
+    snprintf(err, errlen, "cannot start a worker: %d are running already", MAX_WORKERS);
+    return -1;
+  }
   fflush(NULL);
   pid_t pid = fork();
   if (pid < 0) {
@@ -46,6 +61,7 @@ pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen
   }
   if (pid == 0) start_child(argv, log);
   setpgid(pid, pid);   // also here, so a kill right after the fork reaches the group
+  workers[nworkers++] = pid;
   return pid;
 }
 
@@ -62,6 +78,7 @@ int fe_poolWait(pid_t *pid, int *code, int *sig) {
     if (e == EINTR) return fe_poolWait(pid, code, sig);
     return FE_POOL_ERROR;
   }
+  forget(p);
   *pid = p;
   *code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   *sig = WIFSIGNALED(status) ? WTERMSIG(status) : 0;
@@ -71,6 +88,11 @@ int fe_poolWait(pid_t *pid, int *code, int *sig) {
 int fe_poolKill(pid_t pid, int sig) {
   if (pid <= 0) return -1;
   return kill(-pid, sig);
+}
+
+int fe_poolKillAll(int sig) {
+  for (int i = 0; i < nworkers; i++) kill(-workers[i], sig);
+  return nworkers;
 }
 
 int fe_poolExe(char *buf, size_t len) {

@@ -7,6 +7,7 @@
 #include <stddef.h>
 #include <sys/types.h>
 
+// at most 1024 workers at a time
 enum { FE_POOL_EXITED = 0, FE_POOL_NONE = 1, FE_POOL_INTERRUPTED = 2, FE_POOL_ERROR = 3 };
 
 // starts argv[0] (a path) with argv, stdin from /dev/null, stdout and stderr to log (truncated);
@@ -18,6 +19,8 @@ pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen
 int fe_poolWait(pid_t *pid, int *code, int *sig);
 // sends sig to the worker's process group (the worker and whatever it started)
 int fe_poolKill(pid_t pid, int sig);
+// sends sig to every worker started and not yet reaped; returns how many
+int fe_poolKillAll(int sig);
 // the absolute path of the running program (/proc/self/exe) into buf; 0 on success
 int fe_poolExe(char *buf, size_t len);
 // processors this process may run on (at least 1)

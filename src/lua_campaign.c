@@ -62,6 +62,14 @@ static int l_pool_kill(lua_State *L) {
   return 1;
 }
 
+/* core.pool_kill_all("TERM" | "KILL") -> how many workers were signalled */
+static int l_pool_kill_all(lua_State *L) {
+  static const char *const names[] = { "TERM", "KILL", NULL };
+  static const int sigs[] = { SIGTERM, SIGKILL };
+  lua_pushinteger(L, fe_poolKillAll(sigs[luaL_checkoption(L, 1, "TERM", names)]));
+  return 1;
+}
+
 /* core.interrupted() -> whether Ctrl-C or SIGTERM asked to stop; core.clear_interrupt() */
 static int l_interrupted(lua_State *L) {
   lua_pushboolean(L, fe_interrupt != 0);
@@ -125,7 +133,7 @@ static int l_pid(lua_State *L) {
 
 void fe_luaCampaignRegister(lua_State *L) {
   static const luaL_Reg funcs[] = { { "pool_spawn", l_pool_spawn }, { "pool_wait", l_pool_wait },
-                                    { "pool_kill", l_pool_kill }, { "interrupted", l_interrupted },
+                                    { "pool_kill", l_pool_kill }, { "pool_kill_all", l_pool_kill_all }, { "interrupted", l_interrupted },
                                     { "clear_interrupt", l_clear_interrupt }, { "exe_path", l_exe_path },
                                     { "cores", l_cores }, { "realpath", l_realpath }, { "mkdir", l_mkdir }, { "pid", l_pid }, { NULL, NULL } };
   luaL_setfuncs(L, funcs, 0);

@@ -316,13 +316,9 @@ function C:run_local(pending, opts)
     end
   end)
   if not ok or interrupted then
-    for pid in pairs(running) do core.pool_kill(pid, "TERM") end
+    core.pool_kill_all("TERM")   -- every worker, also one started just before the interrupt
     core.clear_interrupt()
-    while next(running) do
-      local pid = core.pool_wait()
-      if pid == nil then break end
-      running[pid] = nil
-    end
+    while core.pool_wait() ~= nil do core.clear_interrupt() end
     interrupted = true
   end
   progress(done, failed, 0, true)
