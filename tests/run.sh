@@ -45,6 +45,8 @@ fi
 if [ "$skip" != 0 ]; then
   data=${FERRO_DATA:-${FERRO_SHARED:-../shared}/data}
   echo "skipped: checks whose reference data are not in $data (set FERRO_DATA to the reference data folder)"
+  # the other skips (e.g. a Slurm that cannot start here), each with its reason
+  grep -h '^ok .*# SKIP' "$out"/*.log 2>/dev/null | grep -v FERRO_DATA | sed 's/^ok [0-9]* - /skipped: /' | head -10
 fi
 echo "$pass passed, $fail failed, $skip skipped"
 [ "$fail" = 0 ]
