@@ -202,15 +202,23 @@ function C:run_one(i)
 end
 
 -- state of case i from its files: "done", "failed" (with the message) or nil (pending)
--- (a result file that does not read back whole, which no ferro worker writes, counts as pending)
+-- (a file that does not read back whole, which no ferro worker writes, or that holds other
+-- parameters than case i has now, because the campaign was edited, counts as pending)
+local function same_case(a, b)
+  if type(a) ~= "table" or type(b) ~= "table" then return false end
+  for k, v in pairs(a) do if b[k] ~= v then return false end end
+  for k in pairs(b) do if a[k] == nil then return false end end
+  return true
+end
+
 function C:status(i)
   if exists(self:result_file(i)) then
     local ok, d = pcall(datafile.load, self:result_file(i))
-    if ok and type(d) == "table" and type(d.result) == "table" then return "done", d end
+    if ok and type(d) == "table" and type(d.result) == "table" and same_case(d.case, self.cases[i]) then return "done", d end
   end
   if exists(self:error_file(i)) then
     local ok, d = pcall(datafile.load, self:error_file(i))
-    return "failed", ok and d.error or "unreadable error file"
+    if ok and type(d) == "table" and same_case(d.case, self.cases[i]) then return "failed", tostring(d.error) end
   end
   return nil
 end

@@ -198,6 +198,12 @@ function T.failures_reported_others_finish_killed_rerun(t)
   again = rows(read_all(dir .. "/ran.txt"))
   table.sort(again)
   t.equal(table.concat(again, " "), "2 3", "--retry-failed reruns the failed cases alone")
+  -- the job list edited: case 1 now has other parameters, so its old result is not taken
+  write(dir .. "/jobs.txt", "n=7 what=ok\nn=2 what=raise\nn=3 what=exit\nn=4 what=kill\nn=5 what=ok\n")
+  write(dir .. "/ran.txt", "")
+  run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 1 --quiet")
+  t.equal(read_all(dir .. "/ran.txt"), "7\n3\n", "a case whose parameters changed runs again (and the one without a result)")
+  t.equal(rows(read_all(dir .. "/out/fail.csv"))[2], "1,7,ok,14,", "with its new parameters")
 end
 
 -- SIGINT to the pool: the workers stop, the finished cases stay, a rerun finishes the others
