@@ -262,8 +262,9 @@ local function progress_printer(self, total, skipped, enabled)
     local ran = done + failed - skipped
     local left = total - done - failed
     local eta = ran > 0 and (now - t0) / ran * left or 0 / 0
-    local line = string.format("campaign %s: %d/%d done, %d failed, %d running, %s elapsed, %s left", self.name,
-                               done, total, failed, running, fmt_time(now - t0), left == 0 and "0s" or "~" .. fmt_time(eta))
+    local line = string.format("campaign %s: %d/%d done, %d failed, %s%s elapsed, %s left", self.name,
+                               done, total, failed, running and (running .. " running, ") or "", fmt_time(now - t0),
+                               left == 0 and "0s" or "~" .. fmt_time(eta))
     io.stderr:write(tty and ("\r" .. line .. "\27[K") or line, (final or not tty) and "\n" or "")
   end
 end
@@ -373,6 +374,17 @@ end
 
 local function sleep(s) os.execute("sleep " .. s) end
 
+-- the result and error files in DIR/cases (a quick count for progress; the merge reads them)
+function C:count_files()
+  local p = io.popen("ls " .. sh(self.dir .. "/cases") .. " 2>/dev/null")
+  local done, failed = 0, 0
+  for name in p:lines() do
+    if name:match("^%d+%.err%.lua$") then failed = failed + 1 elseif name:match("^%d+%.lua$") then done = done + 1 end
+  end
+  p:close()
+  return done, failed
+end
+
 function C:run_slurm(pending, opts)
   if #pending == 0 then return nil end
   local script, ntasks = self:write_slurm(pending, opts)
@@ -385,7 +397,10 @@ function C:run_slurm(pending, opts)
   end
   if opts.wait == false then return job end
   local t0 = core.clock()
+  local progress = progress_printer(self, #self.cases, #self.cases - #pending, opts.progress ~= false)
   while true do
+    local done, failed = self:count_files()
+    progress(done, failed, nil)
     local q, qok = capture("squeue -h -j " .. job .. " -o %T")
     if not qok and not q:find("Invalid job id") then fail("campaign %s: squeue failed: %s", self.name, q) end
     if not q:find("%u") or not qok then break end
