@@ -107,7 +107,7 @@ function T.slurm_job_array_matches_local(t)
   local dir = fresh(t, "slurm")
   local node = dir .. "/node"
   core.mkdir(node)
-  local p = io.popen("sh tests/slurm/node.sh start " .. sh(node) .. " 2>&1")
+  local p = io.popen("sh tests/slurm/node.sh start " .. sh(node) .. " " .. core.pid() .. " 2>&1")
   local out = p:read("a")
   local up = p:close()
   if not up then

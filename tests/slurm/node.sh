@@ -3,8 +3,9 @@
 # on loopback with a generated slurm.conf (free ports, no accounting, no cgroups).
 #   node.sh start DIR   -> prints "SLURM_CONF=DIR/slurm.conf" when the node is up, or a reason and exit 1
 #   node.sh stop DIR    -> stops the three daemons (by their pid files) and waits for them to end
+# start DIR OWNER: a watchdog stops the daemons when process OWNER (the test) ends without stopping them
 set -u
-cmd=${1:-}; dir=${2:-}
+cmd=${1:-}; dir=${2:-}; owner=${3:-}
 [ -n "$dir" ] || { echo "usage: node.sh start|stop DIR"; exit 2; }
 
 alive() {  # a running process (a zombie left for a parent that does not reap counts as ended)
@@ -90,7 +91,12 @@ CONF
   n=0
   while [ $n -lt 100 ]; do
     st=$(sinfo -h -N -o %t 2>/dev/null | head -1)
-    case "$st" in idle*|mix*|alloc*) echo "SLURM_CONF=$SLURM_CONF"; exit 0;; esac
+    case "$st" in idle*|mix*|alloc*)
+      if [ -n "$owner" ]; then
+        (while kill -0 "$owner" 2>/dev/null && [ -f "$dir/slurmctld.pid" ]; do sleep 1; done; stop) </dev/null >/dev/null 2>&1 &
+      fi
+      echo "SLURM_CONF=$SLURM_CONF"; exit 0;;
+    esac
     sleep 0.2; n=$((n + 1))
   done
   echo "the Slurm node did not come up (state '$st'): $(tail -3 "$dir/slurmd.log" 2>/dev/null | tr '\n' ' ')"
