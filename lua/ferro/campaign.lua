@@ -429,6 +429,8 @@ function C:write_parallel(opts)
   if opts.sshloginfile then
     cmd[#cmd + 1] = "--sshloginfile"
     cmd[#cmd + 1] = sh(opts.sshloginfile)
+    cmd[#cmd + 1] = "--workdir"              -- the same folder on every machine (a shared file system)
+    cmd[#cmd + 1] = sh(core.realpath("."))
   end
   cmd[#cmd + 1] = "<"
   cmd[#cmd + 1] = sh(jobs)
