@@ -549,6 +549,8 @@ end
 -- the campaign a file defines (stopped at its ferro.campaign{...}, so a script that also runs it
 -- does not run it here)
 function campaign.load(path)
+  local text = datafile.read(path)
+  if text and not text:find("campaign", 1, true) then error(path .. ": defines no campaign (no ferro.campaign{...} in it)", 0) end
   local chunk, err = loadfile(path)
   if not chunk then error(err, 0) end
   campaign.define_only, campaign.defined = true, nil
@@ -613,8 +615,10 @@ local function parse_args(args)
   return o, file
 end
 
--- ferro campaign ... (src/main.c): returns the exit status (0: every case finished)
-function campaign.main(args)
+-- ferro campaign ... (src/main.c): returns the exit status (0: every case finished); errors are
+-- printed as one message (a case's traceback is in its log)
+local main
+function main(args)
   local o, file = parse_args(args)
   if o.help then print(USAGE); return 0 end
   if not file then error("ferro campaign: no campaign file given\n" .. USAGE, 0) end
@@ -642,6 +646,13 @@ function campaign.main(args)
   end
   if summary.interrupted then return 130 end
   return #summary.failed == 0 and 0 or 1
+end
+
+function campaign.main(args)
+  local ok, status = pcall(main, args)
+  if ok then return status end
+  io.stderr:write("ferro: ", tostring(status), "\n")
+  return 1
 end
 
 campaign.Campaign = C
