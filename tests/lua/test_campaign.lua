@@ -122,6 +122,23 @@ function T.slurm_job_array_matches_local(t)
     local script = read_all(dir .. "/out/slurm/campaign.sbatch") or ""
     t.check(script:find("#SBATCH --array=1-7%2", 1, true) ~= nil, "20 cases in chunks of 3: 7 array tasks, 2 at a time")
     t.equal(read_all(dir .. "/out/osc.csv"), reference.csv, "the merged table is identical to the local run's")
+    -- as on a cluster: submit and return, then merge once the array has left the queue
+    os.execute("rm -rf " .. sh(dir .. "/out/cases"))
+    local env = "SLURM_CONF=" .. sh(conf) .. " "
+    local p2 = io.popen("cd " .. sh(here) .. " && " .. env .. sh(FERRO) .. " campaign " .. sh(dir .. "/osc.lua") ..
+                        " --on slurm --chunk 20 --no-wait --quiet")
+    local job = p2:read("a"):match("^(%d+)%s*$")
+    p2:close()
+    t.check(job ~= nil, "--no-wait prints the job id alone")
+    for _ = 1, 600 do
+      local q = io.popen(env .. "squeue -h -j " .. (job or 0) .. " -o %T 2>/dev/null")
+      local state = q:read("a")
+      q:close()
+      if not state:find("%u") then break end
+      os.execute("sleep 0.1")
+    end
+    t.equal(run(env .. sh(FERRO) .. " campaign " .. sh(dir .. "/osc.lua") .. " --merge --quiet"), 0, "--merge finds every case")
+    t.equal(read_all(dir .. "/out/osc.csv"), reference.csv, "the table merged afterwards is the same")
   end)
   os.execute("sh tests/slurm/node.sh stop " .. sh(node) .. " >/dev/null 2>&1")
   local left = io.popen("for f in " .. sh(node) .. "/*.pid; do [ -f \"$f\" ] && echo \"$f\"; done"):read("a")
