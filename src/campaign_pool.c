@@ -1,6 +1,8 @@
 /* Worker processes of a campaign (see campaign_pool.h): fork/exec into their own process group,
    waitpid with the interrupt flags of interrupt.h so Ctrl-C or SIGTERM wakes the pool. */
+#define _GNU_SOURCE   // sched_getaffinity, CPU_COUNT
 #include <errno.h>
+#include <sched.h>
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -102,7 +104,11 @@ int fe_poolExe(char *buf, size_t len) {
   return 0;
 }
 
+/* the processors of this process's affinity mask, as nproc counts them (inside a Slurm allocation
+   or a taskset: those given), else those online */
 int fe_poolCores(void) {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof(set), &set) == 0 && CPU_COUNT(&set) > 0) return CPU_COUNT(&set);
   long n = sysconf(_SC_NPROCESSORS_ONLN);
   return n > 0 ? (int)n : 1;
 }

@@ -23,7 +23,7 @@ int fe_poolKill(pid_t pid, int sig);
 int fe_poolKillAll(int sig);
 // the absolute path of the running program (/proc/self/exe) into buf; 0 on success
 int fe_poolExe(char *buf, size_t len);
-// processors this process may run on (at least 1)
+// processors this process may run on (its affinity mask, as nproc; at least 1)
 int fe_poolCores(void);
 
 #endif

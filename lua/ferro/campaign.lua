@@ -567,7 +567,7 @@ local USAGE = [[
 usage: ferro campaign FILE [options]
   FILE defines a campaign with ferro.campaign{ name = ..., vary = {...} | cases = ..., run = function(case, info) ... end }
   --on local|slurm|parallel  backend (default local: a process pool on this machine)
-  --jobs N          processes at a time (local: default the number of cores; parallel: default 100%)
+  --jobs N          processes at a time (local: default the cores this process may use, as nproc; parallel: 100%)
   --dir D           campaign folder (default campaign-NAME): cases/, logs/, NAME.csv, failed.csv
   --throttle N      Slurm: at most N array tasks at once (--array=1-T%N)
   --chunk N         Slurm: N cases per array task (default 1)
