@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "derail.h"
+#include "lua_campaign.h"
 #include "lua_contact.h"
 #include "lua_contact_table.h"
 #include "lua_core.h"
@@ -112,6 +113,7 @@ int luaopen_ferro_core(lua_State *L) {
   fe_luaEnvelopeRegister(L);
   fe_luaContactTableRegister(L);
   fe_luaSeriesRegister(L);
+  fe_luaCampaignRegister(L);
   lua_pushliteral(L, FERRO_VERSION);
   lua_setfield(L, -2, "version");
   return 1;

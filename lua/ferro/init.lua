@@ -28,6 +28,7 @@ ferro.util = util
 local stability = require "ferro.stability"
 ferro.root_locus = stability.root_locus
 ferro.critical_speed = stability.critical_speed
+ferro.campaign = require("ferro.campaign").new   -- parameter sweeps, one process a case (doc/campaigns.md)
 ferro.pretty = require "ferro.pretty"
 ferro.plot = require "ferro.plot"
 ferro.metadata = require("ferro.meta").read
