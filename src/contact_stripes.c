@@ -1,0 +1,338 @@
+/* The semi-Hertzian normal and tangential problems on longitudinal strips (see contact_stripes.h and
+   doc/theory.md, "Semi-Hertzian contact"): lobes of the interpenetration and their reference
+   penetrations, the Hertz-exact reduction factor, the strips' half-lengths and pressures, the patches;
+   FASTSIM or a per-strip saturation on them. Fixed arrays, no allocation. */
+#include "contact_stripes.h"
+
+#include <math.h>
+#include <string.h>
+
+double fe_stripsEps(const feHertzTable *t, double A, double B) {
+  feHertz h;
+  if (fe_hertzApproachTab(t, A, B, 1.0, 1.0, &h) != FE_HERTZ_OK) return 0.5;
+  double e = B * h.b * h.b;   // at unit approach; A a^2 + B b^2 = 1
+  return e > 0.02 ? (e < 0.98 ? e : 0.98) : 0.02;
+}
+
+typedef struct {              // a local maximum of the interpenetration
+  int j;                      // its strip
+  int lo, hi;                 // strips lo .. hi - 1 belong to it (split at the saddles)
+  double P;                   // peak penetration (parabola through the three strips) [m]
+  double R;                   // reference penetration after the saddle blending [m]
+  double eps, B;              // reduction factor, equivalent lateral curvature [1/m]
+} Lobe;
+
+static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
+
+/* peak of the parabola through strips j-1, j, j+1 (the strip's own value at an edge) */
+static double peak_value(const feStrips *s, const double *pen, int j) {
+  if (!linked(s, j) || !linked(s, j + 1)) return pen[j];
+  double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
+  if (!(den < 0)) return b;
+  double t = 0.5 * (a - c) / den;   // offset in strips, |t| <= 1/2 at a maximum
+  return b - 0.25 * (a - c) * t;
+}
+
+/* the lobes: local maxima with pen > 0, split at the lowest strip between neighbours */
+static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *saddle) {
+  int nl = 0;
+  for (int j = 0; j < s->n && nl < FE_STRIPS_NLOBE; j++) {
+    if (!(pen[j] > 0)) continue;
+    int up_l = !linked(s, j) || pen[j] >= pen[j - 1];
+    int up_r = !linked(s, j + 1) || pen[j] > pen[j + 1];
+    if (up_l && up_r) lb[nl++] = (Lobe){ .j = j, .P = peak_value(s, pen, j) };
+  }
+  for (int l = 0; l < nl; l++) {
+    lb[l].lo = l ? lb[l - 1].hi : 0;
+    lb[l].hi = s->n;
+    saddle[l] = -HUGE_VAL;    // between lobe l and l + 1
+    if (l + 1 < nl) {
+      int m = lb[l].j + 1, cut = 0;
+      for (int j = lb[l].j + 1; j <= lb[l + 1].j; j++) {
+        if (s->brk[j]) cut = 1;
+        if (pen[j] < pen[m]) m = j;
+      }
+      lb[l].hi = m;
+      saddle[l] = cut ? -HUGE_VAL : pen[m];
+    }
+  }
+  return nl;
+}
+
+/* smoothing through merges: a lobe sees a higher neighbour's reference in proportion to how far
+   the saddle between them is immersed, w = S / (P / 2) in [0, 1]: 0 while the saddle is out of
+   contact (separate patches), 1 once the saddle is as deep as half the lobe's own peak */
+static void blend_references(Lobe *lb, int nl, const double *saddle) {
+  int order[FE_STRIPS_NLOBE];
+  for (int l = 0; l < nl; l++) order[l] = l;
+  for (int i = 1; i < nl; i++)   // by peak, highest first (insertion sort, nl small)
+    for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
+      int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
+    }
+  for (int i = 0; i < nl; i++) {
+    Lobe *l = &lb[order[i]];
+    l->R = l->P;
+    for (int k = 0; k < i; k++) {
+      int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
+      double S = HUGE_VAL;
+      for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
+      double w = S / (0.5 * l->P);
+      w = w > 0 ? (w < 1 ? w : 1) : 0;
+      l->R = fmax(l->R, l->P + (lb[m].R - l->P) * w);
+    }
+  }
+}
+
+/* lateral crossing of pen = T walking from strip j in direction dir (interpolated) */
+static double crossing(const feStrips *s, const double *pen, int j, int dir, double T) {
+  while (1) {
+    int k = j + dir;
+    if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
+    if (pen[k] <= T) return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
+    j = k;
+  }
+}
+
+/* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
+   curvature and the lateral curvature B = eps R / h^2 that a parabola with the lobe's half-width h
+   at the level (1 - eps) R would have; a fixed point, exact in one pass for a Hertzian gap */
+static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l) {
+  double A = s->A[l->j];
+  l->eps = 0.55;
+  l->B = 0;
+  if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
+  for (int it = 0; it < 6; it++) {
+    double T = (1 - l->eps) * l->R;
+    if (!(pen[l->j] > T)) break;
+    double h = 0.5 * (crossing(s, pen, l->j, 1, T) - crossing(s, pen, l->j, -1, T));
+    double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
+    l->B = B;
+    if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
+    l->eps = e;
+  }
+}
+
+/* force per unit width of a strip: the integral over x of min(p sqrt(1 - x^2/a^2), sigma) */
+static double strip_load(double p, double a, double sigma) {
+  if (!(sigma > 0) || p <= sigma) return 0.5 * M_PI * p * a;
+  double t = sqrt(1 - (sigma / p) * (sigma / p));
+  return 2 * a * (t * sigma + p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t))));
+}
+
+/* the edge of a patch between strip j (inside) and its neighbour in direction dir */
+static double edge(const feStrips *s, const double *d, int j, int dir) {
+  int k = j + dir;
+  if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
+  return s->y[j] + (s->y[k] - s->y[j]) * d[j] / (d[j] - d[k]);
+}
+
+static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, double sigma) {
+  double N = 0, area = 0, pm = 0, am = 0, yc = 0, u = 0, sw = 0, de = 0, r = 0, dm = 0;
+  for (int j = p->j0; j < p->j1; j++) {
+    double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j];
+    N += f;
+    area += 2 * o->a[j] * s->w[j];
+    pm = fmax(pm, sigma > 0 ? fmin(o->p[j], sigma) : o->p[j]);
+    am = fmax(am, o->a[j]);
+    dm = fmax(dm, o->d[j]);
+    yc += f * s->y[j];
+    u += f * s->u[j];
+    sw += f * s->s[j];
+    de += f * s->delta[j];
+    r += f * s->r[j];
+    o->patch[j] = (int)(p - o->patch_);
+  }
+  p->N = N;
+  p->area = area;
+  p->pmax = pm;
+  p->a = am;
+  p->b = 0.5 * (edge(s, o->d, p->j1 - 1, 1) - edge(s, o->d, p->j0, -1));
+  double iN = N > 0 ? 1 / N : 0;
+  p->yc = yc * iN;
+  p->u_rail = u * iN;
+  p->s_wheel = sw * iN;
+  p->delta = de * iN;
+  p->r = r * iN;
+  p->kn = dm > 0 ? 1.5 * N / dm : 0;   // Hertz's dN/d(delta) = 3 N / (2 delta) at the deepest strip
+}
+
+int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
+                   feStripsNormal *o) {
+  double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
+  Lobe lb[FE_STRIPS_NLOBE];
+  o->npatch = 0;
+  o->sigma = sigma_max > 0 ? sigma_max : 0;
+  for (int j = 0; j < s->n; j++) {
+    pen[j] = s->pen[j] - shift;
+    o->d[j] = o->a[j] = o->p[j] = 0;
+    o->patch[j] = -1;
+  }
+  int nl = find_lobes(s, pen, lb, saddle);
+  blend_references(lb, nl, saddle);
+  for (int l = 0; l < nl; l++) {
+    lobe_eps(s, pen, t, &lb[l]);
+    if (!(lb[l].B > 0)) continue;
+    for (int j = lb[l].lo; j < lb[l].hi; j++) {
+      double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;
+      if (!(d > 0)) { o->d[j] = d; continue; }
+      feHertz h;
+      if (fe_hertzApproachTab(t, s->A[j], lb[l].B, Estar, d, &h) != FE_HERTZ_OK) continue;
+      o->d[j] = d;
+      o->a[j] = sqrt((1 - lb[l].eps) * d / s->A[j]);
+      o->p[j] = h.p0;
+    }
+  }
+  for (int l = 0; l < nl; l++)   // strips outside every lobe's region keep d < 0 for the edges
+    if (!(lb[l].B > 0))
+      for (int j = lb[l].lo; j < lb[l].hi; j++) o->d[j] = pen[j] - lb[l].R;
+  for (int j = 0; j < s->n;) {   // patches: runs of neighbouring strips in contact
+    if (!(o->a[j] > 0)) { j++; continue; }
+    int j1 = j + 1;
+    while (j1 < s->n && linked(s, j1) && o->a[j1] > 0) j1++;
+    if (o->npatch < FE_STRIPS_NPATCH) {
+      feStripPatch *p = &o->patch_[o->npatch++];
+      *p = (feStripPatch){ .j0 = j, .j1 = j1 };
+      patch_sums(s, o, p, sigma_max);
+      double e = 0;
+      for (int l = 0; l < nl; l++)
+        if (lb[l].j >= j && lb[l].j < j1 && lb[l].eps > e) e = lb[l].eps;
+      p->eps = e;
+    }
+    j = j1;
+  }
+  return o->npatch;
+}
+
+/* ---------------------------------------------------------------- tangential problem */
+
+/* FASTSIM's flexibilities of the equivalent ellipse (a, b): three, one or blended as in
+   creep_fastsim.c (Kalker 1982; Vollebregt & Voltr 2023 for the blend) */
+static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double N, double L[3]) {
+  double a = in->a, b = in->b, G = in->G, c = sqrt(a * b);
+  double xi = in->xi, eta = in->eta, phi = in->phi;
+  L[0] = 8.0 * a / (3.0 * k->C11 * G);
+  L[1] = 8.0 * a / (3.0 * k->C22 * G);
+  L[2] = M_PI * a * sqrt(a / b) / (4.0 * k->C23 * G);
+  double n2 = xi * xi + eta * eta + c * c * phi * phi;
+  if (!(n2 > 0)) return;
+  if (in->flex == FE_FASTSIM_FLEX1) {
+    double l1 = (fabs(xi) * L[0] + fabs(eta) * L[1] + c * fabs(phi) * L[2]) / sqrt(n2);
+    L[0] = L[1] = L[2] = l1;
+  } else if (in->flex == FE_FASTSIM_BLEND) {
+    double muN = in->mu * N, cx = muN / (c * c * G * k->C11), cy = muN / (c * c * G * k->C22);
+    double cp = muN / (c * c * G * k->C23);
+    double f = sqrt(n2 / (cx * cx + cy * cy + cp * cp));
+    double w = f < 3.0 ? f / 3.0 : 1.0, ps = phi * 3.0 * M_PI * a / 32.0;
+    double lc = (xi * xi + eta * eta + ps * ps) / (xi * xi / L[0] + eta * eta / L[1] + ps * ps / L[2]);
+    for (int i = 0; i < 3; i++) L[i] = (1.0 - w) * L[i] + w * lc;
+  }
+}
+
+/* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
+   centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
+   force and moment per unit width, returns its slipping cells */
+static int strip_fastsim(double aj, double pj, double yy, double sigma, const double L[3], const feCreepInput *in,
+                         int nx, double f[3]) {
+  double dx = 2 * aj / nx, gx = dx * (in->xi / L[0] - in->phi * yy / L[2]), g0 = dx * in->eta / L[1];
+  double g1 = dx * aj * in->phi / L[2], px = 0, py = 0;
+  int nslip = 0;
+  for (int i = 0; i < nx; i++) {
+    double hf = i ? 1.0 : 0.5, cs = 1.0 - (i ? 2.0 * i : 0.5) / nx, cc = 1.0 - (2.0 * i + 1.0) / nx;
+    double qx = px - hf * gx, qy = py - hf * (g0 + cs * g1);
+    double bb = in->mu * pj * sqrt(1 - cc * cc);
+    if (sigma > 0 && bb > in->mu * sigma) bb = in->mu * sigma;
+    double q2 = qx * qx + qy * qy;
+    if (q2 > bb * bb) {
+      double sc = bb / sqrt(q2);
+      qx *= sc;
+      qy *= sc;
+      nslip++;
+    }
+    f[0] += dx * qx;
+    f[1] += dx * qy;
+    f[2] += dx * (cc * aj * qy - yy * qx);
+    px = qx;
+    py = qy;
+  }
+  return nslip;
+}
+
+/* one saturation per strip: the linear (adhesion) strip forces of FASTSIM's flexibilities,
+   -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, reduced by the
+   Johnson-Vermeulen cubic of Shen, Hedrick & Elkins on the strip's own mu N */
+static double strip_saturated(double aj, double nj, double yy, const double L[3], const feCreepInput *in,
+                              double f[3]) {
+  double a2 = aj * aj, fx = -2 * a2 * (in->xi - in->phi * yy) / L[0];
+  double fy = -2 * a2 * in->eta / L[1] - 2 * a2 * aj * in->phi / (3 * L[2]);
+  double F = sqrt(fx * fx + fy * fy), muN = in->mu * nj;
+  if (!(F > 0)) return 1;
+  double x = muN > 0 ? F / muN : HUGE_VAL, e = x < 3 ? 1 - x / 3 + x * x / 27 : 1 / x;
+  f[0] += e * fx;
+  f[1] += e * fy;
+  f[2] += e * (-yy * fx);
+  return x < 3 ? (1 - x / 3) * (1 - x / 3) : 0;   // adhesion share of the strip (Haines-Ollerton)
+}
+
+/* the forward-rolling problem of fe_stripsCreep */
+static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const feStripPatch *p,
+                           const feCreepInput *in, const feKalkerCoef *kc, int fast, feCreepResult *out,
+                           double *adh) {
+  double L[3];
+  flexibilities(in, kc, p->N, L);
+  double sigma = nrm->sigma;
+  int nx = in->nx > 0 ? in->nx : FE_FASTSIM_NX, nslip = 0, ncell = 0;
+  double Fx = 0, Fy = 0, Mz = 0, slip_w = 0;
+  for (int j = p->j0; j < p->j1; j++) {
+    double f[3] = { 0, 0, 0 }, yy = s->y[j] - p->yc;
+    if (!(nrm->a[j] > 0)) { if (adh) adh[j] = 0; continue; }
+    if (fast) {
+      double nj = strip_load(nrm->p[j], nrm->a[j], sigma) * s->w[j];
+      double ad = strip_saturated(nrm->a[j], nj / s->w[j], yy, L, in, f);
+      if (adh) adh[j] = ad;
+      slip_w += (1 - ad) * 2 * nrm->a[j] * s->w[j];
+    } else {
+      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, sigma, L, in, nx, f);
+      if (adh) adh[j] = 1 - (double)ns / nx;
+      nslip += ns;
+      ncell += nx;
+    }
+    Fx += s->w[j] * f[0];
+    Fy += s->w[j] * f[1];
+    Mz += s->w[j] * f[2];
+  }
+  out->Fx = Fx;
+  out->Fy = Fy;
+  out->Mz = Mz;
+  out->slip = fast ? (p->area > 0 ? slip_w / p->area : 0) : (ncell ? (double)nslip / ncell : 0);
+}
+
+void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const feCreepInput *in, int fast,
+                    feCreepResult *out, double *adh) {
+  const feStripPatch *p = &nrm->patch_[k];
+  *out = (feCreepResult){ 0 };
+  if (!(p->N > 0) || !(in->a > 0) || !(in->b > 0)) return;
+  feKalkerCoef kc;
+  if (in->coef) kc = *in->coef;
+  else fe_kalkerCoef(in->a / in->b, in->nu, &kc);
+  out->coef = kc;
+  // rolling towards -x: the frame turned about z (xi, eta, Fx, Fy change sign), blended by rev
+  double rev = in->rev > 0 ? (in->rev < 1 ? in->rev : 1) : 0;
+  feCreepResult f = { 0 }, bw = { 0 };
+  if (rev < 1) strips_forward(s, nrm, p, in, &kc, fast, &f, adh);
+  if (rev > 0) {
+    feCreepInput m = *in;
+    m.xi = -in->xi;
+    m.eta = -in->eta;
+    strips_forward(s, nrm, p, &m, &kc, fast, &bw, rev < 1 ? NULL : adh);
+    bw.Fx = -bw.Fx;
+    bw.Fy = -bw.Fy;
+  }
+  out->Fx = (1 - rev) * f.Fx + rev * bw.Fx;
+  out->Fy = (1 - rev) * f.Fy + rev * bw.Fy;
+  out->Mz = (1 - rev) * f.Mz + rev * bw.Mz;
+  out->slip = (1 - rev) * f.slip + rev * bw.slip;
+  out->Tg = fabs(out->Fx * in->xi) + fabs(out->Fy * in->eta);
+  out->Tg_spin = fabs(out->Mz * in->phi);
+  double muN = in->mu * p->N;
+  out->sat = muN > 0 ? sqrt(out->Fx * out->Fx + out->Fy * out->Fy) / muN : 0;
+}
