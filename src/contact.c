@@ -122,6 +122,9 @@ typedef struct {          // one zone in contact, before the creep law
   double u_rail, s_wheel; // positions on the rail and wheel profiles [m]
   const feKalkerCoef *kalker;  // fixed coefficients (cone), or NULL: from the table
   double kn;              // normal stiffness of the series pair [N/m]
+  const feStripsWheel *sw;     // semi-Hertzian: the strips, patch ip of them (else NULL)
+  int ip;
+  double *adh;            // semi-Hertzian: adhesion share per strip out (may be NULL)
 } Patch;
 
 /* normal problem of one zone: Hertz in series with the serial stiffness */
@@ -184,7 +187,9 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   in.coef = &kc;
   fe_creepages(sx, sy * t[1] + sz * t[2], wn, k->V, c->vmin, &in);
   feCreepResult cr;
-  if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
+  if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE))   // on the strips
+    fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, &cr, p->adh);
+  else if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
   double rc[3] = { xc, p->yc, -p->r };
   r->force[0] += f[0];
@@ -288,6 +293,50 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
   r->out[FE_W_NZONE] = np;
 }
 
+/* the geometry of wheelset w at abscissa s: the rail profile in place, the next one from the middle
+   of a rail change on (the strips read the profiles directly, without tables) */
+static const feWheelRail *geometry_at(const feContact *c, int w, double s) {
+  const feWheelRail *g = c->geo[w];
+  for (int i = 0; i < c->nchange; i++)
+    if (s >= 0.5 * (c->change_s0[i] + c->change_s1[i])) g = c->change_geo[i * c->nwheelset + w];
+  return g;
+}
+
+/* semi-Hertzian: strips across the interpenetration (contact_stripes.c), one patch per run of
+   strips in contact, each on its own serial stiffness, creep forces on its strips */
+static void semihertz_wheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
+                            Stiffness *st, feStripsWheel *sw) {
+  const feWheelRail *g = geometry_at(c, w, k->s);
+  double sg = side ? -1 : 1, dy, dz, dphi;
+  feZone all[FE_MAXBLEND];
+  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  dphi -= k->rail_roll[side];
+  int na = fe_wheelrailZonesAll(g, side, dy, dphi, all);
+  sw->s.n = sw->n.npatch = 0;
+  if (!fe_stripsLay(g, side, dy, dphi, dz, all, na, &c->hertz, &sw->s)) return;
+  fe_stripsSolveSeries(&sw->s, c->k_serial, &c->hertz, c->Estar, c->sigma_max, &sw->n);
+  int np = sw->n.npatch, main = -1;
+  for (int i = 0; i < np; i++)
+    if (main < 0 || sw->n.patch_[i].N > sw->n.patch_[main].N) main = i;
+  for (int i = 0; i < np; i++) {
+    const feStripPatch *q = &sw->n.patch_[i];
+    if (!(q->N > 0) || !(q->b > 0)) continue;
+    Patch p = { .N = q->N, .b = q->b, .a = q->area / (M_PI * q->b), .p0 = q->pmax, .delta = q->delta,
+                .sd = sin(q->delta), .cd = cos(q->delta), .yc = sg * (g->y_tape[side] + q->s_wheel), .r = q->r,
+                .u_rail = q->u_rail, .s_wheel = q->s_wheel, .kn = 1 / (1 / c->k_serial + 1 / q->kn),
+                .sw = sw, .ip = i, .adh = sw->adh };
+    if (i == main) {
+      r->out[FE_W_URAIL] = q->u_rail;
+      r->out[FE_W_SWHEEL] = q->s_wheel;
+      double pm = 0;
+      for (int j = q->j0; j < q->j1; j++) pm = fmax(pm, sw->s.pen[j]);
+      r->out[FE_W_PEN] = pm;
+    }
+    patch_forces(c, &p, side, k, r, st, i == main);
+  }
+  r->out[FE_W_NZONE] = np;
+}
+
 /* cone on a string: linear vertical spring, a flange spring beyond the free play; the ellipse
    scales from the reference one as N^(1/3). The wheel point over the string is found to first order:
    a point r0 below the axle moves laterally by y + r0 phi when the wheelset shifts by y and rolls by
@@ -322,19 +371,30 @@ static void cone_wheel(const feContact *c, int w, int side, const feWheelsetKin 
 
 /* one wheel of either model, outputs finished; what limits the step added to st */
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
-                          Stiffness *st) {
+                          Stiffness *st, feStripsWheel *sw) {
   memset(r->force, 0, sizeof(r->force));    // the patches are written as they come
   memset(r->out, 0, sizeof(r->out));
   r->npatch = 0;
   if (c->kind == FE_CONTACT_CONE) cone_wheel(c, w, side, k, r, st);
-  else multihertz_wheel(c, w, side, k, r, st);
+  else if (c->kind == FE_CONTACT_SEMIHERTZ) {
+    feStripsWheel own;
+    semihertz_wheel(c, w, side, k, r, st, sw ? sw : &own);
+  } else multihertz_wheel(c, w, side, k, r, st);
   finish_outputs(side, r);
 }
 
 void fe_contactWheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r) {
   Stiffness st;
   memset(&st, 0, sizeof(st));
-  wheel_contact(c, w, side, k, r, &st);
+  wheel_contact(c, w, side, k, r, &st, NULL);
+}
+
+void fe_contactWheelStrips(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
+                           feStripsWheel *sw) {
+  Stiffness st;
+  memset(&st, 0, sizeof(st));
+  sw->s.n = sw->n.npatch = 0;
+  wheel_contact(c, w, side, k, r, &st, sw);
 }
 
 /* both wheels of wheelset w at (q, v) on rails at rs (2 x 6, NULL: rigid): force on the wheelset,
@@ -368,7 +428,7 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
   memset(force, 0, 6 * sizeof(double));
   for (int side = 0; side < 2; side++) {
     feWheelResult r;
-    wheel_contact(c, w, side, &k, &r, &st);
+    wheel_contact(c, w, side, &k, &r, &st, NULL);
     for (int j = 0; j < 6; j++) force[j] += r.force[j];
     if (rs) {
       rf[3 * side] = -r.force[1];

@@ -7,12 +7,14 @@
 
 #include "contact_geometry.h"
 #include "contact_hertz.h"
+#include "contact_stripes.h"
 #include "creep.h"
 #include "model.h"
 
 typedef enum {
   FE_CONTACT_CONE = 0,       // equivalent cone with a Hertz ellipse and a flange spring with free play
-  FE_CONTACT_MULTIHERTZ = 1  // one Hertz ellipse per contact zone of the geometry tables
+  FE_CONTACT_MULTIHERTZ = 1, // one Hertz ellipse per contact zone of the geometry tables
+  FE_CONTACT_SEMIHERTZ = 2   // semi-Hertzian strips across the interpenetration (contact_stripes.h)
 } feContactKind;
 
 // per-wheel outputs (wheel_out, FE_WOUT values per wheel; zone values are of the main zone)
@@ -85,6 +87,7 @@ typedef struct feContact {
                           // patch, so the step can choose the implicit update [m/s] (5; option
                           // implicit_speed); above it only for patches whose damping exceeds c_limit
   int explicit_only;      // 1: never the implicit update (for tests of the explicit path)
+  double sigma_max;       // semi-Hertzian: plastic limit of the pressure [Pa] (0: elastic)
   feRailSupport rail;     // rail masses (rail.on = 0: rigid rails)
   int nwheelset;
   const feWheelRail **geo;  // geometry per wheelset (nwheelset), multi-Hertzian
@@ -132,6 +135,16 @@ void fe_contactPrepare(feContact *c);
 
 // contact of one wheel (side FE_LEFT or FE_RIGHT) of wheelset w
 void fe_contactWheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r);
+
+typedef struct {          // the strips of a semi-Hertzian wheel, for a picture of its patches
+  feStrips s;             // geometry of the strips
+  feStripsNormal n;       // normal solution
+  double adh[FE_STRIPS_MAX];  // adhesion share of each strip [-]
+} feStripsWheel;
+
+// fe_contactWheel, and with the semi-Hertzian model its strips in sw (sw->s.n = 0 otherwise)
+void fe_contactWheelStrips(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
+                           feStripsWheel *sw);
 
 // stage of the step: contact forces of every wheelset into d->ws_cfrc and qfrc, outputs in
 // wheel_out, the Jacobians of the implicit update (ws_cdamp, ws_kcont, rail_kwr, rail_krr), and the

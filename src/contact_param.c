@@ -10,6 +10,7 @@
 const char *const fe_contact_model_names[] = {
   [FE_CONTACT_CONE] = "cone",
   [FE_CONTACT_MULTIHERTZ] = "multi-hertz",
+  [FE_CONTACT_SEMIHERTZ] = "semi-hertz",
   NULL
 };
 
@@ -41,7 +42,7 @@ static const char *one_of(const char *const *names, char *buf, size_t len) {
 
 static int check_names(const feContact *c, char *err, size_t errlen) {
   char list[96];
-  if (c->kind < 0 || c->kind > FE_CONTACT_MULTIHERTZ)
+  if (c->kind < 0 || c->kind > FE_CONTACT_SEMIHERTZ)
     return need(0, c->kind, err, errlen, "model", one_of(fe_contact_model_names, list, sizeof(list)));
   if (c->law < 0 || c->law >= FE_CREEP_NLAW)
     return need(0, c->law, err, errlen, "creep", one_of(fe_creep_law_names, list, sizeof(list)));
@@ -62,6 +63,8 @@ static int check_scalars(const feContact *c, char *err, size_t errlen) {
       need(is_positive(c->jerk_tol), c->jerk_tol, err, errlen, "jerk_tol", "a finite force > 0 [N]") ||
       need(is_nonneg(c->implicit_speed), c->implicit_speed, err, errlen, "implicit_speed",
            "a finite speed >= 0 [m/s]") ||
+      need(is_nonneg(c->sigma_max), c->sigma_max, err, errlen, "sigma_max",
+           "a finite pressure >= 0 [Pa] (0: elastic)") ||
       need(c->max_substeps >= 1 && c->max_substeps <= 4096, c->max_substeps, err, errlen, "max_substeps",
            "an integer from 1 to 4096") ||
       need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what))
@@ -93,7 +96,7 @@ static int check_rail(const feRailSupport *r, char *err, size_t errlen) {
 int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   if (check_names(c, err, errlen) || check_scalars(c, err, errlen)) return FE_ERROR;
   for (int w = 0; w < c->nwheelset; w++) {
-    if (c->kind == FE_CONTACT_MULTIHERTZ && !c->geo[w])
+    if (c->kind != FE_CONTACT_CONE && !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
     if (!c->geo[w] && check_cone(&c->cone[w], w, err, errlen)) return FE_ERROR;
   }

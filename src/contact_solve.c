@@ -103,7 +103,7 @@ int fe_contactSolve(const feContact *c, int w, const feSolveSpec *s, feSolveResu
   }
   p.q[1] = s->y;
   p.q[5] = s->yaw;
-  if (c->kind == FE_CONTACT_MULTIHERTZ) {
+  if (c->kind != FE_CONTACT_CONE) {
     feRigid rig;
     if (fe_wheelrailRigidSolve(c->geo[w], s->y, &rig) == 0) { p.q[2] = rig.z; p.q[3] = rig.phi; }
   }

@@ -158,12 +158,19 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
 
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
                    feStripsNormal *o) {
+  double sh[FE_STRIPS_MAX];
+  for (int j = 0; j < s->n; j++) sh[j] = shift;
+  return fe_stripsSolveShift(s, sh, t, Estar, sigma_max, o);
+}
+
+int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTable *t, double Estar,
+                        double sigma_max, feStripsNormal *o) {
   double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
   Lobe lb[FE_STRIPS_NLOBE];
   o->npatch = 0;
   o->sigma = sigma_max > 0 ? sigma_max : 0;
   for (int j = 0; j < s->n; j++) {
-    pen[j] = s->pen[j] - shift;
+    pen[j] = s->pen[j] - shift[j];
     o->d[j] = o->a[j] = o->p[j] = 0;
     o->patch[j] = -1;
   }
@@ -201,6 +208,97 @@ int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, doubl
     j = j1;
   }
   return o->npatch;
+}
+
+/* ---------------------------------------------------------------- strips from the profiles */
+
+typedef struct { double lo, hi, du, u0, s0; } Window;
+
+/* the window of one zone in overlap: centre, rigid half-width sqrt(pen / B), strip width */
+static int zone_window(const feZone *z, double dz, const feHertzTable *t, Window *w) {
+  double pen = -(z->gap + dz);
+  if (!(pen > 0)) return 0;
+  double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
+  double H = fmin(sqrt(pen * cd / B), 0.03), e = fe_stripsEps(t, A, B);
+  *w = (Window){ z->u_rail - 1.5 * H, z->u_rail + 1.5 * H, fmax(sqrt(e) * H / 10, 1e-5), z->u_rail, z->s_wheel };
+  return 1;
+}
+
+static void fill_window(const feWheelRail *g, int side, double dy, double dphi, double dz, const Window *w,
+                        int n, feStrips *s) {
+  const feProfile *wheel = g->spec.wheel[side], *rail = g->spec.rail[side];
+  double du = (w->hi - w->lo) / n, ut = g->u_tape[side] + (side ? -dy : dy);
+  int j0 = s->n;
+  fe_wheelrailGaps(g, side, dy, dphi, dz, w->lo + 0.5 * du, du, n, s->pen + j0);
+  for (int k = 0; k < n; k++) {
+    int j = j0 + k;
+    double u = w->lo + (k + 0.5) * du, dr, sw = u - ut;
+    fe_profileEval(rail, u, &dr, NULL);
+    double cd = 1 / sqrt(1 + dr * dr);
+    s->u[j] = u;
+    s->s[j] = sw;
+    s->delta[j] = atan(dr);
+    s->r[j] = g->r0[side] - fe_profileEval(wheel, sw, NULL, NULL);
+    s->pen[j] = -s->pen[j] * cd;
+    s->w[j] = du / cd;
+    s->y[j] = k ? s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]) : u;
+    s->A[j] = 0.5 * cd / s->r[j];
+    s->brk[j] = k == 0;
+  }
+  s->n += n;
+}
+
+int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
+                 const feHertzTable *t, feStrips *s) {
+  Window win[FE_MAXBLEND];
+  int nw = 0;
+  s->n = 0;
+  for (int i = 0; i < nall && nw < FE_MAXBLEND; i++)
+    if (zone_window(&all[i], dz, t, &win[nw])) nw++;
+  for (int i = 1; i < nw; i++)   // by position, then merged where they overlap
+    for (int k = i; k > 0 && win[k].lo < win[k - 1].lo; k--) { Window x = win[k]; win[k] = win[k - 1]; win[k - 1] = x; }
+  int m = 0;
+  for (int i = 0; i < nw; i++) {
+    if (m && win[i].lo <= win[m - 1].hi) {
+      win[m - 1].hi = fmax(win[m - 1].hi, win[i].hi);
+      win[m - 1].du = fmin(win[m - 1].du, win[i].du);
+    } else win[m++] = win[i];
+  }
+  double total = 0;
+  for (int i = 0; i < m; i++) total += (win[i].hi - win[i].lo) / win[i].du;
+  double scale = total > FE_STRIPS_MAX ? total / FE_STRIPS_MAX : 1;
+  for (int i = 0; i < m; i++) {
+    int n = (int)floor((win[i].hi - win[i].lo) / (win[i].du * scale));
+    if (n < 4) n = 4;
+    if (s->n + n > FE_STRIPS_MAX) n = FE_STRIPS_MAX - s->n;
+    if (n <= 0) break;
+    fill_window(g, side, dy, dphi, dz, &win[i], n, s);
+  }
+  return s->n;
+}
+
+int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
+                         feStripsNormal *o) {
+  double shift[FE_STRIPS_MAX], sw[FE_STRIPS_MAX];   // per strip, per window (indexed by first strip)
+  for (int j = 0; j < s->n; j++) shift[j] = sw[j] = 0;
+  for (int it = 0; it < 8; it++) {
+    fe_stripsSolveShift(s, shift, t, Estar, sigma_max, o);
+    double worst = 0;
+    for (int j0 = 0; j0 < s->n;) {   // each window: Newton on ks x = N(x) from x = 0, monotone
+      int j1 = j0 + 1;
+      while (j1 < s->n && !s->brk[j1]) j1++;
+      double N = 0, kn = 0;
+      for (int k = 0; k < o->npatch; k++)
+        if (o->patch_[k].j0 >= j0 && o->patch_[k].j0 < j1) { N += o->patch_[k].N; kn += o->patch_[k].kn; }
+      double x = sw[j0], dx = (N - ks * x) / (ks + kn);
+      sw[j0] = x + dx;
+      worst = fmax(worst, fabs(dx) * ks / fmax(N, 1));
+      for (int j = j0; j < j1; j++) shift[j] = sw[j0];
+      j0 = j1;
+    }
+    if (worst < 1e-6) break;
+  }
+  return fe_stripsSolveShift(s, shift, t, Estar, sigma_max, o);
 }
 
 /* ---------------------------------------------------------------- tangential problem */

@@ -58,6 +58,23 @@ double fe_stripsEps(const feHertzTable *t, double A, double B);
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
                    feStripsNormal *out);
 
+/* the same with a lowering per strip shift[j] [m] */
+int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTable *t, double Estar,
+                        double sigma_max, feStripsNormal *out);
+
+/* lays the strips of wheel `side` at the pose (dy, dphi, dz) of fe_wheelrailZones: a window around
+   each zone of `all` (fe_wheelrailZonesAll) in overlap, 1.5 times its rigid half-width sqrt(pen/B)
+   either side, widened while its edges still overlap; overlapping windows merged; strips of width
+   sqrt(eps) sqrt(pen/B) / 10 (about twenty across a patch). Gaps from fe_wheelrailGaps, made normal
+   with the rail's slope. Returns the number of strips (0: no overlap). No allocation. */
+int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
+                 const feHertzTable *t, feStrips *s);
+
+/* the normal problem with a serial stiffness ks [N/m] in series with each window of strips (each
+   window's penetration lowered until ks times the lowering equals its normal force) */
+int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
+                         feStripsNormal *out);
+
 /* the tangential problem of patch k: creepages at its force centre (xi, eta, phi [1/m]) in `in`
    (in->a, in->b: its equivalent ellipse, for the flexibilities; in->mu, G, nu, flex, nx, rev, coef
    used; rolling backwards, rev > 0, blended as fe_creep does), FASTSIM along each strip (fast = 0) or one

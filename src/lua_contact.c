@@ -59,6 +59,7 @@ static int l_contact_setup(lua_State *L) {
   c->max_substeps = fe_luaInteger(L, 1, "max_substeps", c->max_substeps, where);
   c->fastsim_n = fe_luaInteger(L, 1, "fastsim_grid", c->fastsim_n, where);
   c->implicit_speed = fe_luaNumber(L, 1, "implicit_speed", c->implicit_speed, where);
+  c->sigma_max = fe_luaNumber(L, 1, "sigma_max", c->sigma_max, where);
   lua_getfield(L, 1, "implicit");
   c->explicit_only = lua_isboolean(L, -1) && !lua_toboolean(L, -1);
   lua_pop(L, 1);

@@ -177,7 +177,7 @@ function Geometry:export(path)
 end
 
 local SOLVE_FIELDS = util.set { "y", "yaw", "load", "speed", "mu", "model", "creep", "E", "nu", "k_serial",
-                                "roll", "omega", "wheel", "fastsim_flex", "fastsim_grid" }
+                                "roll", "omega", "wheel", "fastsim_flex", "fastsim_grid", "sigma_max" }
 
 -- geo:solve{ y =, yaw =, load =, speed =, mu =, creep = } -> the contact of a wheelset held at y
 -- and yaw under a vertical load per wheel, rolling freely (y a number or a list of numbers).
@@ -195,7 +195,7 @@ function Geometry:solve(t)
   end
   local setup = contact.setup({ self }, { model = t.model or "multi-hertz", creep = t.creep or "fastsim",
     mu = t.mu, E = t.E, nu = t.nu, k_serial = t.k_serial or 1e15, fastsim_flex = t.fastsim_flex,
-    fastsim_grid = t.fastsim_grid }, where)
+    fastsim_grid = t.fastsim_grid, sigma_max = t.sigma_max }, where)
   local function pick(v, i) if type(v) == "table" then return v[i] end return v end
   local function one(y, yaw, i)
     local ok, r = pcall(setup.solve, setup, 1, { y = y, yaw = yaw, load = util.number(t, "load", where, { positive = true }),
@@ -270,7 +270,7 @@ function contact.wheelset_geometry(ws, track, dy_max)
 end
 
 local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max_substeps", "E", "nu",
-                                "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max",
+                                "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max", "sigma_max",
                                 "conicity", "flange_gap", "k_flange", "k_vertical" }
 -- options that build the wheelsets' geometries or cones, not the set-up itself
 local GEOMETRY_OPTS = util.set { "dy_max", "conicity", "flange_gap", "k_flange", "k_vertical" }
@@ -298,7 +298,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
   local dy_max = opts.dy_max ~= nil and util.number(opts, "dy_max", where .. ": contact_options", { positive = true }) or nil
   for _, b in ipairs(v.bodies) do
     if b.level == 3 then
-      if model == "multi-hertz" then
+      if model ~= "cone" then   -- the models on the profiles: multi-hertz, semi-hertz
         wheelsets[#wheelsets + 1] = contact.wheelset_geometry(b, track, dy_max)
         for i, c in ipairs(track.rail_changes or {}) do   -- the geometry of each later rail profile
           changes = changes or {}
