@@ -187,8 +187,13 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   in.coef = &kc;
   fe_creepages(sx, sy * t[1] + sz * t[2], wn, k->V, c->vmin, &in);
   feCreepResult cr;
-  if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE))   // on the strips
-    fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, &cr, p->adh);
+  if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE)) {   // on the strips, each
+    double dxi[FE_STRIPS_MAX];                      // rolling on its own radius (conformal patches)
+    const feStripPatch *sp = &p->sw->n.patch_[p->ip];
+    double vr = fe_creepageReferenceSpeed(k->V, c->vmin);
+    for (int j = sp->j0; j < sp->j1; j++) dxi[j] = -spin * (p->sw->s.r[j] - p->r) / vr;
+    fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, dxi, &cr, p->adh);
+  }
   else if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
   double rc[3] = { xc, p->yc, -p->r };

@@ -212,27 +212,31 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
 
 /* ---------------------------------------------------------------- strips from the profiles */
 
-typedef struct { double lo, hi, du, u0, s0; } Window;
+typedef struct { double lo, hi, du, pen; } Window;
 
-/* the window of one zone in overlap: centre, rigid half-width sqrt(pen / B), strip width */
+/* the window of one zone in overlap: rigid half-width H = sqrt(pen / B), 1.5 H either side of the
+   zone, and the strip width it asks for, sqrt(eps) H / 10 */
 static int zone_window(const feZone *z, double dz, const feHertzTable *t, Window *w) {
   double pen = -(z->gap + dz);
   if (!(pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
   double H = fmin(sqrt(pen * cd / B), 0.03), e = fe_stripsEps(t, A, B);
-  *w = (Window){ z->u_rail - 1.5 * H, z->u_rail + 1.5 * H, fmax(sqrt(e) * H / 10, 1e-5), z->u_rail, z->s_wheel };
+  *w = (Window){ z->u_rail - 1.5 * H, z->u_rail + 1.5 * H, fmax(sqrt(e) * H / 10, 1e-5), pen };
   return 1;
 }
 
-static void fill_window(const feWheelRail *g, int side, double dy, double dphi, double dz, const Window *w,
-                        int n, feStrips *s) {
+/* strips k0 .. k1 of the grid u = k du, a new window (brk) when `first` */
+static void fill_strips(const feWheelRail *g, int side, double dy, double dphi, double dz, double du, long k0,
+                        long k1, int first, feStrips *s) {
   const feProfile *wheel = g->spec.wheel[side], *rail = g->spec.rail[side];
-  double du = (w->hi - w->lo) / n, ut = g->u_tape[side] + (side ? -dy : dy);
-  int j0 = s->n;
-  fe_wheelrailGaps(g, side, dy, dphi, dz, w->lo + 0.5 * du, du, n, s->pen + j0);
+  double ut = g->u_tape[side] + (side ? -dy : dy);
+  int j0 = s->n, n = (int)(k1 - k0 + 1);
+  if (n > FE_STRIPS_MAX - j0) n = FE_STRIPS_MAX - j0;
+  if (n <= 0) return;
+  fe_wheelrailGaps(g, side, dy, dphi, dz, (double)k0 * du, du, n, s->pen + j0);
   for (int k = 0; k < n; k++) {
     int j = j0 + k;
-    double u = w->lo + (k + 0.5) * du, dr, sw = u - ut;
+    double u = (double)(k0 + k) * du, dr, sw = u - ut;
     fe_profileEval(rail, u, &dr, NULL);
     double cd = 1 / sqrt(1 + dr * dr);
     s->u[j] = u;
@@ -241,39 +245,44 @@ static void fill_window(const feWheelRail *g, int side, double dy, double dphi, 
     s->r[j] = g->r0[side] - fe_profileEval(wheel, sw, NULL, NULL);
     s->pen[j] = -s->pen[j] * cd;
     s->w[j] = du / cd;
-    s->y[j] = k ? s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]) : u;
+    s->brk[j] = k == 0 && first;
+    s->y[j] = s->brk[j] || j == 0 ? u : s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]);
     s->A[j] = 0.5 * cd / s->r[j];
-    s->brk[j] = k == 0;
   }
   s->n += n;
+}
+
+/* the windows merged where they overlap, sorted by position; returns their number */
+static int merge_windows(Window *win, int nw) {
+  for (int i = 1; i < nw; i++)
+    for (int k = i; k > 0 && win[k].lo < win[k - 1].lo; k--) { Window x = win[k]; win[k] = win[k - 1]; win[k - 1] = x; }
+  int m = 0;
+  for (int i = 0; i < nw; i++) {
+    if (m && win[i].lo <= win[m - 1].hi) win[m - 1].hi = fmax(win[m - 1].hi, win[i].hi);
+    else win[m++] = win[i];
+  }
+  return m;
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
   Window win[FE_MAXBLEND];
   int nw = 0;
+  double wsum = 0, dsum = 0;
   s->n = 0;
   for (int i = 0; i < nall && nw < FE_MAXBLEND; i++)
-    if (zone_window(&all[i], dz, t, &win[nw])) nw++;
-  for (int i = 1; i < nw; i++)   // by position, then merged where they overlap
-    for (int k = i; k > 0 && win[k].lo < win[k - 1].lo; k--) { Window x = win[k]; win[k] = win[k - 1]; win[k - 1] = x; }
-  int m = 0;
-  for (int i = 0; i < nw; i++) {
-    if (m && win[i].lo <= win[m - 1].hi) {
-      win[m - 1].hi = fmax(win[m - 1].hi, win[i].hi);
-      win[m - 1].du = fmin(win[m - 1].du, win[i].du);
-    } else win[m++] = win[i];
-  }
-  double total = 0;
-  for (int i = 0; i < m; i++) total += (win[i].hi - win[i].lo) / win[i].du;
-  double scale = total > FE_STRIPS_MAX ? total / FE_STRIPS_MAX : 1;
-  for (int i = 0; i < m; i++) {
-    int n = (int)floor((win[i].hi - win[i].lo) / (win[i].du * scale));
-    if (n < 4) n = 4;
-    if (s->n + n > FE_STRIPS_MAX) n = FE_STRIPS_MAX - s->n;
-    if (n <= 0) break;
-    fill_window(g, side, dy, dphi, dz, &win[i], n, s);
-  }
+    if (zone_window(&all[i], dz, t, &win[nw])) {
+      wsum += win[nw].pen;   // the strip width: the zones' widths weighted by their overlap, so that
+      dsum += win[nw].pen * win[nw].du;   // it changes continuously as zones are born and die
+      nw++;
+    }
+  if (!nw) return 0;
+  int m = merge_windows(win, nw);
+  double du = dsum / wsum, span = 0;
+  for (int i = 0; i < m; i++) span += win[i].hi - win[i].lo;
+  du = fmax(du, span / (FE_STRIPS_MAX - 2 * m));   // within the fixed arrays, still continuously
+  for (int i = 0; i < m; i++)   // a fixed grid u = k du: strips move with du only, never jump
+    fill_strips(g, side, dy, dphi, dz, du, (long)ceil(win[i].lo / du), (long)floor(win[i].hi / du), 1, s);
   return s->n;
 }
 
@@ -329,9 +338,9 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
 /* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
    centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
    force and moment per unit width, returns its slipping cells */
-static int strip_fastsim(double aj, double pj, double yy, double sigma, const double L[3], const feCreepInput *in,
-                         int nx, double f[3]) {
-  double dx = 2 * aj / nx, gx = dx * (in->xi / L[0] - in->phi * yy / L[2]), g0 = dx * in->eta / L[1];
+static int strip_fastsim(double aj, double pj, double yy, double dxi, double sigma, const double L[3],
+                         const feCreepInput *in, int nx, double f[3]) {
+  double dx = 2 * aj / nx, gx = dx * ((in->xi + dxi) / L[0]), g0 = dx * in->eta / L[1];
   double g1 = dx * aj * in->phi / L[2], px = 0, py = 0;
   int nslip = 0;
   for (int i = 0; i < nx; i++) {
@@ -358,9 +367,9 @@ static int strip_fastsim(double aj, double pj, double yy, double sigma, const do
 /* one saturation per strip: the linear (adhesion) strip forces of FASTSIM's flexibilities,
    -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, reduced by the
    Johnson-Vermeulen cubic of Shen, Hedrick & Elkins on the strip's own mu N */
-static double strip_saturated(double aj, double nj, double yy, const double L[3], const feCreepInput *in,
+static double strip_saturated(double aj, double nj, double yy, double dxi, const double L[3], const feCreepInput *in,
                               double f[3]) {
-  double a2 = aj * aj, fx = -2 * a2 * (in->xi - in->phi * yy) / L[0];
+  double a2 = aj * aj, fx = -2 * a2 * (in->xi + dxi) / L[0];
   double fy = -2 * a2 * in->eta / L[1] - 2 * a2 * aj * in->phi / (3 * L[2]);
   double F = sqrt(fx * fx + fy * fy), muN = in->mu * nj;
   if (!(F > 0)) return 1;
@@ -373,8 +382,8 @@ static double strip_saturated(double aj, double nj, double yy, const double L[3]
 
 /* the forward-rolling problem of fe_stripsCreep */
 static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const feStripPatch *p,
-                           const feCreepInput *in, const feKalkerCoef *kc, int fast, feCreepResult *out,
-                           double *adh) {
+                           const feCreepInput *in, const feKalkerCoef *kc, int fast, const double *dxi,
+                           feCreepResult *out, double *adh) {
   double L[3];
   flexibilities(in, kc, p->N, L);
   double sigma = nrm->sigma;
@@ -382,14 +391,17 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
   double Fx = 0, Fy = 0, Mz = 0, slip_w = 0;
   for (int j = p->j0; j < p->j1; j++) {
     double f[3] = { 0, 0, 0 }, yy = s->y[j] - p->yc;
+    // the strip's own longitudinal creepage; a plane patch: -phi y (spin about the normal), with
+    // L3 for the spin part as FASTSIM has it
+    double dx_j = dxi ? dxi[j] : -in->phi * yy * L[0] / L[2];
     if (!(nrm->a[j] > 0)) { if (adh) adh[j] = 0; continue; }
     if (fast) {
       double nj = strip_load(nrm->p[j], nrm->a[j], sigma) * s->w[j];
-      double ad = strip_saturated(nrm->a[j], nj / s->w[j], yy, L, in, f);
+      double ad = strip_saturated(nrm->a[j], nj / s->w[j], yy, dx_j, L, in, f);
       if (adh) adh[j] = ad;
       slip_w += (1 - ad) * 2 * nrm->a[j] * s->w[j];
     } else {
-      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, sigma, L, in, nx, f);
+      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, dx_j, sigma, L, in, nx, f);
       if (adh) adh[j] = 1 - (double)ns / nx;
       nslip += ns;
       ncell += nx;
@@ -405,7 +417,7 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
 }
 
 void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const feCreepInput *in, int fast,
-                    feCreepResult *out, double *adh) {
+                    const double *dxi, feCreepResult *out, double *adh) {
   const feStripPatch *p = &nrm->patch_[k];
   *out = (feCreepResult){ 0 };
   if (!(p->N > 0) || !(in->a > 0) || !(in->b > 0)) return;
@@ -416,12 +428,15 @@ void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const f
   // rolling towards -x: the frame turned about z (xi, eta, Fx, Fy change sign), blended by rev
   double rev = in->rev > 0 ? (in->rev < 1 ? in->rev : 1) : 0;
   feCreepResult f = { 0 }, bw = { 0 };
-  if (rev < 1) strips_forward(s, nrm, p, in, &kc, fast, &f, adh);
+  if (rev < 1) strips_forward(s, nrm, p, in, &kc, fast, dxi, &f, adh);
   if (rev > 0) {
     feCreepInput m = *in;
     m.xi = -in->xi;
     m.eta = -in->eta;
-    strips_forward(s, nrm, p, &m, &kc, fast, &bw, rev < 1 ? NULL : adh);
+    double back[FE_STRIPS_MAX];
+    if (dxi)
+      for (int j = p->j0; j < p->j1; j++) back[j] = -dxi[j];
+    strips_forward(s, nrm, p, &m, &kc, fast, dxi ? back : NULL, &bw, rev < 1 ? NULL : adh);
     bw.Fx = -bw.Fx;
     bw.Fy = -bw.Fy;
   }

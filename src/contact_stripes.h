@@ -80,7 +80,9 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
    used; rolling backwards, rev > 0, blended as fe_creep does), FASTSIM along each strip (fast = 0) or one
    saturation per strip with spin (fast = 1); forces on the wheel, slip fraction, per strip adhesion
    share in adh (may be NULL) */
+/* dxi (may be NULL): the longitudinal creepage of each strip less the centre's, from the strip's own
+   rolling radius (conformal patches); NULL: -phi (y - yc), a plane patch */
 void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const feCreepInput *in, int fast,
-                    feCreepResult *out, double *adh);
+                    const double *dxi, feCreepResult *out, double *adh);
 
 #endif
