@@ -20,6 +20,8 @@ typedef struct {              // a local maximum of the interpenetration
   double P;                   // peak penetration (parabola through the three strips) [m]
   double R;                   // reference penetration after the saddle blending [m]
   double eps, B;              // reduction factor, equivalent lateral curvature [1/m]
+  int dom;                    // the higher lobe whose reference it takes, weight w (-1: none)
+  double w;
 } Lobe;
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
@@ -72,22 +74,49 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
   for (int i = 0; i < nl; i++) {
     Lobe *l = &lb[order[i]];
     l->R = l->P;
+    l->dom = -1;
+    l->w = 0;
     for (int k = 0; k < i; k++) {
       int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
       double S = HUGE_VAL;
       for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
       double w = S / (0.5 * l->P);
       w = w > 0 ? (w < 1 ? w : 1) : 0;
-      l->R = fmax(l->R, l->P + (lb[m].R - l->P) * w);
+      if (l->P + (lb[m].R - l->P) * w > l->R) {
+        l->R = l->P + (lb[m].R - l->P) * w;
+        l->dom = m;
+        l->w = w;
+      }
     }
   }
 }
 
-/* lateral crossing of pen = T walking from strip j in direction dir (interpolated) */
-static double crossing(const feStrips *s, const double *pen, int j, int dir, double T) {
+/* a lobe taking a higher neighbour's reference takes its reduction and curvature in the same
+   proportion, so that a lobe vanishing into its neighbour (peak and saddle meeting, w = 1) hands
+   its strips over unchanged; lobes by peak, highest first */
+static void blend_shapes(Lobe *lb, int nl) {
+  int order[FE_STRIPS_NLOBE];
+  for (int l = 0; l < nl; l++) order[l] = l;
+  for (int i = 1; i < nl; i++)
+    for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
+      int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
+    }
+  for (int i = 0; i < nl; i++) {
+    Lobe *l = &lb[order[i]];
+    if (l->dom < 0 || !(lb[l->dom].B > 0)) continue;
+    if (!(l->B > 0)) { l->B = lb[l->dom].B; l->eps = lb[l->dom].eps; continue; }
+    l->eps += (lb[l->dom].eps - l->eps) * l->w;
+    l->B += (lb[l->dom].B - l->B) * l->w;
+  }
+}
+
+/* lateral crossing of pen = T walking from strip j in direction dir (interpolated), at most to the
+   lobe's own edge strip `stop` (its saddle) */
+static double crossing(const feStrips *s, const double *pen, int j, int dir, double T, int stop) {
   while (1) {
     int k = j + dir;
     if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
+    if (j == stop) return s->y[j];
     if (pen[k] <= T) return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
     j = k;
   }
@@ -104,7 +133,7 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
-    double h = 0.5 * (crossing(s, pen, l->j, 1, T) - crossing(s, pen, l->j, -1, T));
+    double h = 0.5 * (crossing(s, pen, l->j, 1, T, l->hi - 1) - crossing(s, pen, l->j, -1, T, l->lo));
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
     if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
@@ -176,8 +205,9 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
   }
   int nl = find_lobes(s, pen, lb, saddle);
   blend_references(lb, nl, saddle);
+  for (int l = 0; l < nl; l++) lobe_eps(s, pen, t, &lb[l]);
+  blend_shapes(lb, nl);
   for (int l = 0; l < nl; l++) {
-    lobe_eps(s, pen, t, &lb[l]);
     if (!(lb[l].B > 0)) continue;
     for (int j = lb[l].lo; j < lb[l].hi; j++) {
       double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;

@@ -4,9 +4,14 @@
    problem on the strips against FASTSIM on the ellipse and Kalker's linear theory. */
 #include <string.h>
 
-#include "../../src/contact_stripes.h"
-#include "../../src/creep.h"
+#include "contact.h"
+#include "contact_stripes.h"
+#include "creep.h"
+#include "error.h"
 #include "t.h"
+
+static char err[FE_ERRLEN];
+static const double Q0 = 54.6e3;      /* static wheel load of the Manchester vehicle 1 [N] */
 
 static const double Es = 2.1e11 / (2 * (1 - 0.28 * 0.28));   // E* of two steel bodies [Pa]
 
@@ -50,7 +55,284 @@ static void test_hertz_ratios(void) {
   }
 }
 
+/* the same gap on 96 strips over the whole rigid overlap +-sqrt(delta/B): the patch does not depend
+   on how the strips are laid */
+static void test_hertz_layout(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  double A = 1.0 / (2 * 0.46), delta = 2e-5;
+  for (int i = 0; i <= 4; i++) {
+    double ratio = pow(10, -1 + 0.5 * i), B = ratio * A;   // 0.1 to 10: 15 strips or more in the patch
+    feHertz h;
+    fe_hertzApproach(A, B, Es, delta, &h);
+    feStrips s;
+    feStripsNormal o;
+    hertz_strips(&s, 96, 1.02 * sqrt(delta / B), A, B, delta);
+    CHECK(fe_stripsSolve(&s, 0, &t, Es, 0, &o) == 1);
+    NEAR_REL(o.patch_[0].b, h.b, 0.02);
+    NEAR_REL(o.patch_[0].area, M_PI * h.a * h.b, 0.02);
+    NEAR_REL(o.patch_[0].pmax, h.p0, 0.02);
+    NEAR_REL(o.patch_[0].N, h.N, 0.01);
+  }
+}
+
+/* the reduction factor eps = B b^2 / delta against the exact Hertz solution, and its limits */
+static void test_eps(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  NEAR(fe_stripsEps(&t, 1, 1), 0.5, 1e-3);                 // a circle: a^2 = b^2 = delta / (2A)
+  feHertz h;
+  fe_hertzApproach(1.087, 0.6, Es, 1e-5, &h);              // a wheel tread on a 60E1 crown
+  NEAR(fe_stripsEps(&t, 1.087, 0.6), 0.6 * h.b * h.b / 1e-5, 2e-3);
+  NEAR(1.087 * h.a * h.a + 0.6 * h.b * h.b, 1e-5, 1e-9);   // A a^2 + B b^2 = delta (Hertz)
+  CHECK(fe_stripsEps(&t, 1, 0.01) > 0.75);                 // wide patch: most of the overlap
+  CHECK(fe_stripsEps(&t, 1, 100) < 0.25);                  // slender across: a small part of it
+  NEAR(fe_stripsEps(&t, 1, 0.1) + fe_stripsEps(&t, 1, 10), 1, 2e-3);   // A and B swap roles
+}
+
+/* two paraboloids side by side whose saddle sinks into contact: the load is continuous as the
+   second lobe is born and as the two merge into one patch */
+static void test_merge_continuity(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  double A = 1.087, B = 2.0, sep = 0.008, worst = 0, prevN = -1, at = 0;
+  int np_seen[3] = { 0, 0, 0 };
+  for (int i = 0; i <= 2000; i++) {
+    double delta = 1e-6 + 1.6e-4 * i / 2000.0;      // rigid approach of the main lobe
+    feStrips s;
+    hertz_strips(&s, 96, 0.012, A, B, 0);
+    for (int j = 0; j < s.n; j++) {
+      double y = s.y[j], g1 = B * y * y, g2 = B * (y - sep) * (y - sep) + 1e-5;   // second lobe 10 um higher
+      s.pen[j] = delta - fmin(g1, g2);
+    }
+    feStripsNormal o;
+    int np = fe_stripsSolve(&s, 0, &t, Es, 0, &o);
+    if (np >= 1 && np <= 2) np_seen[np]++;
+    double N = 0;
+    for (int k = 0; k < np; k++) N += o.patch_[k].N;
+    if (prevN >= 0 && fabs(N - prevN) > worst) { worst = fabs(N - prevN); at = delta; }
+    prevN = N;
+  }
+  printf("# two lobes: %d approaches with one patch, %d with two; largest change of N between "
+         "approaches 80 nm apart %.3g %% of the last load (at %.2f um)\n", np_seen[1], np_seen[2],
+         100 * worst / prevN, 1e6 * at);
+  CHECK(np_seen[1] > 0 && np_seen[2] > 0);   // born, then merged
+  // smooth, N ~ delta^1.5: 1.5 x 80 nm / 161 um = 0.075 % of the last load per step at most
+  CHECK(worst < 0.0015 * prevN);
+}
+
+/* plastic limit: with sigma_max below Hertz's peak pressure no strip exceeds it, and at the same
+   load the patch is larger (solved here on the approach: the penetration that carries the load) */
+static void test_plastic_limit(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  double A = 1.087, B = 0.6, delta = 3e-5, sigma = 300e6;   // 0.6 of Hertz's peak
+  feStrips s;
+  feStripsNormal el, pl;
+  hertz_strips(&s, 96, 1.02 * sqrt(3 * delta / B), A, B, delta);
+  fe_stripsSolve(&s, 0, &t, Es, 0, &el);
+  CHECK(el.patch_[0].pmax > 1.5 * sigma);
+  double lo = 0, hi = 2 * delta;           // the approach carrying the elastic load, plastic
+  for (int it = 0; it < 60; it++) {
+    double mid = 0.5 * (lo + hi);
+    fe_stripsSolve(&s, delta - mid, &t, Es, sigma, &pl);
+    if ((pl.npatch ? pl.patch_[0].N : 0) < el.patch_[0].N) lo = mid; else hi = mid;
+  }
+  fe_stripsSolve(&s, delta - hi, &t, Es, sigma, &pl);
+  printf("# plastic at %.0f MPa: p_max %.0f MPa (elastic %.0f), area %.1f mm2 (elastic %.1f)\n", 1e-6 * sigma,
+         1e-6 * pl.patch_[0].pmax, 1e-6 * el.patch_[0].pmax, 1e6 * pl.patch_[0].area, 1e6 * el.patch_[0].area);
+  NEAR_REL(pl.patch_[0].N, el.patch_[0].N, 1e-6);
+  CHECK(pl.patch_[0].pmax <= sigma * (1 + 1e-12));
+  CHECK(pl.patch_[0].area > 1.1 * el.patch_[0].area);
+}
+
+/* tangential problem on the strips of a Hertzian patch: FASTSIM on the strips gives FASTSIM on
+   the ellipse; small creepages give Kalker's linear theory, large ones full slip mu N */
+static void test_creep_on_strips(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  double A = 1.087, B = 0.6, delta = 2e-5, G = 2.1e11 / (2 * 1.28), mu = 0.3;
+  feStrips s;
+  feStripsNormal o;
+  hertz_strips(&s, 40, 1.25 * sqrt(fe_stripsEps(&t, A, B) * delta / B), A, B, delta);
+  fe_stripsSolve(&s, 0, &t, Es, 0, &o);
+  const feStripPatch *p = &o.patch_[0];
+  feHertz h;
+  fe_hertzApproach(A, B, Es, delta, &h);
+  feKalkerCoef k;
+  fe_kalkerCoef(h.a / h.b, 0.28, &k);
+  struct { double xi, eta, phi; } cases[] = { { 1e-5, 0, 0 }, { 0, 1e-5, 0 }, { 2e-3, 1e-3, 0.5 }, { 0.05, 0, 0 } };
+  for (int i = 0; i < 4; i++) {
+    feCreepInput in = { .a = h.a, .b = h.b, .N = p->N, .mu = mu, .G = G, .nu = 0.28, .coef = &k, .nx = 40,
+                        .ny = 40, .xi = cases[i].xi, .eta = cases[i].eta, .phi = cases[i].phi };
+    feCreepResult st, el;
+    fe_stripsCreep(&s, &o, 0, &in, 0, NULL, &st, NULL);
+    fe_creep(FE_CREEP_FASTSIM, &in, &el);
+    double F = fe_norm2(el.Fx, el.Fy);
+    printf("# xi %g eta %g phi %g: strips Fx %.1f Fy %.1f, ellipse Fx %.1f Fy %.1f N\n", in.xi, in.eta, in.phi,
+           st.Fx, st.Fy, el.Fx, el.Fy);
+    NEAR(st.Fx, el.Fx, 0.03 * F);
+    NEAR(st.Fy, el.Fy, 0.03 * F);
+    if (i == 0) NEAR_REL(st.Fx, -G * h.a * h.b * k.C11 * in.xi, 0.05);
+    if (i == 3) NEAR_REL(fe_norm2(st.Fx, st.Fy), mu * p->N, 0.01);
+    fe_stripsCreep(&s, &o, 0, &in, 1, NULL, &st, NULL);   // the per-strip saturation: same limits
+    if (i == 0) NEAR_REL(st.Fx, -G * h.a * h.b * k.C11 * in.xi, 0.05);
+    if (i == 3) NEAR_REL(fe_norm2(st.Fx, st.Fy), mu * p->N, 0.02);
+  }
+}
+
+/* ---------------------------------------------------------------- S1002 on 60E1 1:40 */
+
+typedef struct {
+  feProfile wheel, rail;
+  feWheelRail geo;
+  const feWheelRail *geop;
+  feContact c;
+} Pair;
+
+static int pair_build(Pair *p) {
+  memset(p, 0, sizeof(*p));
+  if (fe_profileS1002(&p->wheel, err, sizeof err) || fe_profileUic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
+  feWheelRailSpec s = { .wheel = { &p->wheel, &p->wheel }, .rail = { &p->rail, &p->rail }, .dy_max = 0.020 };
+  if (fe_wheelrailBuild(&p->geo, &s, err, sizeof err)) return -1;
+  p->geop = &p->geo;
+  fe_contactDefaults(&p->c);
+  p->c.kind = FE_CONTACT_SEMIHERTZ;
+  p->c.law = FE_CREEP_FASTSIM;
+  p->c.nwheelset = 1;
+  p->c.geo = &p->geop;
+  fe_contactPrepare(&p->c);
+  return 0;
+}
+
+static void pair_free(Pair *p) {
+  fe_wheelrailFree(&p->geo);
+  fe_profileFree(&p->wheel);
+  fe_profileFree(&p->rail);
+}
+
+static void wheels(const Pair *p, const double q[6], feWheelResult r[2]) {
+  static const double v[6] = { 0, 0, 0, 0, 0.01, 0 };   // braking a little: creep forces on every patch
+  feWheelsetKin k = { .q = q, .v = v, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
+  fe_contactWheel(&p->c, 0, FE_LEFT, &k, &r[0]);
+  fe_contactWheel(&p->c, 0, FE_RIGHT, &k, &r[1]);
+}
+
+static double residual(const feWheelResult r[2]) {
+  return fmax(fabs(r[0].out[FE_W_Q] - Q0), fabs(r[1].out[FE_W_Q] - Q0));
+}
+
+/* both wheel loads Q0 at q[1], q[5]: Newton on (z, phi) from the previous pose, finite-difference
+   Jacobian, bounded and halved steps (as the multi-Hertzian sweep of test_contact.c) */
+static int balance(const Pair *p, double q[6], feWheelResult r[2]) {
+  wheels(p, q, r);
+  for (int it = 0; it < 60; it++) {
+    double f0 = r[0].out[FE_W_Q] - Q0, f1 = r[1].out[FE_W_Q] - Q0;
+    if (fabs(f0) < 1e-5 * Q0 && fabs(f1) < 1e-5 * Q0) return it;
+    if (r[0].out[FE_W_Q] <= 0 || r[1].out[FE_W_Q] <= 0) {
+      q[2] -= 1e-5;
+      q[3] += (r[0].out[FE_W_Q] <= 0 ? 1 : -1) * 1e-5;
+      wheels(p, q, r);
+      continue;
+    }
+    double h = 1e-8, J[2][2];
+    feWheelResult d[2];
+    q[2] += h; wheels(p, q, d); q[2] -= h;
+    J[0][0] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][0] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    q[3] += h; wheels(p, q, d); q[3] -= h;
+    J[0][1] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][1] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(fabs(det) > 0)) return -1;
+    double dz = -(J[1][1] * f0 - J[0][1] * f1) / det, dp = -(-J[1][0] * f0 + J[0][0] * f1) / det;
+    double scale = fmax(1, fmax(fabs(dz), fabs(dp)) / 2e-5), res = residual(r);
+    for (int half = 0; half < 12; half++, scale *= 2) {
+      double z = q[2], ph = q[3];
+      q[2] += dz / scale;
+      q[3] += dp / scale;
+      wheels(p, q, d);
+      if (residual(d) < res || half == 11) break;
+      q[2] = z;
+      q[3] = ph;
+    }
+    memcpy(r, d, 2 * sizeof(feWheelResult));
+  }
+  return -1;
+}
+
+/* the larger change between two results of a wheel's normal force or of a component of its force
+   on the wheelset (creep forces included) */
+static double step_change(const feWheelResult r[2], const feWheelResult prev[2]) {
+  double worst = 0;
+  for (int side = 0; side < 2; side++) {
+    worst = fmax(worst, fabs(r[side].out[FE_W_N] - prev[side].out[FE_W_N]));
+    for (int j = 0; j < 3; j++) worst = fmax(worst, fabs(r[side].force[j] - prev[side].force[j]));
+  }
+  return worst;
+}
+
+/* the largest jump of the forces on the straight path from qa to qb, halved where they change by
+   more than tol (test_contact.c's rule): 0 for continuous forces, the jump's size otherwise */
+static double path_jump(const Pair *p, const double qa[6], const feWheelResult ra[2], const double qb[6],
+                        const feWheelResult rb[2], double tol, int depth) {
+  double d = step_change(ra, rb);
+  if (d <= tol) return 0;
+  if (depth == 0) return d;
+  double qm[6];
+  feWheelResult rm[2];
+  for (int j = 0; j < 6; j++) qm[j] = 0.5 * (qa[j] + qb[j]);
+  wheels(p, qm, rm);
+  return fmax(path_jump(p, qa, ra, qm, rm, tol, depth - 1), path_jump(p, qm, rm, qb, rb, tol, depth - 1));
+}
+
+/* y = -10..10 mm in 2 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
+   merges of patches (tread, flange root, flange) no force jumps by more than 0.5 % of Q0 */
+static void test_sweep_continuity(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  const double tol = 0.005 * Q0;
+  for (int k = 0; k < 2; k++) {
+    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0;
+    double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
+    feRigid rg;
+    fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
+    q[2] = rg.z - 1e-4;
+    q[3] = rg.phi;
+    feWheelResult prev[2], r[2];
+    int unbalanced = 0, maxp = 0, followed = 0, changes = 0, lastnp = -1;
+    for (int i = 0; i <= 10000; i++) {
+      q[1] = -0.010 + 2e-6 * i;
+      if (balance(&p, q, r) < 0) unbalanced++;
+      int np = r[0].npatch * 10 + r[1].npatch;
+      if (lastnp >= 0 && np != lastnp) changes++;
+      lastnp = np;
+      for (int side = 0; side < 2; side++) if (r[side].npatch > maxp) maxp = r[side].npatch;
+      if (i > 0 && step_change(r, prev) > tol) {
+        followed++;
+        double jump = path_jump(&p, qp, prev, q, r, tol, 24);
+        if (jump > worst_jump) { worst_jump = jump; at_jump = q[1]; }
+      }
+      memcpy(prev, r, sizeof(r));
+      memcpy(qp, q, sizeof(qp));
+    }
+    printf("# yaw %g mrad: %d changes of the patch count, up to %d patches per wheel; %d steps beyond %.0f N "
+           "followed: largest jump %.1f N (y = %.4f mm); %d poses balanced only approximately\n", 1e3 * yaw,
+           changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced);
+    CHECK(unbalanced < 10);
+    CHECK(changes > 0);
+    CHECK(worst_jump <= tol);
+  }
+  pair_free(&p);
+}
+
 int main(void) {
+  T_RUN(test_eps);
   T_RUN(test_hertz_ratios);
+  T_RUN(test_hertz_layout);
+  T_RUN(test_merge_continuity);
+  T_RUN(test_plastic_limit);
+  T_RUN(test_creep_on_strips);
+  T_RUN(test_sweep_continuity);
   return t_done();
 }
