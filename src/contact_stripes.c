@@ -61,9 +61,19 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
   return nl;
 }
 
+/* how far past a saddle at pen S the width of a lobe reaches at the level T, towards a neighbour
+   whose peak (or the lobe's own, the lower) is P: 0 while the saddle is below the level, 1 once it
+   is halfway from the level to the peak, so that the width grows continuously as the level sinks
+   past the saddle */
+static double through(double S, double T, double P) {
+  double w = (S - T) / (0.5 * (P - T));
+  return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
+}
+
 /* smoothing through merges: a lobe sees a higher neighbour's reference in proportion to how far
-   the saddle between them is immersed, w = S / (P / 2) in [0, 1]: 0 while the saddle is out of
-   contact (separate patches), 1 once the saddle is as deep as half the lobe's own peak */
+   the saddle S between them rises above the lobe's own reduced level T = (1 - eps) P, w =
+   through(S, T, P): 0 while the two reduced regions are apart (separate patches, each on its own
+   peak), 1 once the saddle is halfway from that level to the peak (one patch) */
 static void blend_references(Lobe *lb, int nl, const double *saddle) {
   int order[FE_STRIPS_NLOBE];
   for (int l = 0; l < nl; l++) order[l] = l;
@@ -80,33 +90,13 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
       int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
       double S = HUGE_VAL;
       for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
-      double w = S / (0.5 * l->P);
-      w = w > 0 ? (w < 1 ? w : 1) : 0;
+      double w = through(S, (1 - l->eps) * l->P, l->P);
       if (l->P + (lb[m].R - l->P) * w > l->R) {
         l->R = l->P + (lb[m].R - l->P) * w;
         l->dom = m;
         l->w = w;
       }
     }
-  }
-}
-
-/* a lobe taking a higher neighbour's reference takes its reduction and curvature in the same
-   proportion, so that a lobe vanishing into its neighbour (peak and saddle meeting, w = 1) hands
-   its strips over unchanged; lobes by peak, highest first */
-static void blend_shapes(Lobe *lb, int nl) {
-  int order[FE_STRIPS_NLOBE];
-  for (int l = 0; l < nl; l++) order[l] = l;
-  for (int i = 1; i < nl; i++)
-    for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
-      int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
-    }
-  for (int i = 0; i < nl; i++) {
-    Lobe *l = &lb[order[i]];
-    if (l->dom < 0 || !(lb[l->dom].B > 0)) continue;
-    if (!(l->B > 0)) { l->B = lb[l->dom].B; l->eps = lb[l->dom].eps; continue; }
-    l->eps += (lb[l->dom].eps - l->eps) * l->w;
-    l->B += (lb[l->dom].B - l->B) * l->w;
   }
 }
 
@@ -125,7 +115,8 @@ static double crossing(const feStrips *s, const double *pen, int j, int dir, dou
 /* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
    curvature and the lateral curvature B = eps R / h^2 that a parabola with the lobe's half-width h
    at the level (1 - eps) R would have; a fixed point, exact in one pass for a Hertzian gap */
-static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l) {
+static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
+                     const double *sr, double pl, double pr) {
   double A = s->A[l->j];
   l->eps = 0.55;
   l->B = 0;
@@ -133,7 +124,13 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
-    double h = 0.5 * (crossing(s, pen, l->j, 1, T, l->hi - 1) - crossing(s, pen, l->j, -1, T, l->lo));
+    // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
+    // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
+    double yr = crossing(s, pen, l->j, 1, T, l->hi - 1), yl = crossing(s, pen, l->j, -1, T, l->lo);
+    double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
+    if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
+    if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
+    double h = 0.5 * (yr - yl);
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
     if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
@@ -204,9 +201,14 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     o->patch[j] = -1;
   }
   int nl = find_lobes(s, pen, lb, saddle);
-  blend_references(lb, nl, saddle);
-  for (int l = 0; l < nl; l++) lobe_eps(s, pen, t, &lb[l]);
-  blend_shapes(lb, nl);
+  for (int pass = 0; pass < 2; pass++) {   // each lobe on its own peak, then on its reference
+    if (pass) blend_references(lb, nl, saddle);
+    for (int l = 0; l < nl; l++) {
+      if (!pass) lb[l].R = lb[l].P;
+      lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
+               l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
+    }
+  }
   for (int l = 0; l < nl; l++) {
     if (!(lb[l].B > 0)) continue;
     for (int j = lb[l].lo; j < lb[l].hi; j++) {
@@ -242,77 +244,109 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
 
 /* ---------------------------------------------------------------- strips from the profiles */
 
-typedef struct { double lo, hi, du, pen; } Window;
+typedef struct {              // the pose of a wheel over its rail, for the gaps across the strips
+  const feProfile *wheel, *rail;
+  double c, sn, ut;           // cos, sin of the wheel's roll relative to the rail, tape point on the rail
+  double dz;                  // vertical displacement of the wheel [m]
+  double slo, shi, ulo, uhi;  // extents of the two profiles
+  double r0;
+} Pose;
 
-/* the window of one zone in overlap: rigid half-width H = sqrt(pen / B), 1.5 H either side of the
-   zone, and the strip width it asks for, sqrt(eps) H / 10 */
-static int zone_window(const feZone *z, double dz, const feHertzTable *t, Window *w) {
-  double pen = -(z->gap + dz);
-  if (!(pen > 0)) return 0;
+static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
+  double th = side ? -dphi : dphi;
+  Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
+             0, 0, 0, 0, g->r0[side] };
+  p.slo = fe_profileYmin(p.wheel);
+  p.shi = fe_profileYmax(p.wheel);
+  p.ulo = fe_profileYmin(p.rail);
+  p.uhi = fe_profileYmax(p.rail);
+  return p;
+}
+
+/* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
+   gap made normal with the rail's slope, width du along the surface */
+static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
+  double sw = *s, zw = 0, zw1 = 0;
+  if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
+  for (int it = 0; it < 3; it++) {   // p.ut + s c - zw(s) sn = u; quadratic from a neighbour's guess
+    zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
+    double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
+    sw -= ds;
+    zw -= zw1 * ds;
+    if (fabs(ds) < 1e-10) break;
+  }
+  *s = sw;
+  double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
+  int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
+  double gap = inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
+  st->u[j] = u;
+  st->s[j] = sw;
+  st->delta[j] = atan(dr);
+  st->r[j] = p->r0 - zw;
+  st->pen[j] = -gap * cd;
+  st->w[j] = du / cd;
+  st->A[j] = 0.5 * cd / st->r[j];
+}
+
+/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 8, about sixteen across its patch */
+static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen) {
+  *pen = -(z->gap + dz);
+  if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
-  double H = fmin(sqrt(pen * cd / B), 0.03), e = fe_stripsEps(t, A, B);
-  *w = (Window){ z->u_rail - 1.5 * H, z->u_rail + 1.5 * H, fmax(sqrt(e) * H / 10, 1e-5), pen };
-  return 1;
-}
-
-/* strips k0 .. k1 of the grid u = k du, a new window (brk) when `first` */
-static void fill_strips(const feWheelRail *g, int side, double dy, double dphi, double dz, double du, long k0,
-                        long k1, int first, feStrips *s) {
-  const feProfile *wheel = g->spec.wheel[side], *rail = g->spec.rail[side];
-  double ut = g->u_tape[side] + (side ? -dy : dy);
-  int j0 = s->n, n = (int)(k1 - k0 + 1);
-  if (n > FE_STRIPS_MAX - j0) n = FE_STRIPS_MAX - j0;
-  if (n <= 0) return;
-  fe_wheelrailGaps(g, side, dy, dphi, dz, (double)k0 * du, du, n, s->pen + j0);
-  for (int k = 0; k < n; k++) {
-    int j = j0 + k;
-    double u = (double)(k0 + k) * du, dr, sw = u - ut;
-    fe_profileEval(rail, u, &dr, NULL);
-    double cd = 1 / sqrt(1 + dr * dr);
-    s->u[j] = u;
-    s->s[j] = sw;
-    s->delta[j] = atan(dr);
-    s->r[j] = g->r0[side] - fe_profileEval(wheel, sw, NULL, NULL);
-    s->pen[j] = -s->pen[j] * cd;
-    s->w[j] = du / cd;
-    s->brk[j] = k == 0 && first;
-    s->y[j] = s->brk[j] || j == 0 ? u : s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]);
-    s->A[j] = 0.5 * cd / s->r[j];
-  }
-  s->n += n;
-}
-
-/* the windows merged where they overlap, sorted by position; returns their number */
-static int merge_windows(Window *win, int nw) {
-  for (int i = 1; i < nw; i++)
-    for (int k = i; k > 0 && win[k].lo < win[k - 1].lo; k--) { Window x = win[k]; win[k] = win[k - 1]; win[k - 1] = x; }
-  int m = 0;
-  for (int i = 0; i < nw; i++) {
-    if (m && win[i].lo <= win[m - 1].hi) win[m - 1].hi = fmax(win[m - 1].hi, win[i].hi);
-    else win[m++] = win[i];
-  }
-  return m;
+  double H = fmin(sqrt(*pen * cd / B), 0.03);
+  return fmax(sqrt(fe_stripsEps(t, A, B)) * H / 8, 1e-5);
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  Window win[FE_MAXBLEND];
-  int nw = 0;
-  double wsum = 0, dsum = 0;
+  double wsum = 0, dsum = 0, pen[FE_MAXBLEND];
   s->n = 0;
-  for (int i = 0; i < nall && nw < FE_MAXBLEND; i++)
-    if (zone_window(&all[i], dz, t, &win[nw])) {
-      wsum += win[nw].pen;   // the strip width: the zones' widths weighted by their overlap, so that
-      dsum += win[nw].pen * win[nw].du;   // it changes continuously as zones are born and die
-      nw++;
+  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap, so that the
+    double du = zone_width(&all[i], dz, t, &pen[i]);   // width changes continuously as zones come
+    if (du > 0) { wsum += pen[i]; dsum += pen[i] * du; }   // and go
+  }
+  if (!(wsum > 0)) return 0;
+  double du = dsum / wsum;
+  Pose p = make_pose(g, side, dy, dphi, dz);
+  // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
+  // strip out of overlap (the grid moves with du only, so strips never jump); the marches kept in
+  // scratch (left half reversed), then merged by grid index
+  feStrips scratch, *sc = &scratch;
+  long kidx[FE_STRIPS_MAX];
+  int nsc = 0;
+  for (int i = 0; i < nall; i++) {
+    if (!(pen[i] > 0)) continue;
+    long kc = lround(all[i].u_rail / du);
+    int covered = 0;
+    for (int q = 0; q < nsc; q++) covered |= kidx[q] == kc;
+    if (covered) continue;
+    for (int dir = -1; dir <= 1; dir += 2) {
+      double sw = all[i].s_wheel;
+      long k = dir < 0 ? kc : kc + 1;
+      for (int m = 0; nsc < FE_STRIPS_MAX; m++, k += dir) {
+        int seen = 0;
+        for (int q = 0; q < nsc && !seen; q++) seen = kidx[q] == k;
+        if (seen) break;   // another zone's march got here first
+        strip_at(&p, (double)k * du, du, &sw, sc, nsc);
+        kidx[nsc++] = k;
+        if (!(sc->pen[nsc - 1] > 0)) break;
+      }
     }
-  if (!nw) return 0;
-  int m = merge_windows(win, nw);
-  double du = dsum / wsum, span = 0;
-  for (int i = 0; i < m; i++) span += win[i].hi - win[i].lo;
-  du = fmax(du, span / (FE_STRIPS_MAX - 2 * m));   // within the fixed arrays, still continuously
-  for (int i = 0; i < m; i++)   // a fixed grid u = k du: strips move with du only, never jump
-    fill_strips(g, side, dy, dphi, dz, du, (long)ceil(win[i].lo / du), (long)floor(win[i].hi / du), 1, s);
+  }
+  // sorted by grid index into s (insertion of indices; nsc small)
+  int order[FE_STRIPS_MAX];
+  for (int q = 0; q < nsc; q++) {
+    int k = q;
+    while (k > 0 && kidx[order[k - 1]] > kidx[q]) { order[k] = order[k - 1]; k--; }
+    order[k] = q;
+  }
+  for (int q = 0; q < nsc && s->n < FE_STRIPS_MAX; q++) {
+    int o = order[q], j = s->n++;
+    s->u[j] = sc->u[o]; s->s[j] = sc->s[o]; s->delta[j] = sc->delta[o]; s->r[j] = sc->r[o];
+    s->pen[j] = sc->pen[o]; s->w[j] = sc->w[o]; s->A[j] = sc->A[o];
+    s->brk[j] = q == 0 || kidx[o] != kidx[order[q - 1]] + 1;
+    s->y[j] = s->brk[j] ? s->u[j] : s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]);
+  }
   return s->n;
 }
 

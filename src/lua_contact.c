@@ -140,9 +140,28 @@ static void push_patch(lua_State *L, const fePatch *p) {
   for (int i = 0; i < (int)(sizeof(v) / sizeof(v[0])); i++) { lua_pushnumber(L, v[i]); lua_setfield(L, -2, k[i]); }
 }
 
-static void push_wheel(lua_State *L, const feWheelResult *r) {
+/* the strips of semi-Hertzian patch k: { { u_rail, s_wheel, y, width, a, p, d, adhesion }, ... } */
+static void push_strips(lua_State *L, const feStripsWheel *sw, int k) {
+  const feStripPatch *q = &sw->n.patch_[k];
+  lua_createtable(L, q->j1 - q->j0, 0);
+  for (int j = q->j0; j < q->j1; j++) {
+    double sigma = sw->n.sigma, p = sigma > 0 && sw->n.p[j] > sigma ? sigma : sw->n.p[j];
+    double v[] = { sw->s.u[j], sw->s.s[j], sw->s.y[j] - q->yc, sw->s.w[j], sw->n.a[j], p, sw->n.d[j], sw->adh[j] };
+    const char *key[] = { "u_rail", "s_wheel", "y", "width", "a", "p", "d", "adhesion" };
+    lua_createtable(L, 0, 8);
+    for (int i = 0; i < 8; i++) { lua_pushnumber(L, v[i]); lua_setfield(L, -2, key[i]); }
+    lua_rawseti(L, -2, j - q->j0 + 1);
+  }
+}
+
+static void push_wheel(lua_State *L, const feWheelResult *r, const feStripsWheel *sw) {
   lua_createtable(L, r->npatch, FE_WOUT + 1);
-  for (int i = 0; i < r->npatch; i++) { push_patch(L, &r->patch[i]); lua_rawseti(L, -2, i + 1); }
+  for (int i = 0, k = 0; i < r->npatch; i++) {
+    push_patch(L, &r->patch[i]);
+    while (sw && k < sw->n.npatch && !(sw->n.patch_[k].N > 0 && sw->n.patch_[k].b > 0)) k++;
+    if (sw && k < sw->n.npatch) { push_strips(L, sw, k++); lua_setfield(L, -2, "strips"); }
+    lua_rawseti(L, -2, i + 1);
+  }
   for (int k = 0; k < FE_WOUT; k++) { lua_pushnumber(L, r->out[k]); lua_setfield(L, -2, fe_wheel_out_names[k]); }
   lua_createtable(L, 6, 0);
   for (int k = 0; k < 6; k++) { lua_pushnumber(L, r->force[k]); lua_rawseti(L, -2, k + 1); }
@@ -176,8 +195,16 @@ static int contact_solve(lua_State *L) {
   lua_pushnumber(L, r->phi); lua_setfield(L, -2, "phi");
   lua_pushnumber(L, r->omega); lua_setfield(L, -2, "omega");
   lua_pushinteger(L, r->iterations); lua_setfield(L, -2, "iterations");
-  push_wheel(L, &r->wheel[0]); lua_setfield(L, -2, "left");
-  push_wheel(L, &r->wheel[1]); lua_setfield(L, -2, "right");
+  feStripsWheel *sw = NULL;
+  if (c->kind == FE_CONTACT_SEMIHERTZ) {   // the solved state again, keeping the strips
+    sw = lua_newuserdatauv(L, 2 * sizeof(feStripsWheel), 0);
+    double q[6] = { 0, s.y, r->z, r->phi, 0, s.yaw }, v[6] = { 0, 0, 0, 0, r->omega - s.V / s.r0, 0 };
+    feWheelsetKin k = { .q = q, .v = v, .V = s.V, .r0 = s.r0 };
+    for (int side = 0; side < 2; side++) fe_contactWheelStrips(c, w, side, &k, &r->wheel[side], &sw[side]);
+    lua_insert(L, -2);
+  }
+  push_wheel(L, &r->wheel[0], sw); lua_setfield(L, -2, "left");
+  push_wheel(L, &r->wheel[1], sw ? sw + 1 : NULL); lua_setfield(L, -2, "right");
   return 1;
 }
 

@@ -150,8 +150,44 @@ function Geometry:conicity(amplitude)
   return v
 end
 
--- the tables as CSV (mm and rad), for plots
-function Geometry:export(path)
+-- the strips of a semi-Hertzian solution (geo:solve{ model = "semi-hertz" }) as CSV, one line per
+-- strip: wheel, patch, positions on rail and wheel, lateral offset from the patch's force centre,
+-- width and half-length [mm], peak pressure [MPa], reduced penetration [mm], adhesion share [-]
+local function export_patches(path, solved)
+  local f, err = io.open(path, "w")
+  if not f then fail("export: %s", err) end
+  local function put(...)
+    local ok, werr = f:write(...)
+    if not ok then f:close(); fail("export: writing '%s' failed: %s", path, werr) end
+  end
+  put("wheel,patch,u_rail [mm],s_wheel [mm],y [mm],width [mm],a [mm],p [MPa],d [mm],adhesion [-]\n")
+  local n = 0
+  for _, side in ipairs { "left", "right" } do
+    for k, p in ipairs(solved[side] or {}) do
+      for _, s in ipairs(p.strips or {}) do
+        put(string.format("%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g\n", side, k, 1e3 * s.u_rail, 1e3 * s.s_wheel,
+                          1e3 * s.y, 1e3 * s.width, 1e3 * s.a, 1e-6 * s.p, 1e3 * s.d, s.adhesion))
+        n = n + 1
+      end
+    end
+  end
+  local ok, cerr = f:close()
+  if not ok then fail("export: writing '%s' failed: %s", path, cerr) end
+  if n == 0 then
+    fail("export: the solution has no strips: solve with model = \"semi-hertz\" for a picture of the patch")
+  end
+  return path
+end
+
+-- the tables as CSV (mm and rad), for plots; with a solution of geo:solve{ model = "semi-hertz" }
+-- as second argument, the strips of its patches instead
+function Geometry:export(path, solved)
+  if solved ~= nil then
+    if type(solved) ~= "table" or (solved.left == nil and solved.right == nil) then
+      fail("export: argument 2 must be a result of geo:solve, got %s", type(solved))
+    end
+    return export_patches(path, solved)
+  end
   local t = self._h:table()
   local f, err = io.open(path, "w")
   if not f then fail("export: %s", err) end
