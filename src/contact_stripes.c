@@ -289,24 +289,25 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
 }
 
 /* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 8, about sixteen across its patch */
-static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen) {
+static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *H2) {
   *pen = -(z->gap + dz);
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);
+  *H2 = 2 * H / cd;
   return fmax(sqrt(fe_stripsEps(t, A, B)) * H / 8, 1e-5);
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, pen[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, span = 0, pen[FE_MAXBLEND];
   s->n = 0;
   for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap, so that the
-    double du = zone_width(&all[i], dz, t, &pen[i]);   // width changes continuously as zones come
-    if (du > 0) { wsum += pen[i]; dsum += pen[i] * du; }   // and go
-  }
-  if (!(wsum > 0)) return 0;
-  double du = dsum / wsum;
+    double H2 = 0, du = zone_width(&all[i], dz, t, &pen[i], &H2);   // width changes continuously as
+    if (du > 0) { wsum += pen[i]; dsum += pen[i] / du; span += H2; }   // zones come and go (a
+  }                                  // harmonic mean: the narrowest patch sets it), and their rigid
+  if (!(wsum > 0)) return 0;         // widths fit in the fixed arrays (continuously too)
+  double du = fmax(wsum / dsum, span / (0.5 * FE_STRIPS_MAX));
   Pose p = make_pose(g, side, dy, dphi, dz);
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
   // strip out of overlap (the grid moves with du only, so strips never jump); the marches kept in
@@ -352,26 +353,20 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
 
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  double shift[FE_STRIPS_MAX], sw[FE_STRIPS_MAX];   // per strip, per window (indexed by first strip)
-  for (int j = 0; j < s->n; j++) shift[j] = sw[j] = 0;
+  // one serial spring for the wheel's strips: x = N(x) / ks by Newton from x = 0 (monotone: N is
+  // convex and decreasing in x); the same for every strip, so that nothing depends on how the
+  // strips fall into windows and patches
+  double x = 0;
+  fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
   for (int it = 0; it < 8; it++) {
-    fe_stripsSolveShift(s, shift, t, Estar, sigma_max, o);
-    double worst = 0;
-    for (int j0 = 0; j0 < s->n;) {   // each window: Newton on ks x = N(x) from x = 0, monotone
-      int j1 = j0 + 1;
-      while (j1 < s->n && !s->brk[j1]) j1++;
-      double N = 0, kn = 0;
-      for (int k = 0; k < o->npatch; k++)
-        if (o->patch_[k].j0 >= j0 && o->patch_[k].j0 < j1) { N += o->patch_[k].N; kn += o->patch_[k].kn; }
-      double x = sw[j0], dx = (N - ks * x) / (ks + kn);
-      sw[j0] = x + dx;
-      worst = fmax(worst, fabs(dx) * ks / fmax(N, 1));
-      for (int j = j0; j < j1; j++) shift[j] = sw[j0];
-      j0 = j1;
-    }
-    if (worst < 1e-6) break;
+    double N = 0, kn = 0;
+    for (int k = 0; k < o->npatch; k++) { N += o->patch_[k].N; kn += o->patch_[k].kn; }
+    double dx = (N - ks * x) / (ks + kn);
+    x += dx;
+    fe_stripsSolve(s, x, t, Estar, sigma_max, o);
+    if (fabs(dx) * ks <= 1e-7 * fmax(N, 1)) break;
   }
-  return fe_stripsSolveShift(s, shift, t, Estar, sigma_max, o);
+  return o->npatch;
 }
 
 /* ---------------------------------------------------------------- tangential problem */

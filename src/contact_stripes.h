@@ -70,8 +70,8 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s);
 
-/* the normal problem with a serial stiffness ks [N/m] in series with each window of strips (each
-   window's penetration lowered until ks times the lowering equals its normal force) */
+/* the normal problem with a serial stiffness ks [N/m] in series with the wheel's strips (every
+   penetration lowered by x, ks x = the normal force) */
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *out);
 
