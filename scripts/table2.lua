@@ -3,8 +3,10 @@
 -- and track irregularities at 0.044, 0.44, 4.4 and 11 m/s, output every 22 mm along the track (and
 -- at 50 Hz in the fifth run), with the paper's nominal time steps and the contact sub-steps. Prints the
 -- table in the paper's format, then probes which larger step diverges.
---   ./ferro scripts/table2.lua [model]      model: multi-hertz (default) or cone
-local model = arg and arg[1] or "multi-hertz"
+--   ./ferro scripts/table2.lua [model]      model: multi-hertz, semi-hertz or cone; without one, the
+--   multi-Hertzian table (Polach) then the semi-Hertzian one (its per-strip saturation, creep "she")
+local models = arg and arg[1] and { arg[1] } or { "multi-hertz", "semi-hertz" }
+local CREEP = { ["multi-hertz"] = "polach", cone = "polach", ["semi-hertz"] = "she" }
 local out = "build/table2"
 os.execute("mkdir -p " .. out)
 
@@ -18,7 +20,7 @@ local track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline 
   ferro.straight { length = 500 },
   irregularities = ferro.irregularities.psd { spectrum = "ERRI-B176-low", seed = 7, length = 800, fade = 20 } }
 
-local v = ferro.model("manchester1", { contact = model })
+local model, v
 
 -- runs: speed, nominal step, distance run, start (vehicle reference), output
 local runs = {
@@ -31,10 +33,10 @@ local runs = {
 
 local function simulate(r, dt, record)
   local sim = ferro.simulation { vehicle = v, track = track, speed = r.V, dt = dt, start = r.start,
-                                 contact = model, creep = "polach" }
+                                 contact = model, creep = CREEP[model] or "polach" }
   if r.start > 0 then sim:settle() end      -- at most 30 s; an error if it does not settle
   if record then
-    sim:record { file = string.format("%s/run_%g_%s.csv", out, r.V, r.rate and "50Hz" or "22mm"),
+    sim:record { file = string.format("%s/run_%s_%g_%s.csv", out, model, r.V, r.rate and "50Hz" or "22mm"),
                  every = r.every, rate = r.rate, contact = { "1.1.1" } }
   end
   local ok, err = pcall(sim.run, sim, { distance = r.distance, progress = false })
@@ -43,7 +45,12 @@ local function simulate(r, dt, record)
   return ok, err, sim, rec and (rec.rate or r.V / rec.every)
 end
 
-print(string.format("Table 2 - %s contact (Polach), Manchester vehicle 1, R = %g m curve with transitions and irregularities", model, R))
+for im, m in ipairs(models) do
+model = m
+v = ferro.model("manchester1", { contact = model })
+if im > 1 then print() end
+print(string.format("Table 2 - %s contact (%s), Manchester vehicle 1, R = %g m curve with transitions and irregularities",
+                    model, CREEP[model] or "polach", R))
 print(string.format("%-9s %10s %14s %14s %16s %16s", "variant", "speed", "nominal step", "minimal step", "output sampling", "real time ratio"))
 for i, r in ipairs(runs) do
   local ok, err, sim, hz = simulate(r, r.dt, true)
@@ -68,4 +75,5 @@ for i = 1, 4 do
     dt = r.dt * f
   end
   print(string.format("  %6g m/s: holds at dt = %g s%s", r.V, dt, verdict and ("; " .. verdict) or " (largest tried)"))
+end
 end

@@ -202,23 +202,35 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
   }
   int nl = find_lobes(s, pen, lb, saddle);
   for (int pass = 0; pass < 2; pass++) {   // each lobe on its own peak, then on its reference
-    if (pass) blend_references(lb, nl, saddle);
+    int moved = 0;
+    if (pass) {
+      double R0[FE_STRIPS_NLOBE];
+      for (int l = 0; l < nl; l++) R0[l] = lb[l].R;
+      blend_references(lb, nl, saddle);
+      for (int l = 0; l < nl; l++) moved |= lb[l].R != R0[l];
+      if (!moved) break;                     // no lobe sees a neighbour: the first pass holds
+    }
     for (int l = 0; l < nl; l++) {
       if (!pass) lb[l].R = lb[l].P;
+      if (pass && lb[l].dom < 0) continue;   // its reference did not change
       lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
                l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
     }
   }
   for (int l = 0; l < nl; l++) {
     if (!(lb[l].B > 0)) continue;
+    // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
+    // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
+    feHertz h;
+    double Al = s->A[lb[l].j], C = 0;
+    if (fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
+      C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
     for (int j = lb[l].lo; j < lb[l].hi; j++) {
       double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;
-      if (!(d > 0)) { o->d[j] = d; continue; }
-      feHertz h;
-      if (fe_hertzApproachTab(t, s->A[j], lb[l].B, Estar, d, &h) != FE_HERTZ_OK) continue;
       o->d[j] = d;
+      if (!(d > 0) || !(C > 0)) continue;
       o->a[j] = sqrt((1 - lb[l].eps) * d / s->A[j]);
-      o->p[j] = h.p0;
+      o->p[j] = C * sqrt((s->A[j] + lb[l].B) * d);
     }
   }
   for (int l = 0; l < nl; l++)   // strips outside every lobe's region keep d < 0 for the edges
@@ -268,12 +280,11 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
-  for (int it = 0; it < 3; it++) {   // p.ut + s c - zw(s) sn = u; quadratic from a neighbour's guess
+  for (int it = 0; it < 2; it++) {   // p.ut + s c - zw(s) sn = u; quadratic from a neighbour's guess
     zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
-    if (fabs(ds) < 1e-10) break;
   }
   *s = sw;
   double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
@@ -288,14 +299,14 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
   st->A[j] = 0.5 * cd / st->r[j];
 }
 
-/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 8, about sixteen across its patch */
+/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch */
 static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *H2) {
   *pen = -(z->gap + dz);
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);
   *H2 = 2 * H / cd;
-  return fmax(sqrt(fe_stripsEps(t, A, B)) * H / 8, 1e-5);
+  return fmax(sqrt(fe_stripsEps(t, A, B)) * H / 6, 1e-5);
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
@@ -353,18 +364,27 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
 
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  // one serial spring for the wheel's strips: x = N(x) / ks by Newton from x = 0 (monotone: N is
-  // convex and decreasing in x); the same for every strip, so that nothing depends on how the
-  // strips fall into windows and patches
+  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). N(x)
+  // between full solutions as N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest reduced penetration),
+  // Newton on that from x = 0 (monotone), then the full solution at x, and once more from there
   double x = 0;
   fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
-  for (int it = 0; it < 8; it++) {
-    double N = 0, kn = 0;
-    for (int k = 0; k < o->npatch; k++) { N += o->patch_[k].N; kn += o->patch_[k].kn; }
-    double dx = (N - ks * x) / (ks + kn);
-    x += dx;
+  for (int pass = 0; pass < 2; pass++) {
+    double N0 = 0, D = 0;
+    for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
+    for (int j = 0; j < s->n; j++) D = fmax(D, o->d[j]);
+    if (!(N0 > 0) || !(D > 0)) return o->npatch;
+    double y = 0;   // the further lowering from x
+    for (int it = 0; it < 30; it++) {
+      double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
+      double dy = -f / df;
+      y += dy;
+      if (y > D) y = D;
+      if (fabs(dy) <= 1e-9 * D) break;
+    }
+    x += y;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
-    if (fabs(dx) * ks <= 1e-7 * fmax(N, 1)) break;
+    if (fabs(y) * ks <= 1e-6 * N0) break;   // the first pass was enough (a stiff spring)
   }
   return o->npatch;
 }
