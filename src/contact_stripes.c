@@ -18,6 +18,7 @@ typedef struct {              // a local maximum of the interpenetration
   int j;                      // its strip
   int lo, hi;                 // strips lo .. hi - 1 belong to it (split at the saddles)
   double P;                   // peak penetration (parabola through the three strips) [m]
+  double A;                   // longitudinal curvature there (interpolated to the vertex) [1/m]
   double R;                   // reference penetration after the saddle blending [m]
   double eps, B;              // reduction factor, equivalent lateral curvature [1/m]
   int dom;                    // the higher lobe whose reference it takes, weight w (-1: none)
@@ -26,12 +27,16 @@ typedef struct {              // a local maximum of the interpenetration
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
 
-/* peak of the parabola through strips j-1, j, j+1 (the strip's own value at an edge) */
-static double peak_value(const feStrips *s, const double *pen, int j) {
+/* peak of the parabola through strips j-1, j, j+1 (the strip's own value at an edge), and the
+   longitudinal curvature interpolated to its vertex (so that both move continuously as the
+   deepest strip changes) */
+static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
+  *A = s->A[j];
   if (!linked(s, j) || !linked(s, j + 1)) return pen[j];
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
   if (!(den < 0)) return b;
   double t = 0.5 * (a - c) / den;   // offset in strips, |t| <= 1/2 at a maximum
+  *A = s->A[j] + (t > 0 ? t * (s->A[j + 1] - s->A[j]) : -t * (s->A[j - 1] - s->A[j]));
   return b - 0.25 * (a - c) * t;
 }
 
@@ -42,7 +47,11 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
     if (!(pen[j] > 0)) continue;
     int up_l = !linked(s, j) || pen[j] >= pen[j - 1];
     int up_r = !linked(s, j + 1) || pen[j] > pen[j + 1];
-    if (up_l && up_r) lb[nl++] = (Lobe){ .j = j, .P = peak_value(s, pen, j) };
+    if (up_l && up_r) {
+      lb[nl] = (Lobe){ .j = j };
+      lb[nl].P = peak_value(s, pen, j, &lb[nl].A);
+      nl++;
+    }
   }
   for (int l = 0; l < nl; l++) {
     lb[l].lo = l ? lb[l - 1].hi : 0;
@@ -100,6 +109,25 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
   }
 }
 
+/* a lobe taking a higher neighbour's reference takes its reduction and curvature in the same
+   proportion w, so that a lobe born inside its neighbour's patch (a new local maximum, w = 1) or
+   vanishing into it hands its strips over unchanged; lobes by peak, highest first */
+static void blend_shapes(Lobe *lb, int nl) {
+  int order[FE_STRIPS_NLOBE];
+  for (int l = 0; l < nl; l++) order[l] = l;
+  for (int i = 1; i < nl; i++)
+    for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
+      int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
+    }
+  for (int i = 0; i < nl; i++) {
+    Lobe *l = &lb[order[i]];
+    if (l->dom < 0 || !(lb[l->dom].B > 0)) continue;
+    if (!(l->B > 0)) { l->B = lb[l->dom].B; l->eps = lb[l->dom].eps; continue; }
+    l->eps += (lb[l->dom].eps - l->eps) * l->w;
+    l->B += (lb[l->dom].B - l->B) * l->w;
+  }
+}
+
 /* lateral crossing of pen = T walking from strip j in direction dir (interpolated), at most to the
    lobe's own edge strip `stop` (its saddle) */
 static double crossing(const feStrips *s, const double *pen, int j, int dir, double T, int stop) {
@@ -117,7 +145,7 @@ static double crossing(const feStrips *s, const double *pen, int j, int dir, dou
    at the level (1 - eps) R would have; a fixed point, exact in one pass for a Hertzian gap */
 static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
                      const double *sr, double pl, double pr) {
-  double A = s->A[l->j];
+  double A = l->A;
   l->eps = 0.55;
   l->B = 0;
   if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
@@ -216,13 +244,14 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
       lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
                l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
     }
+    if (pass) blend_shapes(lb, nl);
   }
   for (int l = 0; l < nl; l++) {
     if (!(lb[l].B > 0)) continue;
     // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
     // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
     feHertz h;
-    double Al = s->A[lb[l].j], C = 0;
+    double Al = lb[l].A, C = 0;
     if (fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
       C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
     for (int j = lb[l].lo; j < lb[l].hi; j++) {
@@ -304,9 +333,9 @@ static double zone_width(const feZone *z, double dz, const feHertzTable *t, doub
   *pen = -(z->gap + dz);
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
-  double H = fmin(sqrt(*pen * cd / B), 0.03);
-  *H2 = 2 * H / cd;
-  return fmax(sqrt(fe_stripsEps(t, A, B)) * H / 6, 1e-5);
+  double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
+  *H2 = 2 * H * cd;
+  return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
