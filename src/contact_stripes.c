@@ -109,25 +109,6 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
   }
 }
 
-/* a lobe taking a higher neighbour's reference takes its reduction and curvature in the same
-   proportion w, so that a lobe born inside its neighbour's patch (a new local maximum, w = 1) or
-   vanishing into it hands its strips over unchanged; lobes by peak, highest first */
-static void blend_shapes(Lobe *lb, int nl) {
-  int order[FE_STRIPS_NLOBE];
-  for (int l = 0; l < nl; l++) order[l] = l;
-  for (int i = 1; i < nl; i++)
-    for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
-      int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
-    }
-  for (int i = 0; i < nl; i++) {
-    Lobe *l = &lb[order[i]];
-    if (l->dom < 0 || !(lb[l->dom].B > 0)) continue;
-    if (!(l->B > 0)) { l->B = lb[l->dom].B; l->eps = lb[l->dom].eps; continue; }
-    l->eps += (lb[l->dom].eps - l->eps) * l->w;
-    l->B += (lb[l->dom].B - l->B) * l->w;
-  }
-}
-
 /* lateral crossing of pen = T walking from strip j in direction dir (interpolated), at most to the
    lobe's own edge strip `stop` (its saddle) */
 static double crossing(const feStrips *s, const double *pen, int j, int dir, double T, int stop) {
@@ -244,7 +225,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
       lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
                l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
     }
-    if (pass) blend_shapes(lb, nl);
   }
   for (int l = 0; l < nl; l++) {
     if (!(lb[l].B > 0)) continue;
