@@ -151,6 +151,8 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   p->u_rail = z->u_rail;
   p->s_wheel = z->s_wheel;
   p->kalker = NULL;
+  p->sw = NULL;            // an ellipse, not strips
+  p->adh = NULL;
   double kh = 1.5 * h1.N * sx;
   p->kn = 1 / (1 / c->k_serial + 1 / kh);
   return 1;

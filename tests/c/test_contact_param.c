@@ -9,7 +9,8 @@
 static void test_registries(void) {
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_CONE], "cone"));
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_MULTIHERTZ], "multi-hertz"));
-  CHECK(fe_contact_model_names[2] == NULL);
+  CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_SEMIHERTZ], "semi-hertz"));
+  CHECK(fe_contact_model_names[3] == NULL);
   const char *laws[] = { "linear", "she", "polach", "fastsim" };
   for (int i = 0; i < FE_CREEP_NLAW; i++) CHECK(fe_creep_law_names[i] && !strcmp(fe_creep_law_names[i], laws[i]));
   CHECK(FE_CREEP_NLAW == 4 && fe_creep_law_names[FE_CREEP_NLAW] == NULL);
