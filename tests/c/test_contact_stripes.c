@@ -288,8 +288,8 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
 
 /* y = -10..10 mm in 5 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
    merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0. NOT MET
-   YET: the semi-Hertzian wheel loads still jump by several kN where the flange-root patch is born
-   (y about 5.3 mm) and the balance then fails at a few hundred poses; the figures are printed and
+   YET: the semi-Hertzian wheel loads still jump by several kN where the flange-root and tread
+   patches share the load (y about 5.3 mm) and the balance then fails at a few hundred poses; the figures are printed and
    the two checks recorded as skips naming the shortfall (doc/validation.md), until that is fixed */
 static void test_sweep_continuity(void) {
   Pair p;
