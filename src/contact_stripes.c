@@ -330,43 +330,50 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   double du = fmax(wsum / dsum, span / (0.5 * FE_STRIPS_MAX));
   Pose p = make_pose(g, side, dy, dphi, dz);
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
-  // strip out of overlap (the grid moves with du only, so strips never jump); the marches kept in
-  // scratch (left half reversed), then merged by grid index
+  // strip out of overlap (the grid moves with du only, so strips never jump); each march a segment
+  // of scratch (the left ones reversed), then the segments in order of position
   feStrips scratch, *sc = &scratch;
-  long kidx[FE_STRIPS_MAX];
-  int nsc = 0;
-  for (int i = 0; i < nall; i++) {
+  typedef struct { long k0, k1; int at, dir; } Seg;   // grid strips k0..k1, in scratch from `at`
+  Seg seg[2 * FE_MAXBLEND];
+  int nseg = 0, nsc = 0;
+  for (int i = 0; i < nall && nseg + 2 <= 2 * FE_MAXBLEND; i++) {
     if (!(pen[i] > 0)) continue;
     long kc = lround(all[i].u_rail / du);
     int covered = 0;
-    for (int q = 0; q < nsc; q++) covered |= kidx[q] == kc;
+    for (int q = 0; q < nseg; q++) covered |= kc >= seg[q].k0 && kc <= seg[q].k1;
     if (covered) continue;
     for (int dir = -1; dir <= 1; dir += 2) {
       double sw = all[i].s_wheel;
       long k = dir < 0 ? kc : kc + 1;
-      for (int m = 0; nsc < FE_STRIPS_MAX; m++, k += dir) {
-        int seen = 0;
-        for (int q = 0; q < nsc && !seen; q++) seen = kidx[q] == k;
-        if (seen) break;   // another zone's march got here first
-        strip_at(&p, (double)k * du, du, &sw, sc, nsc);
-        kidx[nsc++] = k;
+      Seg g1 = { k, k, nsc, dir };
+      int n = 0;
+      for (; nsc < FE_STRIPS_MAX; k += dir) {
+        int seen = 0;   // another zone's march got here first
+        for (int q = 0; q < nseg && !seen; q++) seen = k >= seg[q].k0 && k <= seg[q].k1;
+        if (seen) break;
+        strip_at(&p, (double)k * du, du, &sw, sc, nsc++);
+        n++;
         if (!(sc->pen[nsc - 1] > 0)) break;
       }
+      if (!n) continue;
+      if (dir < 0) { g1.k1 = g1.k0; g1.k0 = g1.k0 - (n - 1); } else g1.k1 = g1.k0 + (n - 1);
+      seg[nseg++] = g1;
     }
   }
-  // sorted by grid index into s (insertion of indices; nsc small)
-  int order[FE_STRIPS_MAX];
-  for (int q = 0; q < nsc; q++) {
-    int k = q;
-    while (k > 0 && kidx[order[k - 1]] > kidx[q]) { order[k] = order[k - 1]; k--; }
-    order[k] = q;
-  }
-  for (int q = 0; q < nsc && s->n < FE_STRIPS_MAX; q++) {
-    int o = order[q], j = s->n++;
-    s->u[j] = sc->u[o]; s->s[j] = sc->s[o]; s->delta[j] = sc->delta[o]; s->r[j] = sc->r[o];
-    s->pen[j] = sc->pen[o]; s->w[j] = sc->w[o]; s->A[j] = sc->A[o];
-    s->brk[j] = q == 0 || kidx[o] != kidx[order[q - 1]] + 1;
-    s->y[j] = s->brk[j] ? s->u[j] : s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]);
+  for (int i = 1; i < nseg; i++)   // by position (a few segments)
+    for (int k = i; k > 0 && seg[k].k0 < seg[k - 1].k0; k--) { Seg x = seg[k]; seg[k] = seg[k - 1]; seg[k - 1] = x; }
+  long last = 0;
+  for (int q = 0; q < nseg; q++) {
+    int n = (int)(seg[q].k1 - seg[q].k0 + 1);
+    for (int m = 0; m < n && s->n < FE_STRIPS_MAX; m++) {
+      int o = seg[q].dir > 0 ? seg[q].at + m : seg[q].at + n - 1 - m, j = s->n++;
+      long k = seg[q].k0 + m;
+      s->u[j] = sc->u[o]; s->s[j] = sc->s[o]; s->delta[j] = sc->delta[o]; s->r[j] = sc->r[o];
+      s->pen[j] = sc->pen[o]; s->w[j] = sc->w[o]; s->A[j] = sc->A[o];
+      s->brk[j] = j == 0 || k != last + 1;
+      s->y[j] = s->brk[j] ? s->u[j] : s->y[j - 1] + 0.5 * (s->w[j - 1] + s->w[j]);
+      last = k;
+    }
   }
   return s->n;
 }
