@@ -46,34 +46,34 @@ local function simulate(r, dt, record)
 end
 
 for im, m in ipairs(models) do
-model = m
-v = ferro.model("manchester1", { contact = model })
-if im > 1 then print() end
-print(string.format("Table 2 - %s contact (%s), Manchester vehicle 1, R = %g m curve with transitions and irregularities",
-                    model, CREEP[model] or "polach", R))
-print(string.format("%-9s %10s %14s %14s %16s %16s", "variant", "speed", "nominal step", "minimal step", "output sampling", "real time ratio"))
-for i, r in ipairs(runs) do
-  local ok, err, sim, hz = simulate(r, r.dt, true)
-  local sampling = string.format("%.4g Hz", hz)
-  if ok then
-    print(string.format("%-9d %8g m/s %12.3g s %12.3g s %16s %16.2f", i, r.V, r.dt,
-      sim.stats.min_substep > 0 and sim.stats.min_substep or r.dt, sampling, sim.stats.realtime_ratio))
-  else
-    print(string.format("%-9d %8g m/s %12.3g s   diverged: %s", i, r.V, r.dt, tostring(err)))
+  model = m
+  v = ferro.model("manchester1", { contact = model })
+  if im > 1 then print() end
+  print(string.format("Table 2 - %s contact (%s), Manchester vehicle 1, R = %g m curve with transitions and irregularities",
+                      model, CREEP[model] or "polach", R))
+  print(string.format("%-9s %10s %14s %14s %16s %16s", "variant", "speed", "nominal step", "minimal step", "output sampling", "real time ratio"))
+  for i, r in ipairs(runs) do
+    local ok, err, sim, hz = simulate(r, r.dt, true)
+    local sampling = string.format("%.4g Hz", hz)
+    if ok then
+      print(string.format("%-9d %8g m/s %12.3g s %12.3g s %16s %16.2f", i, r.V, r.dt,
+        sim.stats.min_substep > 0 and sim.stats.min_substep or r.dt, sampling, sim.stats.realtime_ratio))
+    else
+      print(string.format("%-9d %8g m/s %12.3g s   diverged: %s", i, r.V, r.dt, tostring(err)))
+    end
   end
-end
 
--- larger steps: the first that diverges over the same run (or the largest tried that holds)
-print()
-print("larger nominal steps (same runs, contact sub-steps on):")
-for i = 1, 4 do
-  local r = runs[i]
-  local dt, verdict = r.dt, nil
-  for _, f in ipairs { 2, 4, 8 } do
-    local ok, err = simulate(r, r.dt * f, false)
-    if not ok then verdict = string.format("diverges at dt = %g s: %s", r.dt * f, tostring(err):gsub("\n.*", "")); break end
-    dt = r.dt * f
+  -- larger steps: the first that diverges over the same run (or the largest tried that holds)
+  print()
+  print("larger nominal steps (same runs, contact sub-steps on):")
+  for i = 1, 4 do
+    local r = runs[i]
+    local dt, verdict = r.dt, nil
+    for _, f in ipairs { 2, 4, 8 } do
+      local ok, err = simulate(r, r.dt * f, false)
+      if not ok then verdict = string.format("diverges at dt = %g s: %s", r.dt * f, tostring(err):gsub("\n.*", "")); break end
+      dt = r.dt * f
+    end
+    print(string.format("  %6g m/s: holds at dt = %g s%s", r.V, dt, verdict and ("; " .. verdict) or " (largest tried)"))
   end
-  print(string.format("  %6g m/s: holds at dt = %g s%s", r.V, dt, verdict and ("; " .. verdict) or " (largest tried)"))
-end
 end
