@@ -10,6 +10,7 @@
 const char *const fe_contact_model_names[] = {
   [FE_CONTACT_CONE] = "cone",
   [FE_CONTACT_MULTIHERTZ] = "multi-hertz",
+  [FE_CONTACT_SEMIHERTZ] = "semi-hertz",
   [FE_CONTACT_TABLE] = "table",
   NULL
 };
@@ -63,6 +64,8 @@ static int check_scalars(const feContact *c, char *err, size_t errlen) {
       need(is_positive(c->jerk_tol), c->jerk_tol, err, errlen, "jerk_tol", "a finite force > 0 [N]") ||
       need(is_nonneg(c->implicit_speed), c->implicit_speed, err, errlen, "implicit_speed",
            "a finite speed >= 0 [m/s]") ||
+      need(is_nonneg(c->sigma_max), c->sigma_max, err, errlen, "sigma_max",
+           "a finite pressure >= 0 [Pa] (0: elastic)") ||
       need(c->max_substeps >= 1 && c->max_substeps <= 4096, c->max_substeps, err, errlen, "max_substeps",
            "an integer from 1 to 4096") ||
       need(c->fastsim_n >= 0 && c->fastsim_n <= FE_FASTSIM_NMAX, c->fastsim_n, err, errlen, "fastsim_grid", what) ||
@@ -98,7 +101,7 @@ static int check_rail(const feRailSupport *r, char *err, size_t errlen) {
 int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   if (check_names(c, err, errlen) || check_scalars(c, err, errlen)) return FE_ERROR;
   for (int w = 0; w < c->nwheelset; w++) {
-    if (c->kind == FE_CONTACT_MULTIHERTZ && !c->geo[w])
+    if (c->kind != FE_CONTACT_CONE && !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
     if (c->kind == FE_CONTACT_TABLE) {
       if (!c->table || !c->table[w]) return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact table", w + 1);

@@ -150,8 +150,44 @@ function Geometry:conicity(amplitude)
   return v
 end
 
--- the tables as CSV (mm and rad), for plots
-function Geometry:export(path)
+-- the strips of a semi-Hertzian solution (geo:solve{ model = "semi-hertz" }) as CSV, one line per
+-- strip: wheel, patch, positions on rail and wheel, lateral offset from the patch's force centre,
+-- width and half-length [mm], peak pressure [MPa], reduced penetration [mm], adhesion share [-]
+local function export_patches(path, solved)
+  local f, err = io.open(path, "w")
+  if not f then fail("export: %s", err) end
+  local function put(...)
+    local ok, werr = f:write(...)
+    if not ok then f:close(); fail("export: writing '%s' failed: %s", path, werr) end
+  end
+  put("wheel,patch,u_rail [mm],s_wheel [mm],y [mm],width [mm],a [mm],p [MPa],d [mm],adhesion [-]\n")
+  local n = 0
+  for _, side in ipairs { "left", "right" } do
+    for k, p in ipairs(solved[side] or {}) do
+      for _, s in ipairs(p.strips or {}) do
+        put(string.format("%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g\n", side, k, 1e3 * s.u_rail, 1e3 * s.s_wheel,
+                          1e3 * s.y, 1e3 * s.width, 1e3 * s.a, 1e-6 * s.p, 1e3 * s.d, s.adhesion))
+        n = n + 1
+      end
+    end
+  end
+  local ok, cerr = f:close()
+  if not ok then fail("export: writing '%s' failed: %s", path, cerr) end
+  if n == 0 then
+    fail("export: the solution has no strips: solve with model = \"semi-hertz\" for a picture of the patch")
+  end
+  return path
+end
+
+-- the tables as CSV (mm and rad), for plots; with a solution of geo:solve{ model = "semi-hertz" }
+-- as second argument, the strips of its patches instead
+function Geometry:export(path, solved)
+  if solved ~= nil then
+    if type(solved) ~= "table" or (solved.left == nil and solved.right == nil) then
+      fail("export: argument 2 must be a result of geo:solve, got %s", type(solved))
+    end
+    return export_patches(path, solved)
+  end
   local t = self._h:table()
   local f, err = io.open(path, "w")
   if not f then fail("export: %s", err) end
@@ -177,7 +213,7 @@ function Geometry:export(path)
 end
 
 local SOLVE_FIELDS = util.set { "y", "yaw", "load", "speed", "mu", "model", "creep", "E", "nu", "k_serial",
-                                "roll", "omega", "wheel", "fastsim_flex", "fastsim_grid" }
+                                "roll", "omega", "wheel", "fastsim_flex", "fastsim_grid", "sigma_max" }
 
 -- geo:solve{ y =, yaw =, load =, speed =, mu =, creep = } -> the contact of a wheelset held at y
 -- and yaw under a vertical load per wheel, rolling freely (y a number or a list of numbers).
@@ -195,7 +231,7 @@ function Geometry:solve(t)
   end
   local setup = contact.setup({ self }, { model = t.model or "multi-hertz", creep = t.creep or "fastsim",
     mu = t.mu, E = t.E, nu = t.nu, k_serial = t.k_serial or 1e15, fastsim_flex = t.fastsim_flex,
-    fastsim_grid = t.fastsim_grid }, where)
+    fastsim_grid = t.fastsim_grid, sigma_max = t.sigma_max }, where)
   local function pick(v, i) if type(v) == "table" then return v[i] end return v end
   local function one(y, yaw, i)
     local ok, r = pcall(setup.solve, setup, 1, { y = y, yaw = yaw, load = util.number(t, "load", where, { positive = true }),
@@ -270,7 +306,7 @@ function contact.wheelset_geometry(ws, track, dy_max)
 end
 
 local CONTACT_OPTS = util.set { "k_serial", "c_normal", "vmin", "jerk_tol", "max_substeps", "E", "nu",
-                                "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max",
+                                "fastsim_flex", "fastsim_grid", "implicit", "implicit_speed", "dy_max", "sigma_max",
                                 "conicity", "flange_gap", "k_flange", "k_vertical",
                                 -- creep coefficient factors on Kalker's C11, C22, C23, the shear modulus of
                                 -- the creep stiffness (default E / (2 (1 + nu))), the spin creep moment on/off
@@ -320,7 +356,7 @@ function contact.for_vehicle(v, track, model, creep, mu, opts, where)
     if b.level == 3 then
       if tab then
         wheelsets[#wheelsets + 1] = tab
-      elseif model == "multi-hertz" then
+      elseif model ~= "cone" then   -- the models on the profiles: multi-hertz, semi-hertz
         wheelsets[#wheelsets + 1] = contact.wheelset_geometry(b, track, dy_max)
         for i, c in ipairs(track.rail_changes or {}) do   -- the geometry of each later rail profile
           changes = changes or {}
