@@ -101,7 +101,7 @@ static int check_rail(const feRailSupport *r, char *err, size_t errlen) {
 int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   if (check_names(c, err, errlen) || check_scalars(c, err, errlen)) return FE_ERROR;
   for (int w = 0; w < c->nwheelset; w++) {
-    if (c->kind != FE_CONTACT_CONE && !c->geo[w])
+    if ((c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_SEMIHERTZ) && !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
     if (c->kind == FE_CONTACT_TABLE) {
       if (!c->table || !c->table[w]) return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact table", w + 1);
