@@ -1,4 +1,5 @@
-/* fe_saveFile (see savefile.h): temporary file beside the target, checked writes, fsync, rename. */
+/* fe_saveFile (see savefile.h): temporary file beside the target with the target's permissions, checked
+   writes, fsync, rename. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
@@ -19,6 +20,16 @@ static int check_target(const char *path, char *err, size_t errlen) {
   if (S_ISDIR(st.st_mode)) return fail(err, errlen, "%s: is a directory", path);
   if (!S_ISREG(st.st_mode)) return fail(err, errlen, "%s: not a regular file (a device or a pipe)", path);
   return FE_OK;
+}
+
+// the permissions the saved file gets: those of the file it replaces, else what open(2) gives a new
+// file (0666 less the umask; mkstemp's own are 0600)
+static mode_t target_mode(const char *path) {
+  struct stat st;
+  if (stat(path, &st) == 0) return st.st_mode & 07777;
+  mode_t mask = umask(0);
+  umask(mask);
+  return 0666 & ~mask;
 }
 
 // writes all of data to fd, then syncs it
@@ -46,7 +57,8 @@ int fe_saveFile(const char *path, const char *data, size_t len, char *err, size_
     free(tmp);
     return fail(err, errlen, "%s: cannot create a file in its folder: %s", path, strerror(e));
   }
-  int e = write_all(fd, data, len);
+  int e = fchmod(fd, target_mode(path)) != 0 ? errno : 0;
+  if (!e) e = write_all(fd, data, len);
   if (close(fd) != 0 && !e) e = errno;
   if (!e && rename(tmp, path) != 0) e = errno;
   if (e) {

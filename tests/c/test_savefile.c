@@ -1,6 +1,6 @@
 /* Tests of savefile.c: a save the disk refuses (a file size limit, as a full disk or a quota) raises
    an error naming the file, leaves the earlier file byte for byte and no temporary file; a device
-   or a folder is never replaced. */
+   or a folder is never replaced; the file's permissions are those of a file written in place. */
 #include <dirent.h>
 #include <signal.h>
 #include <string.h>
@@ -60,12 +60,27 @@ static void test_targets_refused(void) {
   CHECK(stat("/dev/full", &st) == 0 && S_ISCHR(st.st_mode));
 }
 
+/* a new file gets the permissions open(2) would give it (0666 less the umask), as fopen's files do,
+   not mkstemp's 0600; a file replaced keeps its own */
+static void test_permissions(void) {
+  mode_t mask = umask(022);
+  unlink(path);
+  CHECK(fe_saveFile(path, "m\n", 2, err, sizeof(err)) == FE_OK);
+  struct stat st;
+  CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0644);
+  CHECK(chmod(path, 0640) == 0);
+  CHECK(fe_saveFile(path, "n\n", 2, err, sizeof(err)) == FE_OK);
+  CHECK(stat(path, &st) == 0 && (st.st_mode & 0777) == 0640);
+  umask(mask);
+}
+
 int main(void) {
   snprintf(dir, sizeof(dir), "/tmp/ferro_savefile_XXXXXX");
   if (!mkdtemp(dir)) return 1;
   snprintf(path, sizeof(path), "%s/m.model", dir);
   T_RUN(test_whole_or_nothing);
   T_RUN(test_targets_refused);
+  T_RUN(test_permissions);
   unlink(path);
   rmdir(dir);
   return t_done();
