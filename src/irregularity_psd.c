@@ -1,6 +1,6 @@
 /* Irregularity spectra, band variances and random-phase synthesis (irregularity_psd.h): the FRA and
-   German formulas of doc/track.md §7, a splitmix64 generator, a radix-2 FFT to evaluate the
-   harmonic sum on the sampling grid. */
+   German formulas of doc/track.md §7, a splitmix64 generator, the harmonic sum evaluated on the
+   sampling grid by the FFT of fft.c. */
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -8,6 +8,7 @@
 #include <strings.h>
 
 #include "error.h"
+#include "fft.h"
 #include "irregularity_psd.h"
 #include "model.h"
 #include "quadrature.h"
@@ -107,30 +108,6 @@ static double uniform01(uint64_t *x) {
   return (double)(splitmix64(x) >> 11) * 0x1.0p-53;
 }
 
-/* in place, unnormalised: X_k = sum_j x_j exp(+2 pi i j k / n), n a power of 2; tw = n/2 twiddles */
-static void fft(double *re, double *im, const double *twr, const double *twi, int n) {
-  for (int i = 1, j = 0; i < n; i++) {
-    int bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) {
-      double t = re[i]; re[i] = re[j]; re[j] = t;
-      t = im[i]; im[i] = im[j]; im[j] = t;
-    }
-  }
-  for (int len = 2; len <= n; len <<= 1) {
-    int half = len / 2, step = n / len;
-    for (int i = 0; i < n; i += len)
-      for (int k = 0; k < half; k++) {
-        double wr = twr[k * step], wi = twi[k * step];
-        double *ar = re + i + k, *ai = im + i + k, *br = ar + half, *bi = ai + half;
-        double tr = *br * wr - *bi * wi, ti = *br * wi + *bi * wr;
-        *br = *ar - tr; *bi = *ai - ti;
-        *ar += tr; *ai += ti;
-      }
-  }
-}
-
 static int check_synth(const feIrrSynth *sy, double lmin, double lmax, double ds, char *err,
                        size_t errlen) {
   if (sy->spectrum < FE_PSD_FRA1 || sy->spectrum >= FE_PSD_NSPECTRUM)
@@ -155,7 +132,7 @@ static int check_synth(const feIrrSynth *sy, double lmin, double lmax, double ds
 
 /* one channel: harmonic amplitudes and phases on the FFT grid, summed; returns the discrete variance */
 static double synth_channel(const feIrrSynth *sy, int c, double scale, int M, double dw, int j0,
-                            int j1, double *re, double *im, const double *twr, const double *twi) {
+                            int j1, double *re, double *im, const double *tw) {
   uint64_t st = sy->seed ^ (0x6A09E667F3BCC909ull * (uint64_t)(c + 1));
   splitmix64(&st);
   memset(re, 0, (size_t)M * sizeof *re);
@@ -167,7 +144,7 @@ static double synth_channel(const feIrrSynth *sy, int c, double scale, int M, do
     im[j] = a * sin(th);
     var += 0.5 * a * a;
   }
-  fft(re, im, twr, twi, M);
+  fe_fft(re, im, M, +1, tw);
   return var;
 }
 
@@ -184,19 +161,16 @@ int fe_irrSynth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCH
   if (j1 > M / 2 - 1) j1 = M / 2 - 1;
   double *s = malloc((size_t)n * sizeof *s), *v = malloc((size_t)n * 4 * sizeof *v);
   double *re = malloc((size_t)M * sizeof *re), *im = malloc((size_t)M * sizeof *im);
-  double *twr = malloc((size_t)M / 2 * sizeof *twr), *twi = malloc((size_t)M / 2 * sizeof *twi);
+  double *tw = malloc((size_t)M * sizeof *tw);
   int st = FE_OK;
-  if (!s || !v || !re || !im || !twr || !twi) {
+  if (!s || !v || !re || !im || !tw) {
     st = fail(err, errlen, "irregularity synthesis: out of memory");
   } else {
-    for (int k = 0; k < M / 2; k++) {
-      twr[k] = cos(2 * M_PI * k / M);
-      twi[k] = sin(2 * M_PI * k / M);
-    }
+    fe_fftTable(tw, M);
     int any = 0;
     for (int c = 0; c < FE_IRR_NCHAN; c++) any |= sy->scale[c] != 0;
     for (int c = 0; c < FE_IRR_NCHAN; c++) {
-      double vc = synth_channel(sy, c, any ? sy->scale[c] : 1, M, dw, j0, j1, re, im, twr, twi);
+      double vc = synth_channel(sy, c, any ? sy->scale[c] : 1, M, dw, j0, j1, re, im, tw);
       if (var) var[c] = vc;
       for (int k = 0; k < n; k++) v[4 * k + c] = re[k];
     }
@@ -204,6 +178,6 @@ int fe_irrSynth(feIrregularity *irr, const feIrrSynth *sy, double var[FE_IRR_NCH
     st = fe_irrMake(irr, n, s, v, FE_IRR_COLS_COMBINED, sy->cubic, err, errlen);
     if (st == FE_OK) fe_irrFade(irr, sy->fade);
   }
-  free(s); free(v); free(re); free(im); free(twr); free(twi);
+  free(s); free(v); free(re); free(im); free(tw);
   return st;
 }

@@ -63,9 +63,7 @@ typedef enum { FE_WIN_HANN, FE_WIN_BOXCAR } feWindow;
 // sum(psd) fs/nseg is the mean square of a segment (Parseval). scratch: 4 nseg doubles
 int fe_welch(const double *x, long n, double fs, long nseg, double overlap, feWindow win, int detrend,
              double *psd, double *scratch, char *err, size_t errlen);
-// in-place radix-2 FFT of re, im (n a power of 2), sign -1 forward; tw: the table of fe_fftTable
-// for n (NULL: the twiddle factors computed as it goes)
-void fe_fft(double *re, double *im, long n, int sign, const double *tw);
-void fe_fftTable(double *tw, long n);   // cos(2 pi k / n), -sin(2 pi k / n), k < n/2 (n doubles)
+
+#include "fft.h"   // fe_fft, fe_fftTable: declared there
 
 #endif

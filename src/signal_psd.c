@@ -1,44 +1,13 @@
-/* Spectra (see signal.h): an in-place radix-2 FFT and the one-sided power spectral density by
+/* Spectra (see signal_proc.h): the one-sided power spectral density by
    Welch's method (averaged periodograms of overlapping windowed segments), scaled so that the
    integral of the density is the mean square of a segment (Parseval). */
 #include <math.h>
 #include <string.h>
 
+#include "fft.h"
 #include "signal_proc.h"
 
 static int power_of_two(long n) { return n > 0 && (n & (n - 1)) == 0; }
-
-void fe_fftTable(double *tw, long n) {
-  for (long k = 0; k < n / 2; k++) {
-    tw[k] = cos(2 * M_PI * (double)k / (double)n);
-    tw[n / 2 + k] = -sin(2 * M_PI * (double)k / (double)n);
-  }
-}
-
-void fe_fft(double *re, double *im, long n, int sign, const double *tw) {
-  for (long i = 1, j = 0; i < n; i++) {          // bit reversal
-    long bit = n >> 1;
-    for (; j & bit; bit >>= 1) j ^= bit;
-    j ^= bit;
-    if (i < j) {
-      double t = re[i]; re[i] = re[j]; re[j] = t;
-      t = im[i]; im[i] = im[j]; im[j] = t;
-    }
-  }
-  for (long len = 2; len <= n; len <<= 1) {
-    long half = len / 2;
-    for (long k = 0; k < half; k++) {
-      double ang = sign * 2 * M_PI * (double)k / (double)len;
-      double wr = tw ? tw[k * (n / len)] : cos(ang), wi = tw ? -sign * tw[n / 2 + k * (n / len)] : sin(ang);
-      for (long i = k; i < n; i += len) {
-        long j = i + half;
-        double xr = re[j] * wr - im[j] * wi, xi = re[j] * wi + im[j] * wr;
-        re[j] = re[i] - xr; im[j] = im[i] - xi;
-        re[i] += xr; im[i] += xi;
-      }
-    }
-  }
-}
 
 static double window_value(feWindow win, long i, long n) {
   return win == FE_WIN_HANN ? 0.5 - 0.5 * cos(2 * M_PI * (double)i / (double)n) : 1;
