@@ -151,6 +151,14 @@ static void en15302_profiles_load(void) {
 }
 
 /* writes text to a temporary file and tries to load it; returns the status, message in err */
+/* the scratch point file, in the suite's folder for written files (FERRO_TMP) or /tmp */
+static const char *bad_profile_path(void) {
+  static char path[512];
+  const char *dir = getenv("FERRO_TMP");
+  snprintf(path, sizeof(path), "%s/bad_profile.txt", dir && *dir ? dir : "/tmp");
+  return path;
+}
+
 static int load_text(const char *text, const char *path) {
   FILE *f = fopen(path, "w");
   if (!f) return 99;
@@ -164,7 +172,7 @@ static int load_text(const char *text, const char *path) {
 }
 
 static void loader_reports_bad_files(void) {
-  const char *path = "build/tests/bad_profile.txt";
+  const char *path = bad_profile_path();
   CHECK(load_text("# two points\n0 0\n1 1\n", path) == FE_ERROR);
   CHECK(strstr(err, "bad_profile.txt") && strstr(err, "points"));
   CHECK(load_text("0 0\n1 0\n2 0\n1.5 0\n3 0\n4 0\n", path) == FE_ERROR);
@@ -181,7 +189,7 @@ static void loader_reports_bad_files(void) {
 
 /* silent misreads of a point file, each now an error naming the file and the line */
 static void loader_rejects_misreads(void) {
-  const char *path = "build/tests/bad_profile.txt";
+  const char *path = bad_profile_path();
   char text[2048];
   CHECK(load_text("0 0\n1 0\n-10,5 0,25\n3 0\n4 0\n5 0\n", path) == FE_ERROR);   // decimal commas
   printf("# %s\n", err);
