@@ -1,5 +1,6 @@
 #!/bin/sh
-# Runs the whole test suite: the C tests (build/tests/test_*), the Lua tests inside the ferro binary,
+# Runs the whole test suite: the C tests (build/tests/test_*), the Lua tests inside the ferro binary
+# (FERRO_TEST_JOBS at a time, each writing its files in a folder of its own),
 # the stock-Lua module check and the prompt-through-a-pty test. Ends with "N passed, N failed, N skipped"
 # (TAP "ok N - ... # SKIP reason" lines are the skipped ones: tests whose reference data are absent).
 # Environment: FERRO (binary), MODULE (ferro.so), BUILD (object folder), FERRO_DATA (reference data
@@ -20,19 +21,41 @@ count() {  # count() name logfile status
   if [ "$f" != 0 ]; then grep -A3 '^not ok ' "$2" | sed 's/^/    /' | head -40; fi
 }
 
+# one test: its log and exit status in $out, its own folder for written files (FERRO_TMP)
+if [ "${1:-}" = --one ]; then
+  kind=$2; t=$3
+  case "$kind" in c) name=$(basename "$t");; *) name=$(basename "$t" .lua);; esac
+  log="$out/${kind}_$name"; mkdir -p "$log.tmp"
+  if [ "$kind" = c ]; then FERRO_TMP="$log.tmp" "$t" > "$log.log" 2>&1
+  else FERRO_TMP="$log.tmp" "$FERRO" tests/lua/runner.lua "$t" > "$log.log" 2>&1; fi
+  echo $? > "$log.status"
+  exit 0
+fi
+
+# the tests run FERRO_TEST_JOBS at a time (default: one a processor), then are counted in order
+jobs=${FERRO_TEST_JOBS:-$(getconf _NPROCESSORS_ONLN 2>/dev/null || echo 1)}
+list() {
+  for t in "$BUILD"/tests/test_*; do
+    [ -x "$t" ] || continue
+    case "$t" in *.d) continue;; esac
+    echo "c $t"
+  done
+  for t in tests/lua/test_*.lua; do [ -f "$t" ] && echo "lua $t"; done
+}
+rm -f "$out"/*.status
+list | xargs -P "$jobs" -n 2 sh "$0" --one
+
 for t in "$BUILD"/tests/test_*; do
   [ -x "$t" ] || continue
   case "$t" in *.d) continue;; esac
   name=$(basename "$t")
-  "$t" > "$out/$name.log" 2>&1; st=$?
-  count "c/$name" "$out/$name.log" $st
+  count "c/$name" "$out/c_$name.log" "$(cat "$out/c_$name.status" 2>/dev/null || echo 1)"
 done
 
 for t in tests/lua/test_*.lua; do
   [ -f "$t" ] || continue   # no Lua tests on this branch
   name=$(basename "$t" .lua)
-  "$FERRO" tests/lua/runner.lua "$t" > "$out/$name.log" 2>&1; st=$?
-  count "lua/$name" "$out/$name.log" $st
+  count "lua/$name" "$out/lua_$name.log" "$(cat "$out/lua_$name.status" 2>/dev/null || echo 1)"
 done
 
 if [ -n "$MODULE" ] && [ -z "${FERRO_SKIP_STOCK_LUA:-}" ] && command -v lua5.4 >/dev/null \
