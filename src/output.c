@@ -250,16 +250,26 @@ int fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d) {
   return FE_OK;
 }
 
+/* how far short of a grid point the sampled quantity may fall and still be on it: half a step (the
+   time accumulated step by step drifts from k dt by rounding, 1e-11 s after 50 000 steps), at least
+   1e-9 of the interval */
+static double grid_tolerance(const feRecorder *r, const feData *d) {
+  double step = r->by_distance ? fabs(d->speed) * d->run.dt : d->run.dt;
+  double tol = 1e-9 * r->interval;
+  if (isfinite(step) && 0.5 * step > tol && 0.5 * step < 0.5 * r->interval) tol = 0.5 * step;
+  return tol;
+}
+
 int fe_recorderDue(const feRecorder *r, const feData *d) {
   if (!r || !r->file) return 0;
   double x = r->by_distance ? fabs(d->dist - r->origin) : d->time - r->origin;
-  return x + 1e-9 * r->interval >= r->next * r->interval;
+  return x + grid_tolerance(r, d) >= r->next * r->interval;
 }
 
 int fe_recorderSample(feRecorder *r, const feModel *m, const feData *d) {
   if (!fe_recorderDue(r, d)) return FE_OK;
   double x = r->by_distance ? fabs(d->dist - r->origin) : d->time - r->origin;
-  r->next = (long long)floor(x / r->interval + 1e-9) + 1;
+  r->next = (long long)floor((x + grid_tolerance(r, d)) / r->interval) + 1;
   return fe_recorderWrite(r, m, d);
 }
 

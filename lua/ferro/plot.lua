@@ -302,12 +302,115 @@ local function common_label(list)
   return nil
 end
 
+---------------------------------------------------------------- ferro objects
+
+local function class_of(v)
+  local mt = (type(v) == "table" or type(v) == "userdata") and getmetatable(v)
+  return type(mt) == "table" and rawget(mt, "__name") or nil
+end
+
+local function choice(value, allowed, default, what)
+  if value == nil then return default end
+  for _, a in ipairs(allowed) do if value == a then return value end end
+  fail("ferro.plot: field '%s' with %s must be %s, got %s", what[1], what[2], table.concat(allowed, " or "), util.show(value))
+end
+
+-- a ferro.Series: its values against time (x = "time", the default) or distance (x = "s")
+local function series_object(s, t, k, units)
+  local x = choice(t.x, { "time", "s", "distance" }, "time", { "x", "a series" })
+  local xs = x == "time" and s:times() or s:distances()
+  if not xs then fail("ferro.plot: series %d ('%s') has no %s column", k, s.name, x == "time" and "time" or "distance (s)") end
+  units.x[#units.x + 1] = x == "time" and "time [s]" or "distance [m]"
+  units.y[#units.y + 1] = (s.unit and s.unit ~= "") and string.format("%s [%s]", s.name, s.unit) or s.name
+  return { x = xs, y = s:values(), label = s.name }
+end
+
+-- a ferro.RootLocus: every oscillatory mode at each speed (points) and the least-damped one (a line);
+-- x = "speed" (default) or "freq", y = "damping" (default) or "re"; the stability limit at 0
+local function locus_object(rl, t, units, limits)
+  local x = choice(t.x, { "speed", "freq" }, "speed", { "x", "a root locus" })
+  local y = choice(t.y, { "damping", "re" }, "damping", { "y", "a root locus" })
+  local all, least = {}, {}
+  for _, p in ipairs(rl) do
+    for _, m in ipairs(p.modes or {}) do
+      if m.freq >= rl.fmin then all[#all + 1] = { x == "speed" and p.speed or m.freq, m[y] } end
+    end
+    if p.least then least[#least + 1] = { x == "speed" and p.speed or p.least.freq, p.least[y] } end
+  end
+  units.x[#units.x + 1] = x == "speed" and "speed [m/s]" or "frequency [Hz]"
+  units.y[#units.y + 1] = y == "damping" and "damping ratio [-]" or "real part of the eigenvalue [1/s]"
+  limits[#limits + 1] = { axis = "y", value = 0, label = "stability limit" }
+  if #least == 0 then fail("ferro.plot: the root locus has no oscillatory mode to draw") end
+  return { { points = all, label = "modes of frequency >= " .. rl.fmin .. " Hz", style = "points" },
+           { points = least, label = "least damped", style = "linespoints" } }
+end
+
+-- a ferro.Bifurcation: the amplitude (y = "amp", default) or rms of each channel against the speed,
+-- the collapse speed and threshold as limit lines
+local function bifurcation_object(d, t, units, limits)
+  local y = choice(t.y, { "amp", "rms" }, "amp", { "y", "a bifurcation diagram" })
+  if t.x ~= nil and t.x ~= "speed" then fail("ferro.plot: a bifurcation diagram is drawn against the speed (x = \"speed\")") end
+  local out = {}
+  for j, c in ipairs(d.channels) do
+    local pts = {}
+    for i = 1, #d.speed do pts[i] = { d.speed[i], d[y][j][i] } end
+    out[j] = { points = pts, label = c, style = "linespoints" }
+  end
+  units.x[#units.x + 1] = "speed [m/s]"
+  units.y[#units.y + 1] = y == "amp" and "limit-cycle amplitude (half peak to peak)" or "rms"
+  if d.collapse then limits[#limits + 1] = { axis = "x", value = d.collapse, label = string.format("collapse %.4g m/s", d.collapse) } end
+  if d.threshold and y == "amp" then limits[#limits + 1] = { axis = "y", value = d.threshold, label = "threshold" } end
+  return out
+end
+
+local OBJECTS = { ["ferro.Series"] = true, ["ferro.RootLocus"] = true, ["ferro.Bifurcation"] = true }
+
+-- ferro.plot{ obj1, obj2, ..., file = } and series = { ferro.Series, ... }: the objects become curves;
+-- t is copied without them (x and y, which name axes for objects, are dropped)
+local function from_objects(t)
+  local objs = {}
+  for i = 1, #t do objs[i] = t[i] end
+  local list = t.series
+  if list ~= nil and class_of(list) == "ferro.Series" then list = { list } end
+  local plain = {}
+  if type(list) == "table" and not list.x and not list.rows then
+    for _, s in ipairs(list) do
+      if class_of(s) == "ferro.Series" then objs[#objs + 1] = s else plain[#plain + 1] = s end
+    end
+  end
+  if #objs == 0 then return t, {}, nil end
+  local c = {}
+  for k, v in pairs(t) do if type(k) == "string" then c[k] = v end end
+  c.series, c.x, c.y = nil, nil, nil
+  local curves, units, extra = {}, { x = {}, y = {} }, {}
+  for k, o in ipairs(objs) do
+    local cls = class_of(o)
+    if not OBJECTS[cls] then
+      fail("ferro.plot: item %d must be a series, a root locus (ferro.root_locus) or a bifurcation diagram, got %s", k,
+           cls or type(o))
+    end
+    if cls == "ferro.Series" then
+      local sc = series_object(o, t, k, units)
+      plain[#plain + 1] = sc
+    else
+      local made = cls == "ferro.RootLocus" and locus_object(o, t, units, extra) or bifurcation_object(o, t, units, extra)
+      for _, cv in ipairs(made) do curves[#curves + 1] = cv end
+    end
+  end
+  if #plain > 0 then c.series = plain end
+  c.xlabel = c.xlabel or common_label(units.x)
+  c.ylabel = c.ylabel or common_label(units.y)
+  return c, extra, curves
+end
+
 -- ferro.plot{ csv = ..., x =, y =, series = ..., patch = ..., limits = ..., file =, size =, title = }
 -- Returns the file name (an image or text file), or nothing after drawing on the terminal.
 function plot.plot(t)
   if type(t) ~= "table" then fail("ferro.plot: expected a table of fields, got %s", type(t)) end
+  local extra_limits, object_curves
+  t, extra_limits, object_curves = from_objects(t)
   util.check_fields(t, FIELDS, "ferro.plot")
-  if t.csv == nil and t.series == nil and t.patch == nil then
+  if t.csv == nil and t.series == nil and t.patch == nil and not object_curves then
     fail("ferro.plot: give the data: 'csv' (recorded files) with 'y' (channels), 'series' (arrays or rows) or 'patch' (geo:solve)")
   end
   if t.patch ~= nil and (t.csv ~= nil or t.series ~= nil) then fail("ferro.plot: 'patch' draws a figure of its own: no 'csv' or 'series' with it") end
@@ -316,6 +419,7 @@ function plot.plot(t)
   end
   local term, w, h, kind = terminal(t)
   local limits = read_limits(t)
+  for _, l in ipairs(extra_limits) do limits[#limits + 1] = l end
   local panels = {}
   if t.patch ~= nil then
     patch_curves(t, panels)
@@ -323,6 +427,7 @@ function plot.plot(t)
     local curves, units = {}, { x = {}, y = {} }
     if t.csv ~= nil then csv_curves(t, curves, units) end
     if t.series ~= nil then series_curves(t, curves) end
+    for _, cv in ipairs(object_curves or {}) do curves[#curves + 1] = cv end
     panels[1] = { curves = curves, title = t.title, xlabel = t.xlabel or common_label(units.x),
                   ylabel = t.ylabel or common_label(units.y) }
   end
