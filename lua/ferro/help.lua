@@ -96,6 +96,90 @@ help.doc = {
   },
 }
 
+-- the objects that landed with the series, assessment, stability, nonlinear critical speed and campaigns
+local D = help.doc
+for k, line in pairs {
+  read = "ferro.read(path) -> a ferro.Table of a CSV's columns (r:series(name) one of them)",
+  series = "ferro.series(values, { time =, s =, name =, unit = }) -> a series from Lua lists",
+  assess = "ferro.assess.en14363(sim or table or csv, opts), .en12299, .sperling, .wear -> assessment tables",
+  root_locus = "ferro.root_locus{ vehicle =, track =, contact =, speeds = } -> modes over speeds (ferro.plot{ rl })",
+  critical_speed = "ferro.critical_speed{ vehicle =, track =, contact =, range = } -> the linear critical speed",
+  nonlinear_critical_speed = "ferro.nonlinear_critical_speed{ simulation =, kick =, channels =, ladder | ramp } -> a bifurcation diagram",
+  bifurcation = "ferro.bifurcation.ramp(sim, t), .ladder(sim, t) -> bifurcation diagrams (ferro.plot{ d })",
+  campaign = "ferro.campaign{ name =, vary =, run = } -> many cases run locally, with GNU parallel or Slurm",
+  contact_table = "ferro.contact_table(...) -> a tabulated contact (doc/contact_mechanics.md)",
+  model_dirs = "the folders ferro.model searches, in order",
+} do D.ferro[k] = D.ferro[k] or line end
+D.ferro.plot = "ferro.plot{ csv =, y =, series =, patch =, limits =, file =, size = } or ferro.plot{ obj, ... } -> a figure (gnuplot)"
+D["ferro.Simulation"].series = "sim:series(channel) -> what the simulation recorded of it, a ferro.Series"
+D["ferro.Simulation"].read = "sim:read() -> the whole recording as a ferro.Table"
+D["ferro.Simulation"].modes = "sim:modes{ step =, fmin =, shapes = } -> the modes about the present state"
+D["ferro.Simulation"].snapshot = "sim:snapshot() -> a copy of the whole state (sim:restore(snap) puts it back)"
+D["ferro.Simulation"].restore = "sim:restore(snap): the state of a snapshot put back"
+D["ferro.Simulation"].set_speed = "sim:set_speed(V): a new running speed [m/s]"
+D["ferro.Series"] = {
+  values = "s:values() -> a Lua list of the values", times = "s:times() -> the times [s] (nil: none recorded)",
+  distances = "s:distances() -> the distances [m] (nil: none recorded)", raw = "s:raw() -> pointer and count, for C",
+  write = "s:write(path): a CSV of time, s and the values", stats = "s:stats() -> { n, min, max, mean, rms, std }",
+  min = "s:min()", max = "s:max()", mean = "s:mean()", rms = "s:rms()", std = "s:std() (about the mean)",
+  percentile = "s:percentile(p, ...) -> percentiles, p in [0, 100]", summary = "s:summary() -> stats and percentiles",
+  slice_time = "s:slice_time(t0, t1) -> the rows t0 <= t <= t1", slice_distance = "s:slice_distance(s0, s1) -> rows by distance",
+  abs = "s:abs() -> |s|", filter = "s:filter{ kind =, f =, order =, zero_phase = } -> Butterworth filtered",
+  lowpass = "s:lowpass(f, opts)", highpass = "s:highpass(f, opts)", bandpass = "s:bandpass({ f1, f2 }, opts)",
+  weight = "s:weight(\"Wb\" | \"Wd\" | ...) -> through a comfort weighting",
+  resample = "s:resample(ds) -> every ds metres", sliding = "s:sliding{ window =, step =, rms =, over = } -> window means",
+  sliding_mean = "s:sliding_mean(L, step)", sliding_rms = "s:sliding_rms(L, step)",
+  psd = "s:psd{ nseg =, overlap =, window = } -> Welch's PSD { f, psd }",
+}
+D["ferro.Table"] = {
+  names = "r:names() -> the column names and their units", rows = "r:rows() -> the number of rows",
+  path = "r:path() -> the file read", series = "r:series(name) -> one column as a ferro.Series",
+  write = "r:write(path, { names }) -> chosen columns as CSV",
+}
+D["ferro.AssessResult"] = {
+  get = "res:get(quantity, where) -> the value (nil: absent)", add = "res:add(quantity, where, value, limit, unit, note)",
+  title = "the table's title", rows = "rows { quantity, where, value, limit, ratio, ok, unit }", notes = "notes printed below",
+}
+D["ferro.Modes"] = {
+  oscillatory = "m:oscillatory(fmin) -> the modes of frequency >= fmin", least = "index of the least-damped mode",
+  nstate = "number of states", residual = "largest acceleration at the operating point", speed = "speed [m/s]",
+  fmin = "lowest frequency of the least-damped search [Hz]",
+}
+D["ferro.RootLocus"] = {
+  vehicle = "the vehicle's name", fmin = "lowest frequency of the least-damped search [Hz]",
+}
+D["ferro.CriticalSpeed"] = {
+  speed = "the linear critical speed [m/s]", freq = "the mode's frequency there [Hz]", mode = "the mode there",
+  range = "the speeds searched", damping = "least damping ratio at the last grid point",
+}
+D["ferro.Bifurcation"] = {
+  csv = "d:csv(path): speed, amplitude, rms and mean of each channel", speed = "speeds [m/s]",
+  amp = "amp[channel][row]: half peak-to-peak amplitudes", rms = "rms[channel][row]", mean = "mean[channel][row]",
+  channels = "the channels", collapse = "the speed where the limit cycle collapses [m/s]",
+  threshold = "the collapse amplitude", kind = "\"ramp\" or \"ladder\"",
+}
+D["ferro.Campaign"] = {
+  run = "c:run{ jobs =, backend = } -> run the pending cases and merge", run_one = "c:run_one(i): case i here",
+  status = "c:status(i) -> done, failed or pending", prepare = "c:prepare(opts): the folder and its job list",
+  merge = "c:merge() -> the results as one CSV", run_local = "c:run_local(pending, opts): here, in parallel",
+  run_parallel = "c:run_parallel(opts): with GNU parallel", run_slurm = "c:run_slurm(pending, opts): as a Slurm array",
+  write_parallel = "c:write_parallel(opts): the GNU parallel job file", write_slurm = "c:write_slurm(pending, opts): the Slurm script",
+  count_files = "c:count_files() -> results and errors written", result_file = "c:result_file(i) -> its path",
+  error_file = "c:error_file(i) -> its path", log_file = "c:log_file(i) -> its path", model_file = "c:model_file() -> its path",
+  cases = "the cases", columns = "the varied names", name = "the campaign's name", dir = "its folder",
+}
+D["ferro.assess"] = {
+  en14363 = "assess.en14363(src, opts) -> EN 14363 on-track quantities (Y/Q, sum Y, Qmax, dQ/Q0, stability)",
+  en12299 = "assess.en12299(src, opts) -> EN 12299 ride comfort (N_MV)", sperling = "assess.sperling(s, direction, opts) -> Wz",
+  wear = "assess.wear(src, opts) -> T gamma and RCF damage per wheel",
+}
+D["ferro.bifurcation"] = {
+  ramp = "bifurcation.ramp(sim, { to =, time =, channels = }) -> a diagram from a speed ramp",
+  ladder = "bifurcation.ladder(sim, { speeds =, time =, channels = }) -> a diagram from constant-speed rungs",
+  critical_speed = "bifurcation.critical_speed{ ... } (ferro.nonlinear_critical_speed)",
+}
+D["ferro.Snapshot"] = { info = "snap:info() -> time [s], distance run [m], speed [m/s], steps" }
+
 local function short(v)
   local tv = type(v)
   if tv == "string" then return #v > 40 and string.format("%q...", v:sub(1, 37)) or string.format("%q", v) end
@@ -120,6 +204,7 @@ local function members(t, out)
     end
     local mt = getmetatable(t)
     local index = type(mt) == "table" and rawget(mt, "__index")
+    if type(index) == "function" and type(rawget(mt, "methods")) == "table" then index = rawget(mt, "methods") end
     if type(index) ~= "table" or index == t then break end
     t = index
     if depth == 8 then break end
@@ -137,6 +222,9 @@ end
 function help.text(obj, ferro)
   local ferrolib = ferro or package.loaded.ferro
   local class = obj == ferrolib and "ferro" or class_of(obj)
+  for name, val in pairs(class == nil and ferrolib or {}) do   -- a module table of the library: ferro.assess
+    if val == obj and help.doc["ferro." .. name] then class = "ferro." .. name end
+  end
   local docs = setmetatable({}, { __index = class and help.doc[class] or {} })
   if type(obj) == "function" then
     for name, f in pairs(ferrolib or {}) do
