@@ -157,4 +157,57 @@ function T.bad_input(t)
   t.check_error(function() ferro.plot { csv = csv, y = "1.q", file = t.tmpdir .. "/x.png" } end, "has no column '1.q' %(it has: time, s, 1.z, 1.dz%)")
 end
 
+-- ferro objects handed to ferro.plot as they are: series (against time or distance), a root locus
+-- (damping ratio or real part against speed or frequency) and a bifurcation diagram, of a mass on a
+-- spring and damper (one mode at sqrt(k/m)/2pi = 5.03 Hz, damping ratio c / (2 sqrt(k m)) = 0.0316)
+function T.objects(t)
+  need_gnuplot(t)
+  local v = ferro.vehicle { name = "osc", gravity = 0 }
+  local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+  v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 }, c = { 0, 0, 2e3 } })
+  local sim = ferro.simulation { vehicle = v, speed = 20, dt = 1e-4 }
+  sim:set { ["1.z"] = 0.01 }
+  sim:record { file = t.tmpdir .. "/plot_obj.csv", rate = 1000, channels = { "1.z", "1.dz" } }
+  sim:run { time = 0.5 }
+  local z, dz = sim:series("1.z"), sim:series("1.dz")
+  local png = t.tmpdir .. "/plot_series.png"
+  os.remove(png)
+  ferro.plot { series = { z, dz * 0.01 }, x = "s", file = png, size = { 700, 350 } }
+  local w, h = png_size(png)
+  t.check(w == 700 and h == 350, string.format("two series as a PNG of 700 x 350 (%s x %s)", tostring(w), tostring(h)))
+  local svg = t.tmpdir .. "/plot_series.svg"
+  ferro.plot { z, file = svg, size = { 600, 300 } }
+  local sw, sh_, text = svg_size(svg)
+  t.check(sw == 600 and sh_ == 300, "a series alone as an SVG of 600 x 300")
+  t.check(text:find("time [s]", 1, true) and text:find("1.z [m]", 1, true), "against time, labelled with its name and unit")
+
+  local rl = ferro.root_locus { vehicle = v, speeds = { 10, 20, 30 } }
+  t.near(rl[1].freq, math.sqrt(1e6 / 1000) / (2 * math.pi) * math.sqrt(1 - 0.0316227766 ^ 2), 1e-3, "the locus' mode")
+  svg = t.tmpdir .. "/plot_rl.svg"
+  ferro.plot { rl, file = svg, size = { 640, 480 } }
+  sw, sh_, text = svg_size(svg)
+  t.check(sw == 640 and sh_ == 480, "a root locus as an SVG of 640 x 480")
+  t.check(text:find("speed [m/s]", 1, true) and text:find("damping ratio", 1, true) and text:find("least damped", 1, true)
+          and text:find("stability limit", 1, true), "damping ratio against speed, the least-damped mode and the limit")
+  png = t.tmpdir .. "/plot_rl.png"
+  ferro.plot { rl, x = "freq", y = "re", file = png, size = { 500, 400 } }
+  w, h = png_size(png)
+  t.check(w == 500 and h == 400, "the real part against the frequency as a PNG of 500 x 400")
+  t.check_error(function() ferro.plot { rl, y = "imag", file = png } end, "field 'y' with a root locus must be damping or re")
+
+  sim:set_speed(30)
+  local d = ferro.bifurcation.ramp(sim, { to = 10, time = 0.4, window = 0.05, channels = { "1.z" } })
+  svg = t.tmpdir .. "/plot_bif.svg"
+  ferro.plot { d, file = svg, size = { 800, 400 }, title = "ramp" }
+  sw, sh_, text = svg_size(svg)
+  t.check(sw == 800 and sh_ == 400, "a bifurcation diagram as an SVG of 800 x 400")
+  t.check(text:find("limit-cycle amplitude", 1, true) and text:find("1.z", 1, true), "its amplitude per channel")
+  png = t.tmpdir .. "/plot_bif.png"
+  ferro.plot { d, y = "rms", file = png }
+  w, h = png_size(png)
+  t.check(w == 800 and h == 600, "its rms at the default 800 x 600")
+  sim:close()
+  t.check_error(function() ferro.plot { sim, file = png } end, "item 1 must be a series, a root locus")
+end
+
 return T
