@@ -279,7 +279,9 @@ ferro: railway vehicle dynamics at a Lua prompt.
   sim:record{ file = "run.csv", rate = 100, channels = { "1.1.1.y" } }
   sim:run{ time = 10 }
   ferro.plot{ csv = "run.csv", y = "1.1.1.y", file = "run.png" }
+  print(ferro.assess.en14363(sim)), sim:series("1.1.1.y"), sim:modes()   with contact = "multi-hertz"
 help(obj) lists the methods and fields of any object, help(ferro) every function of the library.
+A first day step by step, from a model to an EN 14363 table, a plot and the critical speed: doc/tutorial.md.
 Tab completes names, channel names inside sim:get("...") and file names inside strings.]]
 
 -- help() prints the introduction; help(obj) the object's methods and fields
