@@ -159,9 +159,9 @@ D["ferro.Bifurcation"] = {
   threshold = "the collapse amplitude", kind = "\"ramp\" or \"ladder\"",
 }
 D["ferro.Campaign"] = {
-  run = "c:run{ jobs =, backend = } -> run the pending cases and merge", run_one = "c:run_one(i): case i here",
-  status = "c:status(i) -> done, failed or pending", prepare = "c:prepare(opts): the folder and its job list",
-  merge = "c:merge() -> the results as one CSV", run_local = "c:run_local(pending, opts): here, in parallel",
+  run = "c:run{ on = \"local\" | \"slurm\" | \"parallel\", jobs = } -> run the pending cases and merge", run_one = "c:run_one(i): case i here",
+  status = "c:status(i) -> \"done\" and the result, \"failed\" and the error, or nil (pending)", prepare = "c:prepare(opts): the folder and its job list",
+  merge = "c:merge(): the results into DIR/NAME.csv (and failed.csv)", run_local = "c:run_local(pending, opts): here, in parallel",
   run_parallel = "c:run_parallel(opts): with GNU parallel", run_slurm = "c:run_slurm(pending, opts): as a Slurm array",
   write_parallel = "c:write_parallel(opts): the GNU parallel job file", write_slurm = "c:write_slurm(pending, opts): the Slurm script",
   count_files = "c:count_files() -> results and errors written", result_file = "c:result_file(i) -> its path",
