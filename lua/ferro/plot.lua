@@ -379,6 +379,9 @@ local function from_objects(t)
     end
   end
   if #objs == 0 then return t, {}, nil end
+  if t.csv ~= nil or t.patch ~= nil then
+    fail("ferro.plot: series, root loci and bifurcation diagrams draw a figure of their own: no 'csv' or 'patch' with them")
+  end
   local c = {}
   for k, v in pairs(t) do if type(k) == "string" then c[k] = v end end
   c.series, c.x, c.y = nil, nil, nil

@@ -208,6 +208,7 @@ function T.objects(t)
   t.check(w == 800 and h == 600, "its rms at the default 800 x 600")
   sim:close()
   t.check_error(function() ferro.plot { sim, file = png } end, "item 1 must be a series, a root locus")
+  t.check_error(function() ferro.plot { z, csv = "a.csv", y = "1.z", file = png } end, "no 'csv' or 'patch' with them")
 end
 
 return T
