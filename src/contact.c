@@ -79,16 +79,18 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
 }
 
 /* elastic approach x of the Hertz contact in series with the serial stiffness ks under a total
-   approach dn: K x^1.5 = ks (dn - x); Newton from above on a convex function */
-static double series_approach(double K, double ks, double dn) {
-  double x = dn;                            // an upper bound: Newton comes down monotonically
-  for (int it = 0; it < 12; it++) {
-    double sx = sqrt(x), g = K * x * sx + ks * (x - dn), dg = 1.5 * K * sx + ks;
-    double step = g / dg;
-    x -= step;
-    if (fabs(step) <= 1e-9 * dn) break;
+   approach dn: K x^1.5 = ks (dn - x), solved for t = sqrt(x): K t^3 + ks t^2 - ks dn = 0, a convex,
+   increasing cubic for t > 0, by Newton from t = sqrt(dn) above the root (monotone, no square root in
+   the loop); converged to round-off, returns t (x = t^2) */
+static double series_root(double K, double ks, double dn) {
+  double t = sqrt(dn), tol = 1e-12 * t, kd = ks * dn;
+  for (int it = 0; it < 30; it++) {
+    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t;
+    double step = h / dh;
+    t -= step;
+    if (fabs(step) <= tol) break;
   }
-  return fmax(x, 0);
+  return fmax(t, 0);
 }
 
 typedef struct {          // what limits the step of a wheelset on its contacts
@@ -137,13 +139,17 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   A = 0.5 * cd / z->r;                     // the wheel's rolling-direction curvature cos(delta)/r
   B = 0.5 * (z->k_wheel + z->k_rail);
   B = fmax(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
-  feHertz h1;
-  if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
-  double x = series_approach(h1.N, c->k_serial, dn), sx = sqrt(x);
+  double a1, b1, K1;                       // the Hertz solution at unit approach, scaled by sqrt(x)
+  if (!fe_hertzUnitTab(&c->hertz, A, B, c->Estar, &a1, &b1, &K1)) {
+    feHertz h1;
+    if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
+    a1 = h1.a, b1 = h1.b, K1 = h1.N;
+  }
+  double sx = series_root(K1, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   p->N = c->k_serial * (dn - x);
-  p->a = h1.a * sx;
-  p->b = h1.b * sx;
+  p->a = a1 * sx;
+  p->b = b1 * sx;
   p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
   p->delta = z->delta;
   p->sd = sd;
@@ -155,8 +161,8 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   p->kalker = NULL;
   p->sw = NULL;            // an ellipse, not strips
   p->adh = NULL;
-  double kh = 1.5 * h1.N * sx;
-  p->kn = 1 / (1 / c->k_serial + 1 / kh);
+  double kh = 1.5 * K1 * sx;                // the pair in series: ks kh / (ks + kh)
+  p->kn = c->k_serial * kh / (c->k_serial + kh);
   return 1;
 }
 

@@ -201,6 +201,28 @@ int fe_hertzApproachTab(const feHertzTable *t, double A, double B, double Estar,
   return FE_HERTZ_OK;
 }
 
+int fe_hertzUnitTab(const feHertzTable *t, double A, double B, double Estar, double *a1, double *b1,
+                    double *K1) {
+  if (check(A, B, Estar)) return 0;
+  double s = log(A < B ? A / B : B / A), x = (s - t->s0) * t->ds_inv;   /* as lookup(), columns sg, fd, fn */
+  if (!(x >= 0.0)) return 0;
+  int i = (int)x;
+  if (i < 1) i = 1;
+  if (i > FE_HERTZ_NTAB - 3) i = FE_HERTZ_NTAB - 3;
+  double u = x - i, up = u + 1.0, um = u - 1.0, um2 = u - 2.0;
+  double w0 = -u * um * um2 / 6.0, w1 = up * um * um2 / 2.0;
+  double w2 = -up * u * um2 / 2.0, w3 = up * u * um / 6.0;
+  const double *g = t->sg + i - 1, *d = t->fd + i - 1, *n = t->fn + i - 1;
+  double sg = w0 * g[0] + w1 * g[1] + w2 * g[2] + w3 * g[3];
+  double fd = w0 * d[0] + w1 * d[1] + w2 * d[2] + w3 * d[3];
+  double fn = w0 * n[0] + w1 * n[1] + w2 * n[2] + w3 * n[3];
+  double sum = A + B, c = sqrt(1.0 / (sum * fd));
+  if (A <= B) { *a1 = c / sg; *b1 = c * sg; }
+  else { *a1 = c * sg; *b1 = c / sg; }
+  *K1 = 2.0 * M_PI / 3.0 * Estar * sum * c * c * c * fn;
+  return 1;
+}
+
 const char *fe_hertzStrerror(int status) {
   switch (status) {
   case FE_HERTZ_OK: return "ok";

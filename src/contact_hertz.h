@@ -70,6 +70,12 @@ void fe_hertzTableInit(feHertzTable *t);
 int fe_hertzForceTab(const feHertzTable *t, double A, double B, double Estar, double N, feHertz *h);
 int fe_hertzApproachTab(const feHertzTable *t, double A, double B, double Estar, double delta,
                           feHertz *h);
+/* the table's solution at unit approach (1 m), what the multi-Hertzian contact scales by sqrt(x):
+   semi-axes a1, b1 [m] and the force coefficient K1 [N] (N = K1 x^1.5); the same operations as
+   fe_hertzApproachTab with delta = 1, without the fields it does not need. Returns 0 (nothing set)
+   when the curvatures are bad or the ratio is outside the table: call fe_hertzApproachTab then */
+int fe_hertzUnitTab(const feHertzTable *t, double A, double B, double Estar, double *a1, double *b1,
+                    double *K1);
 
 const char *fe_hertzStrerror(int status);
 

@@ -62,21 +62,29 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   /* rolling towards -x: evaluate in the frame turned by 180 deg about z (xi, eta and Fx, Fy change
      sign, phi and Mz do not), blended with the forward result by the weight rev */
   double rev = in->rev > 0.0 ? (in->rev < 1.0 ? in->rev : 1.0) : 0.0;
-  feCreepResult f = {0}, bw = {0};
+  feCreepResult f = {0};
   int st;
   if (rev < 1.0 && (st = eval(law, in, &k, &f))) return st;
-  if (rev > 0.0) {
-    feCreepInput m = *in;
-    m.xi = -in->xi;
-    m.eta = -in->eta;
-    if ((st = eval(law, &m, &k, &bw))) return st;
-    bw.Fx = -bw.Fx;
-    bw.Fy = -bw.Fy;
+  if (rev == 0.0) {   /* rolling forward, the usual case: the forward result alone */
+    out->Fx = f.Fx;
+    out->Fy = f.Fy;
+    out->Mz = f.Mz;
+    out->slip = laws[law].slip ? f.slip : -1.0;
+  } else {
+    feCreepResult bw = {0};
+    if (rev > 0.0) {
+      feCreepInput m = *in;
+      m.xi = -in->xi;
+      m.eta = -in->eta;
+      if ((st = eval(law, &m, &k, &bw))) return st;
+      bw.Fx = -bw.Fx;
+      bw.Fy = -bw.Fy;
+    }
+    out->Fx = (1.0 - rev) * f.Fx + rev * bw.Fx;
+    out->Fy = (1.0 - rev) * f.Fy + rev * bw.Fy;
+    out->Mz = (1.0 - rev) * f.Mz + rev * bw.Mz;
+    out->slip = laws[law].slip ? (1.0 - rev) * f.slip + rev * bw.slip : -1.0;
   }
-  out->Fx = (1.0 - rev) * f.Fx + rev * bw.Fx;
-  out->Fy = (1.0 - rev) * f.Fy + rev * bw.Fy;
-  out->Mz = (1.0 - rev) * f.Mz + rev * bw.Mz;
-  out->slip = laws[law].slip ? (1.0 - rev) * f.slip + rev * bw.slip : -1.0;
   out->Tg = fabs(out->Fx * in->xi) + fabs(out->Fy * in->eta);
   out->Tg_spin = fabs(out->Mz * in->phi);
   double muN = in->mu * in->N;

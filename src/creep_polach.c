@@ -16,23 +16,27 @@ int fe_creepPolach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult 
   double a = in->a, b = in->b, G = in->G, Q = in->N, mu = in->mu;
   double sx = in->xi, sy = in->eta, phi = in->phi;
   double kA = in->kA > 0.0 ? in->kA : FE_POLACH_KA, kS = in->kS > 0.0 ? in->kS : FE_POLACH_KS;
-  fe_creepLinear(in, k, out);   /* Polach gives no spin moment: Mz is linear, SHE-saturated below */
-  double Flin = fe_norm2(out->Fx, out->Fy), Mlin = out->Mz;
+  /* Kalker's linear forces (fe_creepLinear, inlined to share sqrt(ab)): Polach gives no spin
+     moment, Mz is the linear one, SHE-saturated below */
+  double c2 = a * b, c = sqrt(c2);
+  double Fxl = -G * c2 * k->C11 * sx, Fyl = -G * c2 * (k->C22 * sy + c * k->C23 * phi);
+  double Mlin = G * c2 * c * (k->C23 * sy - c * k->C33 * phi), Flin = fe_norm2(Fxl, Fyl);
   out->Fx = out->Fy = out->Mz = 0.0;
   double syc = fabs(sy + phi * a) > fabs(sy) ? sy + phi * a : sy;   /* spin-corrected lateral */
-  double sc = fe_norm2(sx, syc), s = fe_norm2(sx, sy), Qmu = Q * mu;
+  double sc = fe_norm2(sx, syc), Qmu = Q * mu;
   if (sc == 0.0 || !(Qmu > 0.0)) return FE_CREEP_OK;
-  double F = 0.0;
-  if (s > 0.0) {
-    double cjj = fe_norm2(k->C11 * sx / s, k->C22 * sy / s);
-    double eps = 0.25 * G * M_PI * a * b * cjj * sc / Qmu, ea = kA * eps;
+  double F = 0.0, s = syc == sy ? sc : fe_norm2(sx, sy);
+  if (s > 0.0) {   /* |(C11 sx, C22 sy)| / s: the creep coefficient in the direction of the creepage */
+    double cjj_sc = fe_norm2(k->C11 * sx, k->C22 * sy) * (syc == sy ? 1.0 : sc / s);
+    double eps = 0.25 * G * M_PI * c2 * cjj_sc / Qmu, ea = kA * eps;
     F = 2.0 * Qmu / M_PI * (ea / (1.0 + ea * ea) + atan(kS * eps));
   }
   double ks = 1.0 + 6.3 * (1.0 - exp(-a / b));
-  double em = 8.0 / 3.0 * G * b * sqrt(a * b) * k->C23 * syc / (Qmu * ks);
+  double em = 8.0 / 3.0 * G * b * c * k->C23 * syc / (Qmu * ks);
   double fys = -9.0 / 16.0 * a * Qmu * spin_weight(em) * ks * phi / sc;
-  out->Fx = -F * sx / sc;
-  out->Fy = -F * sy / sc + fys;
+  double Fsc = F / sc;
+  out->Fx = -Fsc * sx;
+  out->Fy = -Fsc * sy + fys;
   double x = Flin / Qmu;
   out->Mz = Mlin * (x < 3.0 ? 1.0 - x / 3.0 + x * x / 27.0 : 1.0 / x);
   return FE_CREEP_OK;
