@@ -3,6 +3,7 @@
    update needs and the sub-steps each wheelset's contact calls for (step_wheelset.c integrates them).
    No allocation. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "contact.h"
@@ -435,9 +436,10 @@ void fe_contactWheelStrips(const feContact *c, int w, int side, const feWheelset
 }
 
 /* both wheels of wheelset w at (q, v) on rails at rs (2 x 6, NULL: rigid): force on the wheelset,
-   reactions on the rail masses rf (2 x 3), outputs, and what limits its step */
-static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const double *q, const double *v,
-                                  const double *rs, double force[6], double rf[6]) {
+   reactions on the rail masses rf (2 x 3), outputs, and what limits its step in st (written in
+   place: the struct is 1.2 kB, and without rail masses its rail blocks stay unset) */
+static void wheelset_contact(const feModel *m, feData *d, int w, const double *q, const double *v,
+                             const double *rs, double force[6], double rf[6], Stiffness *st) {
   const feContact *c = d->run.contact;
   int b = m->wheelset_body[w];
   feWheelsetKin k = { .q = q, .v = v, .V = d->speed, .r0 = m->body_r0[b],
@@ -460,12 +462,12 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
       k.rail_rate[side][1] += r[4];
       k.rail_roll[side] = r[2];
     }
-  Stiffness st;
-  memset(&st, 0, sizeof(st));
+  memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
+  st->kn_side[0] = st->kn_side[1] = 0;
   memset(force, 0, 6 * sizeof(double));
   for (int side = 0; side < 2; side++) {
     feWheelResult r;
-    wheel_contact(c, w, side, &k, &r, &st, NULL);
+    wheel_contact(c, w, side, &k, &r, st, NULL);
     for (int j = 0; j < 6; j++) force[j] += r.force[j];
     if (rs) {
       rf[3 * side] = -r.force[1];
@@ -477,7 +479,6 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
     }
     memcpy(d->wheel_out + FE_NWOUT * (2 * w + side), r.out, sizeof(r.out));
   }
-  return st;
 }
 
 /* omega of the stiffest rail mode under a wheel: support and contact together */
@@ -500,7 +501,8 @@ int fe_contactStiffDamping(const feModel *m, int adr, const double C[36], double
 
 void fe_contactWheelset(const feModel *m, feData *d, int w, const double *q, const double *v,
                         const double *rs, double force[6], double rf[6], double C[36]) {
-  Stiffness st = wheelset_contact(m, d, w, q, v, rs, force, rf);
+  Stiffness st;
+  wheelset_contact(m, d, w, q, v, rs, force, rf, &st);
   if (C) memcpy(C, st.C, sizeof(st.C));
 }
 
@@ -516,7 +518,8 @@ void fe_contactForces(const feModel *m, feData *d) {
       memcpy(d->ws_rail + 8 * w + 4, rate, sizeof(rate));
     }
     const double *rs = d->run.contact->rail.on ? d->rail_state + 12 * w : NULL;
-    Stiffness st = wheelset_contact(m, d, w, d->qpos + adr, d->qvel + adr, rs, f, d->rail_frc + 6 * w);
+    Stiffness st;
+    wheelset_contact(m, d, w, d->qpos + adr, d->qvel + adr, rs, f, d->rail_frc + 6 * w, &st);
     for (int j = 0; j < 6; j++) d->qfrc[adr + j] += f[j];
     memcpy(d->ws_cdamp + 36 * w, st.C, sizeof(st.C));
     memcpy(d->ws_kcont + 36 * w, st.K, sizeof(st.K));

@@ -463,11 +463,15 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
    two zones that split one region carry together about what one zone would */
 static double load_measure(double p) { return p * sqrt(p); }
 
+/* max and min of two finite numbers, inlined (fmax, fmin are library calls at -O2) */
+static double max2(double a, double b) { return a > b ? a : b; }
+static double min2(double a, double b) { return a < b ? a : b; }
+
 static double indentation(const feZone *z, double pen) {
-  double d1 = z->depth, d2 = fmax(z->depth2, d1);
+  double d1 = z->depth, d2 = max2(z->depth2, d1);
   if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
-  double x1 = load_measure(d1), x2 = load_measure(fmin(pen, d2));
-  double x = x1 + z->share * (x2 - x1 + z->share2 * (load_measure(fmax(pen, d2)) - load_measure(d2)));
+  double x1 = load_measure(d1), x2 = load_measure(min2(pen, d2));
+  double x = x1 + z->share * (x2 - x1 + z->share2 * (pen > d2 ? load_measure(pen) - load_measure(d2) : 0.0));
   double c = cbrt(x);
   return z->weight * c * c;
 }
@@ -554,15 +558,16 @@ static int mix(const unsigned char *zmap, int ng, const feZone *const list[4], c
   for (int q = 0; q < ng; q++) {
     feZone *z = &out[m];
     double sum = 0;
+#define ZERO(f) z->f = 0;
+    ZONE_FIELDS(ZERO)     /* 0 + w f is w f exactly: no branch on the first member */
+#undef ZERO
     for (int l = 0; l < 4; l++) {
       int k = zmap[4 * q + l];
       if (!k || !(w[l] > 0)) continue;
       const feZone *a = &list[l][k - 1];
       double wz = w[l] * a->weight;
-#define FIRST(f) z->f = wz * a->f;
 #define ACCUMULATE(f) z->f += wz * a->f;
-      if (sum == 0) { ZONE_FIELDS(FIRST) } else { ZONE_FIELDS(ACCUMULATE) }
-#undef FIRST
+      ZONE_FIELDS(ACCUMULATE)
 #undef ACCUMULATE
       sum += wz;
     }
