@@ -4,6 +4,7 @@
 #include "contact_geometry.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -467,12 +468,29 @@ static double load_measure(double p) { return p * sqrt(p); }
 static double max2(double a, double b) { return a > b ? a : b; }
 static double min2(double a, double b) { return a < b ? a : b; }
 
+/* cube root of x >= 0 to round-off (within 2 ulp of cbrt, a third of its cost): a first guess from
+   the exponent bits (Kahan's constant, 5 % off), refined by three Halley steps (cubic convergence:
+   5e-2, 1e-4, 1e-12, round-off); cbrt itself for 0, subnormals, inf and NaN */
+static double cube_root(double x) {
+  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
+  uint64_t i;
+  memcpy(&i, &x, sizeof i);
+  i = i / 3 + 0x2a9f7893782da1ceULL;
+  double y;
+  memcpy(&y, &i, sizeof y);
+  for (int it = 0; it < 3; it++) {
+    double y3 = y * y * y;
+    y *= (y3 + 2 * x) / (2 * y3 + x);
+  }
+  return y;
+}
+
 static double indentation(const feZone *z, double pen) {
   double d1 = z->depth, d2 = max2(z->depth2, d1);
   if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
   double x1 = load_measure(d1), x2 = load_measure(min2(pen, d2));
   double x = x1 + z->share * (x2 - x1 + z->share2 * (pen > d2 ? load_measure(pen) - load_measure(d2) : 0.0));
-  double c = cbrt(x);
+  double c = cube_root(x);
   return z->weight * c * c;
 }
 
