@@ -189,7 +189,9 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   // never more than the elastic force either way: the zone never pulls, and a zone born (or dying)
   // at zero elastic force carries no damping force, so the total stays continuous
   double damping = c->c_normal * ((sy - rr[0]) * n[1] + (sz - rr[1]) * n[2]);
-  double N = p->N - fmax(-p->N, fmin(p->N, damping));
+  double dc = damping < p->N ? damping : p->N;   // fmax(-N, fmin(N, damping)) inlined (N finite,
+  dc = dc > -p->N ? dc : -p->N;                   // a NaN damping gives N as fmin does)
+  double N = p->N - dc;
   feCreepInput in = { .a = p->a, .b = p->b, .N = N, .mu = c->mu, .G = c->G, .nu = c->nu,
                       .flex = c->fastsim_flex, .nx = c->grid.nx, .ny = c->grid.ny, .grid = &c->grid };
   feKalkerCoef kc;
