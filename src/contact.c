@@ -298,7 +298,9 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
   double sg = side ? -1 : 1, dy, dz, dphi;
   feZone zone[FE_MAXCONTACT];
   Patch patch[FE_MAXCONTACT];
-  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  double y = k->q[1] - k->rail[side][0], z = k->q[2] - k->rail[side][1];
+  if (k->has_cs) fe_wheelrailPoseCS(g, side, y, z, k->q[3], k->cphi, k->sphi, &dy, &dz, &dphi);
+  else fe_wheelrailPose(g, side, y, z, k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int nz = wheel_zones(c, w, side, k->s, dy, dphi, dz, zone), np = 0, main = -1;
   for (int i = 0; i < nz; i++) {
@@ -464,6 +466,11 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
       k.rail_rate[side][1] += r[4];
       k.rail_roll[side] = r[2];
     }
+  if (c->kind == FE_CONTACT_MULTIHERTZ) {   // the roll's cosine and sine, once for both wheels
+    k.has_cs = 1;
+    k.cphi = cos(q[3]);
+    k.sphi = sin(q[3]);
+  }
   memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
   st->kn_side[0] = st->kn_side[1] = 0;
   memset(force, 0, 6 * sizeof(double));

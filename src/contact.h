@@ -115,6 +115,8 @@ typedef struct {          // one wheelset relative to its track
   double s;               // abscissa of the wheelset on the track [m] (rail profile changes)
   double rail_roll[2];    // roll of the co-running rail masses [rad]
   double c_limit;         // creep damping [N s/m] beyond which the implicit Jacobians are formed
+  int has_cs;             // 1: cphi, sphi hold cos, sin of q[3] (computed once for both wheels)
+  double cphi, sphi;
 } feWheelsetKin;
 
 typedef struct {          // one contact patch, as the Manchester contact benchmark reports it

@@ -276,12 +276,17 @@ void fe_wheelrailGaps(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* ---------------------------------------------------------------- rigid wheelset */
 
+void fe_wheelrailPoseCS(const feWheelRail *g, int side, double y, double z, double phi, double cphi,
+                        double sphi, double *dy, double *dz, double *dphi) {
+  double sg = side ? -1 : 1, rbar = 0.5 * (g->r0[0] + g->r0[1]), yt = g->y_tape[side], r0 = g->r0[side];
+  *dy = y + sg * yt * cphi + r0 * sphi - sg * yt;
+  *dz = z + rbar + sg * yt * sphi - r0 * cphi;
+  *dphi = phi;
+}
+
 void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double phi,
                        double *dy, double *dz, double *dphi) {
-  double sg = side ? -1 : 1, rbar = 0.5 * (g->r0[0] + g->r0[1]), yt = g->y_tape[side], r0 = g->r0[side];
-  *dy = y + sg * yt * cos(phi) + r0 * sin(phi) - sg * yt;
-  *dz = z + rbar + sg * yt * sin(phi) - r0 * cos(phi);
-  *dphi = phi;
+  fe_wheelrailPoseCS(g, side, y, z, phi, cos(phi), sin(phi), dy, dz, dphi);
 }
 
 /* lowest gap of one wheel with the wheelset at (y, z = 0, phi), plus its dz: the wheelset must move

@@ -113,6 +113,9 @@ void fe_wheelrailFree(feWheelRail *g);
    point at top-of-rail height) and the relative roll dphi = phi - rail roll (rail roll 0 here). */
 void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double phi,
                        double *dy, double *dz, double *dphi);
+/* the same with cos(phi), sin(phi) given (the two wheels of a wheelset share them) */
+void fe_wheelrailPoseCS(const feWheelRail *g, int side, double y, double z, double phi, double cphi,
+                        double sphi, double *dy, double *dz, double *dphi);
 
 /* Contact zones of wheel `side` displaced by (dy, dz) and rolled by dphi about its tape point, all
    in TRACK axes (dy + left, dz + up, dphi + raises the left side), as fe_wheelrailPose gives them.
