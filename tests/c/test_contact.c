@@ -227,8 +227,31 @@ static void zone_indentation_limits(void) {
   NEAR(fe_zoneIndentation(&z), 0.25 * 1.5e-5, 1e-18); /* faded in a blend */
 }
 
+/* the share rule in full: the load measure p^1.5 of the zone's region, its share beyond each saddle,
+   the indentation x^(2/3) of the total (libm's cbrt here), to round-off over a range of depths */
+static void zone_indentation_share_rule(void) {
+  feZone z;
+  memset(&z, 0, sizeof z);
+  z.weight = 0.8;
+  z.depth = 2e-5;
+  z.depth2 = 6e-5;
+  z.share = 0.6;
+  z.share2 = 0.3;
+  double worst = 0;
+  for (double pen = 2.1e-5; pen < 4e-4; pen *= 1.07) {
+    z.pen = pen;
+    double lm1 = pow(z.depth, 1.5), lm2 = pow(fmin(pen, z.depth2), 1.5);
+    double lm3 = pen > z.depth2 ? pow(pen, 1.5) - pow(z.depth2, 1.5) : 0;
+    double x = lm1 + z.share * (lm2 - lm1 + z.share2 * lm3), c = cbrt(x);
+    worst = fmax(worst, fabs(fe_zoneIndentation(&z) / (z.weight * c * c) - 1));
+  }
+  printf("# share rule: worst relative deviation %.2e\n", worst);
+  CHECK(worst < 1e-14);
+}
+
 int main(void) {
   T_RUN(zone_indentation_limits);
+  T_RUN(zone_indentation_share_rule);
   T_RUN(normal_damping_is_bounded_by_the_elastic_force);
   T_RUN(sweep_under_load_is_continuous);
   return t_done();

@@ -156,6 +156,32 @@ static void test_table(void) {
   CHECK(fe_hertzForceTab(&t, -1.0, 1.0, Es, 1e4, &f) == FE_HERTZ_ECURV);
 }
 
+/* the unit-approach solution of the multi-Hertzian contact: the table path at delta = 1 to the bit,
+   the exact Hertz solution (N = K1 delta^1.5, semi-axes a1 sqrt(delta)) within the table's accuracy */
+static void test_unit_table(void) {
+  static feHertzTable t;
+  fe_hertzTableInit(&t);
+  double Es = 1.2e11, worst = 0;
+  int same = 1;
+  for (double r = 1.1e-6; r <= 1.0; r *= 1.05)
+    for (int flip = 0; flip < 2; flip++) {
+      double A = flip ? 0.9 : 0.9 * r, B = flip ? 0.9 * r : 0.9, a1, b1, K1;
+      feHertz f, e;
+      same = same && fe_hertzUnitTab(&t, A, B, Es, &a1, &b1, &K1) == 1;
+      fe_hertzApproachTab(&t, A, B, Es, 1.0, &f);
+      same = same && a1 == f.a && b1 == f.b && K1 == f.N;
+      fe_hertzApproach(A, B, Es, 1e-4, &e);   /* scaled: N ~ delta^1.5, a, b ~ delta^0.5 */
+      double d[] = { K1 * 1e-6 / e.N, a1 * 1e-2 / e.a, b1 * 1e-2 / e.b };
+      for (int k = 0; k < 3; k++) worst = fmax(worst, fabs(d[k] - 1));
+    }
+  CHECK(same);   /* found in the table, and the same bits as the approach-driven path */
+  printf("# unit solution: worst relative deviation from the exact Hertz solution %.2e\n", worst);
+  CHECK(worst < 1e-6);
+  double a1 = -1, b1 = -1, K1 = -1;
+  CHECK(fe_hertzUnitTab(&t, 1e-8, 1.0, Es, &a1, &b1, &K1) == 0 && a1 == -1);   /* outside: caller falls back */
+  CHECK(fe_hertzUnitTab(&t, -1.0, 1.0, Es, &a1, &b1, &K1) == 0);
+}
+
 int main(void) {
   T_RUN(test_elliptic_integrals);
   T_RUN(test_mn_table);
@@ -164,5 +190,6 @@ int main(void) {
   T_RUN(test_wheel_rail);
   T_RUN(test_approach_inverse);
   T_RUN(test_table);
+  T_RUN(test_unit_table);
   return t_done();
 }
