@@ -3,6 +3,7 @@
    update needs and the sub-steps each wheelset's contact calls for (step_wheelset.c integrates them).
    No allocation. */
 #include <math.h>
+#include <stddef.h>
 #include <string.h>
 
 #include "contact.h"
@@ -79,16 +80,18 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
 }
 
 /* elastic approach x of the Hertz contact in series with the serial stiffness ks under a total
-   approach dn: K x^1.5 = ks (dn - x); Newton from above on a convex function */
-static double series_approach(double K, double ks, double dn) {
-  double x = dn;                            // an upper bound: Newton comes down monotonically
-  for (int it = 0; it < 12; it++) {
-    double sx = sqrt(x), g = K * x * sx + ks * (x - dn), dg = 1.5 * K * sx + ks;
-    double step = g / dg;
-    x -= step;
-    if (fabs(step) <= 1e-9 * dn) break;
+   approach dn: K x^1.5 = ks (dn - x), solved for t = sqrt(x): K t^3 + ks t^2 - ks dn = 0, a convex,
+   increasing cubic for t > 0, by Newton from t = sqrt(dn) above the root (monotone, no square root in
+   the loop); converged to round-off, returns t (x = t^2) */
+static double series_root(double K, double ks, double dn) {
+  double t = sqrt(dn), tol = 1e-12 * t, kd = ks * dn;
+  for (int it = 0; it < 30; it++) {
+    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t;
+    double step = h / dh;
+    t -= step;
+    if (fabs(step) <= tol) break;
   }
-  return fmax(x, 0);
+  return fmax(t, 0);
 }
 
 typedef struct {          // what limits the step of a wheelset on its contacts
@@ -137,13 +140,17 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   A = 0.5 * cd / z->r;                     // the wheel's rolling-direction curvature cos(delta)/r
   B = 0.5 * (z->k_wheel + z->k_rail);
   B = fmax(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
-  feHertz h1;
-  if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
-  double x = series_approach(h1.N, c->k_serial, dn), sx = sqrt(x);
+  double a1, b1, K1;                       // the Hertz solution at unit approach, scaled by sqrt(x)
+  if (!fe_hertzUnitTab(&c->hertz, A, B, c->Estar, &a1, &b1, &K1)) {
+    feHertz h1;
+    if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
+    a1 = h1.a, b1 = h1.b, K1 = h1.N;
+  }
+  double sx = series_root(K1, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   p->N = c->k_serial * (dn - x);
-  p->a = h1.a * sx;
-  p->b = h1.b * sx;
+  p->a = a1 * sx;
+  p->b = b1 * sx;
   p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
   p->delta = z->delta;
   p->sd = sd;
@@ -155,8 +162,8 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   p->kalker = NULL;
   p->sw = NULL;            // an ellipse, not strips
   p->adh = NULL;
-  double kh = 1.5 * h1.N * sx;
-  p->kn = 1 / (1 / c->k_serial + 1 / kh);
+  double kh = 1.5 * K1 * sx;                // the pair in series: ks kh / (ks + kh)
+  p->kn = c->k_serial * kh / (c->k_serial + kh);
   return 1;
 }
 
@@ -182,7 +189,9 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   // never more than the elastic force either way: the zone never pulls, and a zone born (or dying)
   // at zero elastic force carries no damping force, so the total stays continuous
   double damping = c->c_normal * ((sy - rr[0]) * n[1] + (sz - rr[1]) * n[2]);
-  double N = p->N - fmax(-p->N, fmin(p->N, damping));
+  double dc = damping < p->N ? damping : p->N;   // fmax(-N, fmin(N, damping)) inlined (N finite,
+  dc = dc > -p->N ? dc : -p->N;                   // a NaN damping gives N as fmin does)
+  double N = p->N - dc;
   feCreepInput in = { .a = p->a, .b = p->b, .N = N, .mu = c->mu, .G = c->G, .nu = c->nu,
                       .flex = c->fastsim_flex, .nx = c->grid.nx, .ny = c->grid.ny, .grid = &c->grid };
   feKalkerCoef kc;
@@ -289,7 +298,9 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
   double sg = side ? -1 : 1, dy, dz, dphi;
   feZone zone[FE_MAXCONTACT];
   Patch patch[FE_MAXCONTACT];
-  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  double y = k->q[1] - k->rail[side][0], z = k->q[2] - k->rail[side][1];
+  if (k->has_cs) fe_wheelrailPoseCS(g, side, y, z, k->q[3], k->cphi, k->sphi, &dy, &dz, &dphi);
+  else fe_wheelrailPose(g, side, y, z, k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int nz = wheel_zones(c, w, side, k->s, dy, dphi, dz, zone), np = 0, main = -1;
   for (int i = 0; i < nz; i++) {
@@ -429,9 +440,10 @@ void fe_contactWheelStrips(const feContact *c, int w, int side, const feWheelset
 }
 
 /* both wheels of wheelset w at (q, v) on rails at rs (2 x 6, NULL: rigid): force on the wheelset,
-   reactions on the rail masses rf (2 x 3), outputs, and what limits its step */
-static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const double *q, const double *v,
-                                  const double *rs, double force[6], double rf[6]) {
+   reactions on the rail masses rf (2 x 3), outputs, and what limits its step in st (written in
+   place: the struct is 1.2 kB, and without rail masses its rail blocks stay unset) */
+static void wheelset_contact(const feModel *m, feData *d, int w, const double *q, const double *v,
+                             const double *rs, double force[6], double rf[6], Stiffness *st) {
   const feContact *c = d->run.contact;
   int b = m->wheelset_body[w];
   feWheelsetKin k = { .q = q, .v = v, .V = d->speed, .r0 = m->body_r0[b],
@@ -454,12 +466,17 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
       k.rail_rate[side][1] += r[4];
       k.rail_roll[side] = r[2];
     }
-  Stiffness st;
-  memset(&st, 0, sizeof(st));
+  if (c->kind == FE_CONTACT_MULTIHERTZ) {   // the roll's cosine and sine, once for both wheels
+    k.has_cs = 1;
+    k.cphi = cos(q[3]);
+    k.sphi = sin(q[3]);
+  }
+  memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
+  st->kn_side[0] = st->kn_side[1] = 0;
   memset(force, 0, 6 * sizeof(double));
   for (int side = 0; side < 2; side++) {
     feWheelResult r;
-    wheel_contact(c, w, side, &k, &r, &st, NULL);
+    wheel_contact(c, w, side, &k, &r, st, NULL);
     for (int j = 0; j < 6; j++) force[j] += r.force[j];
     if (rs) {
       rf[3 * side] = -r.force[1];
@@ -471,7 +488,6 @@ static Stiffness wheelset_contact(const feModel *m, feData *d, int w, const doub
     }
     memcpy(d->wheel_out + FE_NWOUT * (2 * w + side), r.out, sizeof(r.out));
   }
-  return st;
 }
 
 /* omega of the stiffest rail mode under a wheel: support and contact together */
@@ -494,7 +510,8 @@ int fe_contactStiffDamping(const feModel *m, int adr, const double C[36], double
 
 void fe_contactWheelset(const feModel *m, feData *d, int w, const double *q, const double *v,
                         const double *rs, double force[6], double rf[6], double C[36]) {
-  Stiffness st = wheelset_contact(m, d, w, q, v, rs, force, rf);
+  Stiffness st;
+  wheelset_contact(m, d, w, q, v, rs, force, rf, &st);
   if (C) memcpy(C, st.C, sizeof(st.C));
 }
 
@@ -510,7 +527,8 @@ void fe_contactForces(const feModel *m, feData *d) {
       memcpy(d->ws_rail + 8 * w + 4, rate, sizeof(rate));
     }
     const double *rs = d->run.contact->rail.on ? d->rail_state + 12 * w : NULL;
-    Stiffness st = wheelset_contact(m, d, w, d->qpos + adr, d->qvel + adr, rs, f, d->rail_frc + 6 * w);
+    Stiffness st;
+    wheelset_contact(m, d, w, d->qpos + adr, d->qvel + adr, rs, f, d->rail_frc + 6 * w, &st);
     for (int j = 0; j < 6; j++) d->qfrc[adr + j] += f[j];
     memcpy(d->ws_cdamp + 36 * w, st.C, sizeof(st.C));
     memcpy(d->ws_kcont + 36 * w, st.K, sizeof(st.K));

@@ -4,6 +4,7 @@
 #include "contact_geometry.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -275,12 +276,17 @@ void fe_wheelrailGaps(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* ---------------------------------------------------------------- rigid wheelset */
 
+void fe_wheelrailPoseCS(const feWheelRail *g, int side, double y, double z, double phi, double cphi,
+                        double sphi, double *dy, double *dz, double *dphi) {
+  double sg = side ? -1 : 1, rbar = 0.5 * (g->r0[0] + g->r0[1]), yt = g->y_tape[side], r0 = g->r0[side];
+  *dy = y + sg * yt * cphi + r0 * sphi - sg * yt;
+  *dz = z + rbar + sg * yt * sphi - r0 * cphi;
+  *dphi = phi;
+}
+
 void fe_wheelrailPose(const feWheelRail *g, int side, double y, double z, double phi,
                        double *dy, double *dz, double *dphi) {
-  double sg = side ? -1 : 1, rbar = 0.5 * (g->r0[0] + g->r0[1]), yt = g->y_tape[side], r0 = g->r0[side];
-  *dy = y + sg * yt * cos(phi) + r0 * sin(phi) - sg * yt;
-  *dz = z + rbar + sg * yt * sin(phi) - r0 * cos(phi);
-  *dphi = phi;
+  fe_wheelrailPoseCS(g, side, y, z, phi, cos(phi), sin(phi), dy, dz, dphi);
 }
 
 /* lowest gap of one wheel with the wheelset at (y, z = 0, phi), plus its dz: the wheelset must move
@@ -463,12 +469,33 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
    two zones that split one region carry together about what one zone would */
 static double load_measure(double p) { return p * sqrt(p); }
 
+/* max and min of two finite numbers, inlined (fmax, fmin are library calls at -O2) */
+static double max2(double a, double b) { return a > b ? a : b; }
+static double min2(double a, double b) { return a < b ? a : b; }
+
+/* cube root of x >= 0 to round-off (within 2 ulp of cbrt, a third of its cost): a first guess from
+   the exponent bits (Kahan's constant, 5 % off), refined by three Halley steps (cubic convergence:
+   5e-2, 1e-4, 1e-12, round-off); cbrt itself for 0, subnormals, inf and NaN */
+static double cube_root(double x) {
+  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
+  uint64_t i;
+  memcpy(&i, &x, sizeof i);
+  i = i / 3 + 0x2a9f7893782da1ceULL;
+  double y;
+  memcpy(&y, &i, sizeof y);
+  for (int it = 0; it < 3; it++) {
+    double y3 = y * y * y;
+    y *= (y3 + 2 * x) / (2 * y3 + x);
+  }
+  return y;
+}
+
 static double indentation(const feZone *z, double pen) {
-  double d1 = z->depth, d2 = fmax(z->depth2, d1);
+  double d1 = z->depth, d2 = max2(z->depth2, d1);
   if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
-  double x1 = load_measure(d1), x2 = load_measure(fmin(pen, d2));
-  double x = x1 + z->share * (x2 - x1 + z->share2 * (load_measure(fmax(pen, d2)) - load_measure(d2)));
-  double c = cbrt(x);
+  double x1 = load_measure(d1), x2 = load_measure(min2(pen, d2));
+  double x = x1 + z->share * (x2 - x1 + z->share2 * (pen > d2 ? load_measure(pen) - load_measure(d2) : 0.0));
+  double c = cube_root(x);
   return z->weight * c * c;
 }
 
@@ -554,15 +581,16 @@ static int mix(const unsigned char *zmap, int ng, const feZone *const list[4], c
   for (int q = 0; q < ng; q++) {
     feZone *z = &out[m];
     double sum = 0;
+#define ZERO(f) z->f = 0;
+    ZONE_FIELDS(ZERO)     /* 0 + w f is w f exactly: no branch on the first member */
+#undef ZERO
     for (int l = 0; l < 4; l++) {
       int k = zmap[4 * q + l];
       if (!k || !(w[l] > 0)) continue;
       const feZone *a = &list[l][k - 1];
       double wz = w[l] * a->weight;
-#define FIRST(f) z->f = wz * a->f;
 #define ACCUMULATE(f) z->f += wz * a->f;
-      if (sum == 0) { ZONE_FIELDS(FIRST) } else { ZONE_FIELDS(ACCUMULATE) }
-#undef FIRST
+      ZONE_FIELDS(ACCUMULATE)
 #undef ACCUMULATE
       sum += wz;
     }
