@@ -382,21 +382,51 @@ static void cone_wheel(const feContact *c, int w, int side, const feWheelsetKin 
   }
 }
 
-/* a pre-computed table: one zone at the tabulated contact point, the multi-Hertzian normal and
-   tangential problems on it; the wheelset's shift against the mean of its two rails */
+/* a pre-computed table's zone given by its semi-axes: the Hertz problem E* A, E* B they give, in
+   series with the serial stiffness (as normal_problem for the curvatures) */
+static int table_semi_axes(const feContact *c, const feTableZone *t, Patch *p) {
+  double sd = sin(t->zone.delta), cd = cos(t->zone.delta), dn = t->zone.pen * cd;
+  feHertz h1;
+  if (!(dn > 0) || fe_hertzApproachTab(&c->hertz, t->EA / c->Estar, t->EB / c->Estar, c->Estar, 1.0, &h1) != FE_HERTZ_OK)
+    return 0;
+  double x = series_approach(h1.N, c->k_serial, dn), sx = sqrt(x);
+  if (!(x > 0)) return 0;
+  *p = (Patch){ .N = c->k_serial * (dn - x), .a = h1.a * sx, .b = h1.b * sx, .delta = t->zone.delta, .sd = sd,
+                .cd = cd, .yc = t->yc, .r = t->zone.r, .u_rail = t->zone.u_rail, .s_wheel = t->zone.s_wheel,
+                .kn = 1 / (1 / c->k_serial + 1 / (1.5 * h1.N * sx)) };
+  p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
+  return 1;
+}
+
+/* a pre-computed table: each zone of the wheel at its tabulated point (curvatures or semi-axes, the
+   table's creep coefficients where given), the multi-Hertzian normal and tangential problems on it;
+   the wheelset's shift against the mean of its two rails */
 static void table_wheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                         Stiffness *st) {
-  feZone zone;
-  Patch p;
-  double yc, y = k->q[1] - 0.5 * (k->rail[0][0] + k->rail[1][0]);
-  if (!fe_contactTableZone(c->table[w], side, y, k->q[2] - k->rail[side][1], k->q[3] - k->rail_roll[side], &yc, &zone) ||
-      !normal_problem(c, &zone, yc, &p))
-    return;
-  r->out[FE_W_URAIL] = zone.u_rail;
-  r->out[FE_W_SWHEEL] = zone.s_wheel;
-  r->out[FE_W_PEN] = zone.pen;
-  r->out[FE_W_NZONE] = 1;
-  patch_forces(c, &p, side, k, r, st, 1);
+  feTableZone tz[FE_CT_MAXZONE];
+  feKalkerCoef kc[FE_CT_MAXZONE];
+  Patch patch[FE_CT_MAXZONE];
+  double y = k->q[1] - 0.5 * (k->rail[0][0] + k->rail[1][0]);
+  int nz = fe_contactTableZones(c->table[w], side, y, k->q[2] - k->rail[side][1], k->q[3] - k->rail_roll[side], tz);
+  int np = 0, main = -1;
+  for (int i = 0; i < nz; i++) {
+    Patch *p = &patch[np];
+    if (!(tz[i].zone.pen > 0)) continue;
+    if (!(tz[i].EA > 0 ? table_semi_axes(c, &tz[i], p) : normal_problem(c, &tz[i].zone, tz[i].yc, p))) continue;
+    if (tz[i].c[0] > 0) {
+      kc[np] = (feKalkerCoef){ tz[i].c[0], tz[i].c[1], tz[i].c[2], tz[i].c[3] };
+      p->kalker = &kc[np];
+    }
+    if (main < 0 || p->N > patch[main].N) {
+      main = np;
+      r->out[FE_W_URAIL] = tz[i].zone.u_rail;
+      r->out[FE_W_SWHEEL] = tz[i].zone.s_wheel;
+      r->out[FE_W_PEN] = tz[i].zone.pen;
+    }
+    np++;
+  }
+  for (int i = 0; i < np; i++) patch_forces(c, &patch[i], side, k, r, st, i == main);
+  r->out[FE_W_NZONE] = np;
 }
 
 /* one wheel of any model, outputs finished; what limits the step added to st */

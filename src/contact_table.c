@@ -7,14 +7,24 @@
 #include <string.h>
 
 #include "contact_table.h"
+#include "contact_hertz.h"
 #include "error.h"
 
-const char *const fe_contact_table_columns[FE_CT_NCOL] = {
-  "y", "z", "phi", "r_L", "r_R", "delta_L", "delta_R", "yc_L", "yc_R", "kw_L", "kr_L", "kw_R", "kr_R",
-  "u_L", "u_R", "s_L", "s_R"
+const char *const fe_contact_table_quantities[FE_CQ_NQ] = {
+  "r", "delta", "yc", "kw", "kr", "u", "s", "gap", "a", "b", "N", "c11", "c22", "c23", "c33",
+  "depth", "share", "depth2", "share2", "weight"
 };
 
-#define MAXFIELD 64
+const char *fe_contactTableColumnName(int k, char *buf, size_t len) {
+  static const char *const global[FE_CT_NGLOBAL] = { "y", "z", "phi" };
+  if (k < FE_CT_NGLOBAL) { snprintf(buf, len, "%s", global[k]); return buf; }
+  int zq = k - FE_CT_NGLOBAL, zone = zq / (2 * FE_CQ_NQ), side = (zq / FE_CQ_NQ) % 2, q = zq % FE_CQ_NQ;
+  if (zone) snprintf(buf, len, "%s_%s%d", fe_contact_table_quantities[q], side ? "R" : "L", zone + 1);
+  else snprintf(buf, len, "%s_%s", fe_contact_table_quantities[q], side ? "R" : "L");
+  return buf;
+}
+
+#define MAXFIELD FE_CT_NCOL
 
 /* splits a line at commas and blanks into at most MAXFIELD fields (the line is changed); -1: too many */
 static int split(char *line, char **field) {
@@ -46,41 +56,101 @@ static int blank(const char *s) {
   return 1;
 }
 
+/* the zone columns a wheel's zone needs once any of its columns is given: FE_ERROR naming the missing one */
+static int check_zone_columns(const unsigned char *seen, int zone, int side, const char *name, int line,
+                              char *err, size_t errlen) {
+  char buf[32];
+  const unsigned char *s = seen + FE_CT_COL(zone, side, 0);
+  int semi = s[FE_CQ_A] || s[FE_CQ_B] || s[FE_CQ_N], creep = 0;
+  int need[FE_CQ_NQ] = { [FE_CQ_R] = 1, [FE_CQ_DELTA] = 1, [FE_CQ_YC] = 1, [FE_CQ_KW] = !semi, [FE_CQ_KR] = !semi,
+                         [FE_CQ_GAP] = zone > 0, [FE_CQ_A] = semi, [FE_CQ_B] = semi, [FE_CQ_N] = semi };
+  for (int q = FE_CQ_C11; q <= FE_CQ_C33; q++) creep |= s[q];
+  for (int q = FE_CQ_C11; q <= FE_CQ_C33; q++) need[q] = creep;
+  int saddle = s[FE_CQ_DEPTH] || s[FE_CQ_SHARE] || s[FE_CQ_DEPTH2] || s[FE_CQ_SHARE2] || s[FE_CQ_WEIGHT];
+  for (int q = FE_CQ_DEPTH; q <= FE_CQ_WEIGHT; q++) need[q] = saddle;
+  for (int q = 0; q < FE_CQ_NQ; q++)
+    if (need[q] && !s[q])
+      return fe_fail(FE_ERROR, err, errlen, "%s:%d: the header has no column '%s'%s", name, line,
+                     fe_contactTableColumnName(FE_CT_COL(zone, side, q), buf, sizeof(buf)),
+                     q == FE_CQ_GAP ? " (a second or further zone needs its gap)" :
+                     q >= FE_CQ_A && q <= FE_CQ_N ? " (semi-axes need a, b and the load N)" :
+                     q >= FE_CQ_DEPTH ? " (saddles come as depth, share, depth2, share2, weight)" :
+                     q >= FE_CQ_C11 ? " (creep coefficients come as c11, c22, c23, c33)" : "");
+  return FE_OK;
+}
+
+static int zone_given(const unsigned char *seen, int zone, int side) {
+  for (int q = 0; q < FE_CQ_NQ; q++) if (seen[FE_CT_COL(zone, side, q)]) return 1;
+  return 0;
+}
+
 /* the column of each header field (-1 none); FE_ERROR naming an unknown, repeated or missing one */
-static int read_header(char **field, int nf, int *colof, const char *name, int line, char *err, size_t errlen) {
-  int seen[FE_CT_NCOL] = { 0 };
+static int read_header(char **field, int nf, int *colof, feContactTable *t, const char *name, int line,
+                       char *err, size_t errlen) {
+  unsigned char seen[FE_CT_NCOL] = { 0 };
+  char buf[32];
   for (int i = 0; i < nf; i++) {
     colof[i] = -1;
-    for (int k = 0; k < FE_CT_NCOL; k++) if (!strcmp(field[i], fe_contact_table_columns[k])) colof[i] = k;
+    for (int k = 0; k < FE_CT_NCOL && colof[i] < 0; k++)
+      if (!strcmp(field[i], fe_contactTableColumnName(k, buf, sizeof(buf)))) colof[i] = k;
     if (colof[i] < 0)
-      return fe_fail(FE_ERROR, err, errlen, "%s:%d: unknown column '%s' (expected y, z, phi, r_L, r_R, delta_L, "
-                     "delta_R, yc_L, yc_R, kw_L, kr_L, kw_R, kr_R, and optionally u_L, u_R, s_L, s_R)", name, line, field[i]);
+      return fe_fail(FE_ERROR, err, errlen, "%s:%d: unknown column '%s' (expected y, z, phi, and per wheel (_L, _R) r, "
+                     "delta, yc, kw, kr, optionally u, s, gap, a, b, N, c11, c22, c23, c33; a further zone's "
+                     "with its number, r_L2 ... up to %d)", name, line, field[i], FE_CT_MAXZONE);
     if (seen[colof[i]]++) return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' given twice", name, line, field[i]);
   }
-  for (int k = 0; k < FE_CT_NREQUIRED; k++)
+  for (int k = 0; k < FE_CT_NGLOBAL; k++)
     if (!seen[k]) return fe_fail(FE_ERROR, err, errlen, "%s:%d: the header has no column '%s'", name, line,
-                                 fe_contact_table_columns[k]);
+                                 fe_contactTableColumnName(k, buf, sizeof(buf)));
+  for (int side = 0; side < 2; side++) {
+    t->nzone[side] = 0;
+    for (int zone = 0; zone < FE_CT_MAXZONE; zone++) {
+      if (zone > 0 && !zone_given(seen, zone, side)) continue;
+      if (zone > t->nzone[side])
+        return fe_fail(FE_ERROR, err, errlen, "%s:%d: zone %d of the %s wheel given without zone %d", name, line,
+                       zone + 1, side ? "right" : "left", zone);
+      if (check_zone_columns(seen, zone, side, name, line, err, errlen) != FE_OK) return FE_ERROR;
+      const unsigned char *s = seen + FE_CT_COL(zone, side, 0);
+      t->semi_axes[zone][side] = s[FE_CQ_A];
+      t->creep[zone][side] = s[FE_CQ_C11];
+      t->nzone[side] = zone + 1;
+    }
+  }
+  memcpy(t->has, seen, sizeof(seen));
   return FE_OK;
 }
 
 /* a value out of its range: the message names line and column */
 static int check_value(int k, double v, double prev_y, int row, const char *name, int line, char *err, size_t errlen) {
-  const char *col = fe_contact_table_columns[k];
+  char col[32];
+  fe_contactTableColumnName(k, col, sizeof(col));
   if (k == FE_CT_Y && row > 0 && !(v > prev_y))
     return fe_fail(FE_ERROR, err, errlen, "%s:%d: column 'y' must increase, got %g after %g", name, line, v, prev_y);
-  if ((k == FE_CT_R_L || k == FE_CT_R_R) && !(v > 0))
+  if (k < FE_CT_NGLOBAL) return FE_OK;
+  int q = (k - FE_CT_NGLOBAL) % FE_CQ_NQ, side = ((k - FE_CT_NGLOBAL) / FE_CQ_NQ) % 2;
+  if (q == FE_CQ_R && !(v > 0))
     return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a rolling radius > 0 [m], got %g", name, line, col, v);
-  if ((k == FE_CT_DELTA_L || k == FE_CT_DELTA_R) && !(fabs(v) < 1.5))
+  if (q == FE_CQ_DELTA && !(fabs(v) < 1.5))
     return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a contact angle within +-1.5 rad, got %g",
                    name, line, col, v);
-  if ((k == FE_CT_YC_L && !(v > 0)) || (k == FE_CT_YC_R && !(v < 0)))
+  if (q == FE_CQ_YC && !(side ? v < 0 : v > 0))
     return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be %s [m] (+ left of the wheelset centre), got %g",
-                   name, line, col, k == FE_CT_YC_L ? "> 0" : "< 0", v);
+                   name, line, col, side ? "< 0" : "> 0", v);
+  if ((q == FE_CQ_A || q == FE_CQ_B) && !(v > 0))
+    return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a semi-axis > 0 [m], got %g", name, line, col, v);
+  if (q == FE_CQ_N && !(v > 0))
+    return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a normal load > 0 [N], got %g", name, line, col, v);
+  if ((q == FE_CQ_SHARE || q == FE_CQ_SHARE2 || q == FE_CQ_WEIGHT) && !(v >= 0 && v <= 1))
+    return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a share within [0, 1], got %g", name, line, col, v);
+  if ((q == FE_CQ_DEPTH || q == FE_CQ_DEPTH2) && !(v >= 0))
+    return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a depth >= 0 [m], got %g", name, line, col, v);
+  if ((q == FE_CQ_C11 || q == FE_CQ_C22 || q == FE_CQ_C33) && !(v > 0))
+    return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s' must be a creep coefficient > 0, got %g", name, line, col, v);
   return FE_OK;
 }
 
 static int parse_rows(const char *text, const char *name, feContactTable *t, char *err, size_t errlen) {
-  char buf[4096], *field[MAXFIELD];
+  char buf[16384], *field[MAXFIELD], col[32];
   int colof[MAXFIELD], nf = 0, line = 0, too_long, header = 0, row = 0;
   double prev_y = 0, y = 0;
   const char *p = text;
@@ -90,7 +160,7 @@ static int parse_rows(const char *text, const char *name, feContactTable *t, cha
     int n = split(buf, field);
     if (n < 0) return fe_fail(FE_ERROR, err, errlen, "%s:%d: more than %d fields", name, line, MAXFIELD);
     if (!header) {
-      if (read_header(field, n, colof, name, line, err, errlen) != FE_OK) return FE_ERROR;
+      if (read_header(field, n, colof, t, name, line, err, errlen) != FE_OK) return FE_ERROR;
       nf = n;
       header = 1;
       continue;
@@ -102,7 +172,7 @@ static int parse_rows(const char *text, const char *name, feContactTable *t, cha
       double v = strtod(field[i], &end);
       if (*end || end == field[i] || !isfinite(v) || errno == ERANGE)
         return fe_fail(FE_ERROR, err, errlen, "%s:%d: column '%s': '%s' is not a finite number", name, line,
-                       fe_contact_table_columns[colof[i]], field[i]);
+                       fe_contactTableColumnName(colof[i], col, sizeof(col)), field[i]);
       if (check_value(colof[i], v, prev_y, row, name, line, err, errlen) != FE_OK) return FE_ERROR;
       if (colof[i] == FE_CT_Y) y = v;
       if (t->buffer) t->col[colof[i]][row] = v;
@@ -116,14 +186,41 @@ static int parse_rows(const char *text, const char *name, feContactTable *t, cha
   return FE_OK;
 }
 
+/* E* A and E* B of the Hertz problem whose ellipse at load N has semi-axes a (rolling) and b:
+   the axis ratio gives the curvature ratio, c = sqrt(a b) = (E(k)/sqrt(g))^(1/3) (3N / (2 pi E* (A+B)))^(1/3)
+   their sum (Johnson, Contact Mechanics, 1985, section 4.2) */
+static void hertz_from_semi_axes(double a, double b, double N, double *EA, double *EB) {
+  double g = fmin(a, b) / fmax(a, b), E, c3 = pow(a * b, 1.5);
+  fe_ellipKebd(g, NULL, &E, NULL, NULL);
+  double sum = E / sqrt(g) * 3 * N / (2 * M_PI * c3), ratio = fe_hertzRatio(g);   // min(A,B)/max(A,B)
+  double lo = sum * ratio / (1 + ratio), hi = sum / (1 + ratio);
+  *EA = a >= b ? lo : hi;     // the longer axis lies along the smaller curvature
+  *EB = a >= b ? hi : lo;
+}
+
 int fe_contactTableParse(const char *text, const char *name, feContactTable *t, char *err, size_t errlen) {
   memset(t, 0, sizeof(*t));
   if (parse_rows(text, name, t, err, errlen) != FE_OK) return FE_ERROR;   // counts and checks
-  int n = t->n;
-  t->buffer = calloc((size_t)n * FE_CT_NCOL, sizeof(double));
+  int n = t->n, ncol = 1;   // column 0 of the buffer: zeros, for every column absent
+  for (int k = 0; k < FE_CT_NCOL; k++) ncol += t->has[k];
+  for (int z = 0; z < FE_CT_MAXZONE; z++) ncol += 2 * (t->semi_axes[z][0] + t->semi_axes[z][1]);
+  t->buffer = calloc((size_t)n * (size_t)ncol, sizeof(double));
   if (!t->buffer) return fe_fail(FE_ERROR, err, errlen, "%s: out of memory", name);
-  for (int k = 0; k < FE_CT_NCOL; k++) t->col[k] = t->buffer + (size_t)k * (size_t)n;
+  double *next = t->buffer + n;
+  for (int k = 0; k < FE_CT_NCOL; k++) {
+    t->col[k] = t->has[k] ? next : t->buffer;
+    if (t->has[k]) next += n;
+  }
   if (parse_rows(text, name, t, err, errlen) != FE_OK) { fe_contactTableFree(t); return FE_ERROR; }
+  for (int z = 0; z < FE_CT_MAXZONE; z++)
+    for (int side = 0; side < 2; side++) {
+      if (!t->semi_axes[z][side]) continue;
+      double **c = t->col + FE_CT_COL(z, side, 0);
+      c[FE_CQ_KW] = next;               // E* A and E* B in place of the curvatures
+      c[FE_CQ_KR] = next + n;
+      next += 2 * n;
+      for (int i = 0; i < n; i++) hertz_from_semi_axes(c[FE_CQ_A][i], c[FE_CQ_B][i], c[FE_CQ_N][i], &c[FE_CQ_KW][i], &c[FE_CQ_KR][i]);
+    }
   return FE_OK;
 }
 
@@ -159,8 +256,11 @@ void fe_contactTableFree(feContactTable *t) {
   memset(t, 0, sizeof(*t));
 }
 
-int fe_contactTableZone(const feContactTable *t, int side, double y, double z, double phi, double *yc,
-                        feZone *zone) {
+int fe_contactTableCovers(const feContactTable *t, double y) {
+  return y >= t->col[FE_CT_Y][0] && y <= t->col[FE_CT_Y][t->n - 1];
+}
+
+int fe_contactTableZones(const feContactTable *t, int side, double y, double z, double phi, feTableZone *zone) {
   const double *Y = t->col[FE_CT_Y];
   int lo = 0, hi = t->n - 1;
   double w = 0;
@@ -174,12 +274,76 @@ int fe_contactTableZone(const feContactTable *t, int side, double y, double z, d
     w = (y - Y[lo]) / (Y[hi] - Y[lo]);
   }
 #define AT(k) (t->col[k][lo] + w * (t->col[k][hi] - t->col[k][lo]))
-  int r = side ? 1 : 0;
-  *yc = AT(FE_CT_YC_L + r);
-  double pen = (AT(FE_CT_Z) - z) + *yc * (AT(FE_CT_PHI) - phi);
-  *zone = (feZone){ .pen = pen, .gap = -pen, .u_rail = AT(FE_CT_U_L + r), .s_wheel = AT(FE_CT_S_L + r),
-                    .delta = AT(FE_CT_DELTA_L + r), .r = AT(FE_CT_R_L + r), .k_wheel = AT(FE_CT_KW_L + 2 * r),
-                    .k_rail = AT(FE_CT_KR_L + 2 * r), .share = 1, .share2 = 1, .weight = 1 };
+  double dz = AT(FE_CT_Z) - z, dphi = AT(FE_CT_PHI) - phi;
+  for (int i = 0; i < t->nzone[side]; i++) {
+    int k0 = FE_CT_COL(i, side, 0);
+    feTableZone *o = &zone[i];
+    o->yc = AT(k0 + FE_CQ_YC);
+    // rolled by -dphi about its centre, the wheel's point at (yc, -r) moves up by yc dphi and sideways
+    // by r dphi along a surface tilted by delta: the vertical approach (yc - sg r tan delta) dphi
+    double sg = side ? -1 : 1, delta = AT(k0 + FE_CQ_DELTA), r = AT(k0 + FE_CQ_R);
+    double pen = dz + (o->yc - sg * r * tan(delta)) * dphi - AT(k0 + FE_CQ_GAP);
+    o->zone = (feZone){ .pen = pen, .gap = -pen, .u_rail = AT(k0 + FE_CQ_U), .s_wheel = AT(k0 + FE_CQ_S),
+                        .delta = AT(k0 + FE_CQ_DELTA), .r = AT(k0 + FE_CQ_R), .k_wheel = AT(k0 + FE_CQ_KW),
+                        .k_rail = AT(k0 + FE_CQ_KR), .share = 1, .share2 = 1, .weight = 1 };
+    if (t->has[k0 + FE_CQ_SHARE]) {      // beyond a saddle the zone takes its share, as in the zone tables
+      o->zone.depth = AT(k0 + FE_CQ_DEPTH);
+      o->zone.share = AT(k0 + FE_CQ_SHARE);
+      o->zone.depth2 = AT(k0 + FE_CQ_DEPTH2);
+      o->zone.share2 = AT(k0 + FE_CQ_SHARE2);
+      o->zone.weight = AT(k0 + FE_CQ_WEIGHT);
+      if (pen > 0) o->zone.pen = fe_zoneIndentation(&o->zone);
+    }
+    o->EA = o->EB = 0;
+    if (t->semi_axes[i][side]) {
+      o->EA = o->zone.k_wheel;
+      o->EB = o->zone.k_rail;
+      o->zone.k_wheel = o->zone.k_rail = 0;
+    }
+    o->c[0] = 0;
+    if (t->creep[i][side])
+      for (int q = 0; q < 4; q++) o->c[q] = AT(k0 + FE_CQ_C11 + q);
+  }
 #undef AT
-  return pen > 0;
+  return t->nzone[side];
+}
+
+int fe_contactTableZone(const feContactTable *t, int side, double y, double z, double phi, double *yc,
+                        feZone *zone) {
+  feTableZone all[FE_CT_MAXZONE];
+  fe_contactTableZones(t, side, y, z, phi, all);
+  *yc = all[0].yc;
+  *zone = all[0].zone;
+  return zone->pen > 0;
+}
+
+/* zones sorted by their position on the rail */
+static void sort_by_rail(feZone *z, int n) {
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && z[j].u_rail < z[j - 1].u_rail; j--) { feZone s = z[j]; z[j] = z[j - 1]; z[j - 1] = s; }
+}
+
+int fe_contactTableSample(const feWheelRail *g, double y, double *z, double *phi, feTableZone zone[2][FE_CT_MAXZONE],
+                          int nzone[2]) {
+  feRigid rig;
+  if (fe_wheelrailRigidSolve(g, y, &rig) != 0) return FE_ERROR;
+  *z = rig.z;
+  *phi = rig.phi;
+  for (int side = 0; side < 2; side++) {
+    double sg = side ? -1 : 1, dy, dz, dphi;
+    feZone all[FE_MAXBLEND];
+    fe_wheelrailPose(g, side, y, rig.z, rig.phi, &dy, &dz, &dphi);
+    int n = fe_wheelrailZonesAll(g, side, dy, dphi, all);
+    while (n > FE_CT_MAXZONE) {          // the highest gaps dropped
+      int worst = 0;
+      for (int i = 1; i < n; i++) if (all[i].gap > all[worst].gap) worst = i;
+      all[worst] = all[--n];
+    }
+    sort_by_rail(all, n);
+    for (int i = 0; i < n; i++)
+      zone[side][i] = (feTableZone){ .zone = all[i], .yc = sg * (g->y_tape[side] + all[i].s_wheel) };
+    for (int i = 0; i < n; i++) zone[side][i].zone.gap = all[i].gap + dz;   // against the wheelset's position
+    nzone[side] = n;
+  }
+  return FE_OK;
 }

@@ -109,7 +109,7 @@ function T.table_from_the_geometry_runs_as_the_geometry(t)
   local rail, wheel = ferro.profile.uic60 { incline = 1 / 40 }, ferro.profile.s1002()
   local track = ferro.track { gauge = 1.435, rail = rail, ferro.straight { length = 1e4 } }
   local file = t.tmpdir .. "/s1002_60e1.tab"
-  ferro.contact_table.write(ferro.contact_geometry { wheel = wheel, rail = rail }, file, { y_max = 0.01 })
+  ferro.contact_table.write(ferro.contact_geometry { wheel = wheel, rail = rail }, file, { y_max = 0.01, dy = DY or 1e-4 })
   local tab = ferro.contact_table.read(file)
   t.equal(#tab:column("y"), 201, "201 rows from -10 to 10 mm")
   local mh, mh_sim = trace(lone(wheel, "multi-hertz", nil, track), "multi-hertz", nil, track, 0.002, 60)
@@ -130,7 +130,7 @@ function T.malformed_tables_are_refused_at_their_line(t)
   local ok_row = "0 0 0 0.46 0.46 0.03 0.03 0.75 -0.75 0 3.3 0 3.3"
   local function parse(text) return function() ferro.contact_table.parse(text, "t.tab") end end
   t.check_error(parse("# c\n" .. COLS .. " Q\n"), "t.tab:2: unknown column 'Q'", "unknown column", true)
-  t.check_error(parse("y z phi r_L\n"), "t.tab:1: the header has no column 'r_R'", "missing column", true)
+  t.check_error(parse("y z phi r_L\n"), "t.tab:1: the header has no column 'delta_L'", "missing column", true)
   t.check_error(parse(COLS .. "\n" .. ok_row .. "\n\n0.001 0 0 0.46 abc 0.03 0.03 0.75 -0.75 0 3.3 0 3.3\n"),
                 "t.tab:4: column 'r_R': 'abc' is not a finite number", "not a number, line 4", true)
   t.check_error(parse(COLS .. "\n" .. ok_row .. "\n" .. ok_row .. "\n"), "t.tab:3: column 'y' must increase", "y not increasing", true)
