@@ -429,6 +429,21 @@ static void table_wheel(const feContact *c, int w, int side, const feWheelsetKin
   r->out[FE_W_NZONE] = np;
 }
 
+int fe_contactTableRange(const feModel *m, feData *d) {
+  const feContact *c = d->run.contact;
+  for (int w = 0; w < m->nwheelset; w++) {
+    const feContactTable *t = c->table[w];
+    const double *q = d->qpos + m->body_dofadr[m->wheelset_body[w]], *rail = d->ws_rail + 8 * w;
+    double y = q[1] - 0.5 * (rail[0] + rail[2]);
+    if (fe_contactTableCovers(t, y)) continue;
+    return fe_fail(FE_OFF_TRACK, d->message, sizeof(d->message),
+                   "left its contact table at t = %.6g s, s = %.6g m: wheelset %s at a lateral shift of %.6g mm, "
+                   "the table covers %.6g to %.6g mm", d->time, d->run.s_start + d->dist,
+                   fe_bodyName(m, m->wheelset_body[w]), 1e3 * y, 1e3 * t->col[FE_CT_Y][0], 1e3 * t->col[FE_CT_Y][t->n - 1]);
+  }
+  return FE_OK;
+}
+
 /* one wheel of any model, outputs finished; what limits the step added to st */
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                           Stiffness *st, feStripsWheel *sw) {

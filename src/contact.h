@@ -169,4 +169,8 @@ void fe_contactWheelset(const feModel *m, feData *d, int w, const double *q, con
 // on some DOF (the step then integrates it linearly implicitly)
 int fe_contactStiffDamping(const feModel *m, int adr, const double C[36], double h);
 
+// with contact tables (FE_CONTACT_TABLE): FE_OFF_TRACK with d->message when a wheelset's lateral shift
+// lies beyond its table's range (the table is not extrapolated), else FE_OK
+int fe_contactTableRange(const struct feModel *m, struct feData *d);
+
 #endif

@@ -260,7 +260,8 @@ int fe_contactTableCovers(const feContactTable *t, double y) {
   return y >= t->col[FE_CT_Y][0] && y <= t->col[FE_CT_Y][t->n - 1];
 }
 
-int fe_contactTableZones(const feContactTable *t, int side, double y, double z, double phi, feTableZone *zone) {
+/* the rows around y and the weight of the upper one (the end rows held beyond the table) */
+static void locate(const feContactTable *t, double y, int *lo_, int *hi_, double *w_) {
   const double *Y = t->col[FE_CT_Y];
   int lo = 0, hi = t->n - 1;
   double w = 0;
@@ -273,16 +274,31 @@ int fe_contactTableZones(const feContactTable *t, int side, double y, double z, 
     }
     w = (y - Y[lo]) / (Y[hi] - Y[lo]);
   }
-#define AT(k) (t->col[k][lo] + w * (t->col[k][hi] - t->col[k][lo]))
+  *lo_ = lo, *hi_ = hi, *w_ = w;
+}
+
+static double at(const feContactTable *t, int k, int lo, int hi, double w) {
+  return t->col[k][lo] + w * (t->col[k][hi] - t->col[k][lo]);
+}
+
+int fe_contactTableZones(const feContactTable *t, int side, double y, double z, double phi, feTableZone *zone) {
+  int lo, hi;
+  double w;
+  // a wheelset rolled off its tabulated roll puts its wheel where the table's wheelset at Y stands
+  // when Y + r phi_t(Y) = y + r phi (r the height of the axle above the contact): the row looked up
+  locate(t, y, &lo, &hi, &w);
+  double r1 = at(t, FE_CT_COL(0, side, FE_CQ_R), lo, hi, w), ys = y;
+  for (int it = 0; it < 2; it++) {
+    ys = y + r1 * (phi - at(t, FE_CT_PHI, lo, hi, w));
+    locate(t, ys, &lo, &hi, &w);
+  }
+#define AT(k) at(t, k, lo, hi, w)
   double dz = AT(FE_CT_Z) - z, dphi = AT(FE_CT_PHI) - phi;
   for (int i = 0; i < t->nzone[side]; i++) {
     int k0 = FE_CT_COL(i, side, 0);
     feTableZone *o = &zone[i];
     o->yc = AT(k0 + FE_CQ_YC);
-    // rolled by -dphi about its centre, the wheel's point at (yc, -r) moves up by yc dphi and sideways
-    // by r dphi along a surface tilted by delta: the vertical approach (yc - sg r tan delta) dphi
-    double sg = side ? -1 : 1, delta = AT(k0 + FE_CQ_DELTA), r = AT(k0 + FE_CQ_R);
-    double pen = dz + (o->yc - sg * r * tan(delta)) * dphi - AT(k0 + FE_CQ_GAP);
+    double pen = dz + o->yc * dphi - AT(k0 + FE_CQ_GAP);
     o->zone = (feZone){ .pen = pen, .gap = -pen, .u_rail = AT(k0 + FE_CQ_U), .s_wheel = AT(k0 + FE_CQ_S),
                         .delta = AT(k0 + FE_CQ_DELTA), .r = AT(k0 + FE_CQ_R), .k_wheel = AT(k0 + FE_CQ_KW),
                         .k_rail = AT(k0 + FE_CQ_KR), .share = 1, .share2 = 1, .weight = 1 };

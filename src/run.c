@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <time.h>
 
+#include "contact.h"
 #include "error.h"
 #include "derail.h"
 #include "envelope.h"
@@ -46,6 +47,10 @@ void fe_runEnds(const feModel *m, int *lead, int *trail) {
 /* FE_OFF_TRACK when the vehicle runs forward with its leading body past the end of the described
    track, or backward with its trailing body before its start; the message says where */
 int fe_runOnTrack(const feModel *m, feData *d, int lead, int trail) {
+  if (d->run.contact && d->run.contact->kind == FE_CONTACT_TABLE) {   // nor beyond a contact table
+    int status = fe_contactTableRange(m, d);
+    if (status != FE_OK) return status;
+  }
   if (!d->run.track_ends || m->nbody < 2) return FE_OK;
   double s = d->run.s_start + d->dist, s_lead = s + m->body_pos[3 * lead], s_trail = s + m->body_pos[3 * trail];
   int past_end = d->speed > 0 && s_lead > d->run.track_s1, past_start = d->speed < 0 && s_trail < d->run.track_s0;

@@ -86,7 +86,7 @@ local function track_zones(rows, side, maxzone)
   return slots
 end
 
--- ferro.contact_table.write(geometry, path, { y_max = 0.01, dy = 1e-4 }): what the multi-Hertzian model
+-- ferro.contact_table.write(geometry, path, { y_max = 0.01, dy = 1e-5 }): what the multi-Hertzian model
 -- of a ferro.contact_geometry uses, at shifts -y_max..y_max in the table format: the rigid position,
 -- and per wheel the zones of its zone tables there, each followed over the shifts by its place on the
 -- rail, with its gap (a zone copied, 1 mm higher, into the rows where it does not exist)
@@ -94,7 +94,7 @@ function M.write(geo, path, t)
   t = t or {}
   util.check_fields(t, WRITE_FIELDS, "contact_table.write")
   local ymax = util.number(t, "y_max", "contact_table.write", { default = 0.01, positive = true, hint = "m" })
-  local dy = util.number(t, "dy", "contact_table.write", { default = 1e-4, positive = true, hint = "m" })
+  local dy = util.number(t, "dy", "contact_table.write", { default = 1e-5, positive = true, hint = "m" })
   local h = geo._h or geo
   local n, rows = math.floor(ymax / dy + 0.5), {}
   for i = -n, n do
