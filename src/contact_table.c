@@ -1,5 +1,6 @@
 /* Contact tables (see contact_table.h): a line reader with line-numbered errors, checks of every
-   value, and the interpolated lookup (binary search, linear between rows). */
+   value (several zones a wheel, semi-axes turned into their Hertz problem), the interpolated lookup
+   (binary search, linear between rows), and the sampling of ferro's own zone tables for a writer. */
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>

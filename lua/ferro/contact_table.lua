@@ -1,6 +1,6 @@
 -- Pre-computed wheel-rail contact tables (doc/contact_mechanics.md, "Contact tables"): read one that
 -- another program wrote, so a vehicle runs on exactly its geometry (contact = "table",
--- contact_options = { table = ... }); or write ferro's own rigid contact solution in the same format.
+-- contact_options = { table = ... }); or write what ferro's multi-Hertzian model uses in the same format.
 local core = require "ferro.core"
 local util = require "ferro.util"
 
