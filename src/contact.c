@@ -334,7 +334,9 @@ static void semihertz_wheel(const feContact *c, int w, int side, const feWheelse
   for (int i = 0; i < np; i++) {
     const feStripPatch *q = &sw->n.patch_[i];
     if (!(q->N > 0) || !(q->b > 0)) continue;
-    Patch p = { .N = q->N, .b = q->b, .a = q->area / (M_PI * q->b), .p0 = q->pmax, .delta = q->delta,
+    // the equivalent ellipse's half-length from its load, N = (2/3) pi a b p0: smooth as strips
+    // enter the patch (its area grows as the square root of the edge strip's penetration)
+    Patch p = { .N = q->N, .b = q->b, .a = 1.5 * q->N / (M_PI * q->b * q->pmax), .p0 = q->pmax, .delta = q->delta,
                 .sd = sin(q->delta), .cd = cos(q->delta), .yc = sg * (g->y_tape[side] + q->s_wheel), .r = q->r,
                 .u_rail = q->u_rail, .s_wheel = q->s_wheel, .kn = 1 / (1 / c->k_serial + 1 / q->kn),
                 .sw = sw, .ip = i, .adh = sw->adh };

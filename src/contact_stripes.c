@@ -17,6 +17,7 @@ double fe_stripsEps(const feHertzTable *t, double A, double B) {
 typedef struct {              // a local maximum of the interpenetration
   int j;                      // its strip
   int lo, hi;                 // strips lo .. hi - 1 belong to it (split at the saddles)
+  double ylo, yhi;            // the saddles' positions either side, parabola vertices (+-HUGE_VAL: none)
   double P;                   // peak penetration (parabola through the three strips) [m]
   double A;                   // longitudinal curvature there (interpolated to the vertex) [1/m]
   double R;                   // reference penetration after the saddle blending [m]
@@ -56,6 +57,7 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
   for (int l = 0; l < nl; l++) {
     lb[l].lo = l ? lb[l - 1].hi : 0;
     lb[l].hi = s->n;
+    lb[l].yhi = HUGE_VAL;
     saddle[l] = -HUGE_VAL;    // between lobe l and l + 1
     if (l + 1 < nl) {
       int m = lb[l].j + 1, cut = 0;
@@ -65,8 +67,21 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
       }
       lb[l].hi = m;
       saddle[l] = cut ? -HUGE_VAL : pen[m];
+      // where the saddle lies: the vertex of the parabola through m - 1, m, m + 1, which moves
+      // continuously when two strips of a flat saddle swap as the lowest
+      double ys = s->y[m];
+      if (!cut && linked(s, m) && linked(s, m + 1)) {
+        double a = pen[m - 1], b = pen[m], c = pen[m + 1], den = a - 2 * b + c;
+        if (den > 0) {
+          double t = 0.5 * (a - c) / den;
+          t = t > 0.5 ? 0.5 : (t < -0.5 ? -0.5 : t);
+          ys = t > 0 ? s->y[m] + t * (s->y[m + 1] - s->y[m]) : s->y[m] - t * (s->y[m - 1] - s->y[m]);
+        }
+      }
+      lb[l].yhi = cut ? HUGE_VAL : ys;
     }
   }
+  for (int l = 0; l < nl; l++) lb[l].ylo = l && lb[l - 1].yhi < HUGE_VAL ? lb[l - 1].yhi : -HUGE_VAL;
   return nl;
 }
 
@@ -135,7 +150,10 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
     if (!(pen[l->j] > T)) break;
     // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
     // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = crossing(s, pen, l->j, 1, T, l->hi - 1), yl = crossing(s, pen, l->j, -1, T, l->lo);
+    double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
+    double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
+    if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
+    if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
     double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
     if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
     if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
@@ -308,31 +326,71 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
   st->A[j] = 0.5 * cd / st->r[j];
 }
 
-/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch */
-static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *H2) {
+/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch; *wt
+   its weight among the zones, pen B / (A + B), which vanishes as a zone is born at an inflection of
+   the gap (B = 0 there, its rigid half-width unbounded) */
+static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
   *pen = -(z->gap + dz);
+  *wt = 0;
   if (!(*pen > 0)) return 0;
-  double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
+  double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
-  *H2 = 2 * H * cd;
+  *wt = B0 > 0 ? *pen * B0 / (A + B0) : 0;
   return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
+}
+
+/* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
+   coarse grid of step h and the ends interpolated where the penetration changes sign: continuous
+   in the pose, whatever the zones */
+static void overlap_extent(const Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
+  for (int dir = -1; dir <= 1; dir += 2) {
+    double sw = s0, prev = 0, u = u0;
+    strip_at(p, u0, h, &sw, tmp, 0);
+    prev = tmp->pen[0];
+    double end = u0;
+    if (prev > 0)
+      for (int k = 1; k < 200; k++) {
+        double un = h * (floor(u0 / h) + (dir > 0 ? k : 1 - k));
+        strip_at(p, un, h, &sw, tmp, 0);
+        double pn = tmp->pen[0];
+        if (!(pn > 0)) { end = u + (un - u) * prev / (prev - pn); break; }
+        u = un;
+        prev = pn;
+        end = un;
+      }
+    if (dir < 0) *lo = end; else *hi = end;
+  }
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, span = 0, pen[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
   s->n = 0;
-  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap, so that the
-    double H2 = 0, du = zone_width(&all[i], dz, t, &pen[i], &H2);   // width changes continuously as
-    if (du > 0) { wsum += pen[i]; dsum += pen[i] / du; span += H2; }   // zones come and go (a
-  }                                  // harmonic mean: the narrowest patch sets it), and their rigid
-  if (!(wsum > 0)) return 0;         // widths fit in the fixed arrays (continuously too)
-  double du = fmax(wsum / dsum, span / (0.5 * FE_STRIPS_MAX));
+  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
+    double wt = 0, du = zone_width(&all[i], dz, t, &pen[i], &wt);   // that the width changes
+    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; }   // continuously as zones come and go (a
+  }                                  // harmonic mean: the narrowest patch sets it)
+  if (!(wsum > 0)) return 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
+  feStrips scratch, *sc = &scratch;
+  // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
+  // in the fixed arrays: 0.8 FE_STRIPS_MAX across them at most
+  double span = 0, hc = 1e-3;
+  int nx = 0;
+  for (int i = 0; i < nall; i++) {
+    if (!(pen[i] > 0)) continue;
+    double a, b;
+    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, sc, &a, &b);
+    int seen = 0;
+    for (int q = 0; q < nx && !seen; q++)
+      if (a < hi[q] && b > lo[q]) { lo[q] = fmin(lo[q], a); hi[q] = fmax(hi[q], b); seen = 1; }
+    if (!seen && nx < FE_MAXBLEND) { lo[nx] = a; hi[nx] = b; nx++; }
+  }
+  for (int q = 0; q < nx; q++) span += hi[q] - lo[q];
+  double du = fmax(wsum / dsum, span / (0.8 * FE_STRIPS_MAX));
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
   // strip out of overlap (the grid moves with du only, so strips never jump); each march a segment
   // of scratch (the left ones reversed), then the segments in order of position
-  feStrips scratch, *sc = &scratch;
   typedef struct { long k0, k1; int at, dir; } Seg;   // grid strips k0..k1, in scratch from `at`
   Seg seg[2 * FE_MAXBLEND];
   int nseg = 0, nsc = 0;

@@ -287,10 +287,11 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
 }
 
 /* y = -10..10 mm in 5 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
-   merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0. NOT MET
-   YET: the semi-Hertzian wheel loads still jump by several kN where the flange-root and tread
-   patches share the load (y about 5.3 mm) and the balance then fails at a few hundred poses; the figures are printed and
-   the two checks recorded as skips naming the shortfall (doc/validation.md), until that is fixed */
+   merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0, and
+   every pose balances. NOT MET YET: the worst jump is down from 8.1 kN to about 1.1 kN (saddle
+   position and strip width now continuous) but a few hundred poses still do not balance (the load
+   has kinks of its slope in z where the strip grid shifts with the strip width); the two checks
+   are recorded as skips naming the shortfall until that is fixed (doc/validation.md) */
 static void test_sweep_continuity(void) {
   Pair p;
   if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
@@ -323,7 +324,12 @@ static void test_sweep_continuity(void) {
            "followed: largest jump %.1f N (y = %.4f mm); %d poses balanced only approximately\n", 1e3 * yaw,
            changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced);
     CHECK(changes > 0);
-    if (unbalanced < 10 && worst_jump <= tol) { CHECK(1); CHECK(1); continue; }
+    if (unbalanced == 0 && worst_jump <= tol) {
+      CHECK(unbalanced == 0);      // every pose carries Q0 on both wheels
+      CHECK(worst_jump <= tol);    // no jump beyond what the 5 um step explains
+      continue;
+    }
+    // NOT MET YET (run as real checks these two fail): recorded as skips naming the shortfall
     char why[160];
     snprintf(why, sizeof why, "known shortfall: jump %.0f N > %.0f N at y = %.3f mm, %d poses unbalanced",
              worst_jump, tol, 1e3 * at_jump, unbalanced);
