@@ -28,17 +28,29 @@ typedef struct {              // a local maximum of the interpenetration
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
 
-/* peak of the parabola through strips j-1, j, j+1 (the strip's own value at an edge), and the
-   longitudinal curvature interpolated to its vertex (so that both move continuously as the
-   deepest strip changes) */
-static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
-  *A = s->A[j];
-  if (!linked(s, j) || !linked(s, j + 1)) return pen[j];
+/* the parabola through strips j-1, j, j+1 at its vertex, the offset t of the vertex in strips
+   (|t| <= 1/2); the strip's own value, t = 0, at an edge or where the three are not concave */
+static double vertex(const feStrips *s, const double *pen, int j, double *t) {
+  *t = 0;
+  if (j < 0 || j >= s->n || !linked(s, j) || !linked(s, j + 1)) return j >= 0 && j < s->n ? pen[j] : 0;
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
   if (!(den < 0)) return b;
-  double t = 0.5 * (a - c) / den;   // offset in strips, |t| <= 1/2 at a maximum
+  double x = 0.5 * (a - c) / den;
+  x = x > 0.5 ? 0.5 : (x < -0.5 ? -0.5 : x);
+  *t = x;
+  return b + 0.5 * x * (c - a) + 0.5 * x * x * den;
+}
+
+/* peak of the interpolated interpenetration at the deepest strip j: the vertex of the parabola
+   through j-1, j, j+1 blended with the one centred on the neighbour it leans to, in proportion |t|
+   (so that the peak value is continuous when two strips of a flat top swap as the deepest), and
+   the longitudinal curvature interpolated to the vertex */
+static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
+  double t, tk, P = vertex(s, pen, j, &t);
   *A = s->A[j] + (t > 0 ? t * (s->A[j + 1] - s->A[j]) : -t * (s->A[j - 1] - s->A[j]));
-  return b - 0.25 * (a - c) * t;
+  if (t == 0) return P;
+  double Pk = vertex(s, pen, t > 0 ? j + 1 : j - 1, &tk);
+  return (1 - fabs(t)) * P + fabs(t) * Pk;
 }
 
 /* the lobes: local maxima with pen > 0, split at the lowest strip between neighbours */
@@ -307,11 +319,14 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
-  for (int it = 0; it < 2; it++) {   // p.ut + s c - zw(s) sn = u; quadratic from a neighbour's guess
+  // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
+  // depended on the guess would change with the march's starting strip
+  for (int it = 0; it < 8; it++) {
     zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
+    if (fabs(ds) < 1e-11) break;
   }
   *s = sw;
   double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
@@ -364,11 +379,11 @@ static void overlap_extent(const Pose *p, double u0, double s0, double h, feStri
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
   s->n = 0;
   for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
     double wt = 0, du = zone_width(&all[i], dz, t, &pen[i], &wt);   // that the width changes
-    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; }   // continuously as zones come and go (a
+    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
   }                                  // harmonic mean: the narrowest patch sets it)
   if (!(wsum > 0)) return 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
@@ -388,6 +403,9 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   }
   for (int q = 0; q < nx; q++) span += hi[q] - lo[q];
   double du = fmax(wsum / dsum, span / (0.8 * FE_STRIPS_MAX));
+  // the grid u = uc + k du anchored at the zones' weighted centre (continuous as they come and go):
+  // a change of du moves the strips near the patches little, not k du with k in the hundreds
+  double uc = usum / wsum;
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
   // strip out of overlap (the grid moves with du only, so strips never jump); each march a segment
   // of scratch (the left ones reversed), then the segments in order of position
@@ -396,7 +414,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   int nseg = 0, nsc = 0;
   for (int i = 0; i < nall && nseg + 2 <= 2 * FE_MAXBLEND; i++) {
     if (!(pen[i] > 0)) continue;
-    long kc = lround(all[i].u_rail / du);
+    long kc = lround((all[i].u_rail - uc) / du);
     int covered = 0;
     for (int q = 0; q < nseg; q++) covered |= kc >= seg[q].k0 && kc <= seg[q].k1;
     if (covered) continue;
@@ -409,7 +427,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
         int seen = 0;   // another zone's march got here first
         for (int q = 0; q < nseg && !seen; q++) seen = k >= seg[q].k0 && k <= seg[q].k1;
         if (seen) break;
-        strip_at(&p, (double)k * du, du, &sw, sc, nsc++);
+        strip_at(&p, uc + (double)k * du, du, &sw, sc, nsc++);
         n++;
         if (!(sc->pen[nsc - 1] > 0)) break;
       }
