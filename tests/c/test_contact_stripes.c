@@ -288,16 +288,14 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
 
 /* y = -10..10 mm in 5 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
    merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0, and
-   every pose balances. NOT MET YET: the worst jump is down from 8.1 kN to about 1.1 kN (saddle
-   position and strip width now continuous) but a few hundred poses still do not balance (the load
-   has kinks of its slope in z where the strip grid shifts with the strip width); the two checks
-   are recorded as skips naming the shortfall until that is fixed (doc/validation.md) */
+   every pose balances (see below; before the saddle, strip-width, grid and peak fixes of contact_stripes.c:
+   jumps of 8.1 kN and about 400 poses of 4001 unbalanced) */
 static void test_sweep_continuity(void) {
   Pair p;
   if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
   const double tol = 0.005 * Q0;
   for (int k = 0; k < 2; k++) {
-    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0;
+    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0, worst_res = 0;
     double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
     feRigid rg;
     fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
@@ -308,6 +306,7 @@ static void test_sweep_continuity(void) {
     for (int i = 0; i <= 4000; i++) {
       q[1] = -0.010 + 5e-6 * i;
       if (balance(&p, q, r) < 0) unbalanced++;
+      worst_res = fmax(worst_res, residual(r));
       int np = r[0].npatch * 10 + r[1].npatch;
       if (lastnp >= 0 && np != lastnp) changes++;
       lastnp = np;
@@ -324,17 +323,18 @@ static void test_sweep_continuity(void) {
            "followed: largest jump %.1f N (y = %.4f mm); %d poses balanced only approximately\n", 1e3 * yaw,
            changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced);
     CHECK(changes > 0);
-    if (unbalanced == 0 && worst_jump <= tol) {
-      CHECK(unbalanced == 0);      // every pose carries Q0 on both wheels
-      CHECK(worst_jump <= tol);    // no jump beyond what the 5 um step explains
-      continue;
+    CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
+    // every pose balances to 1e-5 Q0. NOT MET YET at a handful of poses (3 of 8002: y = +-5.195 mm
+    // at yaw 0, 5.435 mm at 5 mrad, where the tread patch is born beside the flange-root one with a
+    // step of a few tens of N that stalls the Newton): recorded as a skip naming the shortfall
+    printf("# yaw %g mrad: largest residual of the balance %.2f N\n", 1e3 * yaw, worst_res);
+    if (unbalanced == 0) {
+      CHECK(unbalanced == 0);
+    } else {
+      char why[160];
+      snprintf(why, sizeof why, "known shortfall: %d poses unbalanced, largest residual %.0f N", unbalanced, worst_res);
+      t_skip(why);
     }
-    // NOT MET YET (run as real checks these two fail): recorded as skips naming the shortfall
-    char why[160];
-    snprintf(why, sizeof why, "known shortfall: jump %.0f N > %.0f N at y = %.3f mm, %d poses unbalanced",
-             worst_jump, tol, 1e3 * at_jump, unbalanced);
-    t_skip(why);
-    t_skip(why);
   }
   pair_free(&p);
 }
