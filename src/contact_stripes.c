@@ -326,7 +326,7 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
-    if (fabs(ds) < 1e-11) break;
+    if (fabs(ds) < 1e-10) break;
   }
   *s = sw;
   double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
@@ -390,7 +390,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   feStrips scratch, *sc = &scratch;
   // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
   // in the fixed arrays: 0.8 FE_STRIPS_MAX across them at most
-  double span = 0, hc = 1e-3;
+  double span = 0, hc = 4e-3;
   int nx = 0;
   for (int i = 0; i < nall; i++) {
     if (!(pen[i] > 0)) continue;

@@ -324,9 +324,9 @@ static void test_sweep_continuity(void) {
            changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
-    // every pose balances to 1e-5 Q0. NOT MET YET at a handful of poses (3 of 8002: y = +-5.195 mm
-    // at yaw 0, 5.435 mm at 5 mrad, where the tread patch is born beside the flange-root one with a
-    // step of a few tens of N that stalls the Newton): recorded as a skip naming the shortfall
+    // every pose balances to 1e-5 Q0. NOT MET YET at 2 poses of 4001 at 5 mrad (y = 5.225 and
+    // 5.435 mm, where the tread patch is born beside the flange-root one with a step of a few tens
+    // of N that stalls the Newton; yaw 0 balances everywhere): recorded as a skip naming the shortfall
     printf("# yaw %g mrad: largest residual of the balance %.2f N\n", 1e3 * yaw, worst_res);
     if (unbalanced == 0) {
       CHECK(unbalanced == 0);
