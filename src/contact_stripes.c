@@ -17,6 +17,7 @@ double fe_stripsEps(const feHertzTable *t, double A, double B) {
 typedef struct {              // a local maximum of the interpenetration
   int j;                      // its strip
   int lo, hi;                 // strips lo .. hi - 1 belong to it (split at the saddles)
+  double ylo, yhi;            // the saddles' positions either side, parabola vertices (+-HUGE_VAL: none)
   double P;                   // peak penetration (parabola through the three strips) [m]
   double A;                   // longitudinal curvature there (interpolated to the vertex) [1/m]
   double R;                   // reference penetration after the saddle blending [m]
@@ -27,17 +28,29 @@ typedef struct {              // a local maximum of the interpenetration
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
 
-/* peak of the parabola through strips j-1, j, j+1 (the strip's own value at an edge), and the
-   longitudinal curvature interpolated to its vertex (so that both move continuously as the
-   deepest strip changes) */
-static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
-  *A = s->A[j];
-  if (!linked(s, j) || !linked(s, j + 1)) return pen[j];
+/* the parabola through strips j-1, j, j+1 at its vertex, the offset t of the vertex in strips
+   (|t| <= 1/2); the strip's own value, t = 0, at an edge or where the three are not concave */
+static double vertex(const feStrips *s, const double *pen, int j, double *t) {
+  *t = 0;
+  if (j < 0 || j >= s->n || !linked(s, j) || !linked(s, j + 1)) return j >= 0 && j < s->n ? pen[j] : 0;
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
   if (!(den < 0)) return b;
-  double t = 0.5 * (a - c) / den;   // offset in strips, |t| <= 1/2 at a maximum
+  double x = 0.5 * (a - c) / den;
+  x = x > 0.5 ? 0.5 : (x < -0.5 ? -0.5 : x);
+  *t = x;
+  return b + 0.5 * x * (c - a) + 0.5 * x * x * den;
+}
+
+/* peak of the interpolated interpenetration at the deepest strip j: the vertex of the parabola
+   through j-1, j, j+1 blended with the one centred on the neighbour it leans to, in proportion |t|
+   (so that the peak value is continuous when two strips of a flat top swap as the deepest), and
+   the longitudinal curvature interpolated to the vertex */
+static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
+  double t, tk, P = vertex(s, pen, j, &t);
   *A = s->A[j] + (t > 0 ? t * (s->A[j + 1] - s->A[j]) : -t * (s->A[j - 1] - s->A[j]));
-  return b - 0.25 * (a - c) * t;
+  if (t == 0) return P;
+  double Pk = vertex(s, pen, t > 0 ? j + 1 : j - 1, &tk);
+  return (1 - fabs(t)) * P + fabs(t) * Pk;
 }
 
 /* the lobes: local maxima with pen > 0, split at the lowest strip between neighbours */
@@ -56,6 +69,7 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
   for (int l = 0; l < nl; l++) {
     lb[l].lo = l ? lb[l - 1].hi : 0;
     lb[l].hi = s->n;
+    lb[l].yhi = HUGE_VAL;
     saddle[l] = -HUGE_VAL;    // between lobe l and l + 1
     if (l + 1 < nl) {
       int m = lb[l].j + 1, cut = 0;
@@ -65,8 +79,21 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
       }
       lb[l].hi = m;
       saddle[l] = cut ? -HUGE_VAL : pen[m];
+      // where the saddle lies: the vertex of the parabola through m - 1, m, m + 1, which moves
+      // continuously when two strips of a flat saddle swap as the lowest
+      double ys = s->y[m];
+      if (!cut && linked(s, m) && linked(s, m + 1)) {
+        double a = pen[m - 1], b = pen[m], c = pen[m + 1], den = a - 2 * b + c;
+        if (den > 0) {
+          double t = 0.5 * (a - c) / den;
+          t = t > 0.5 ? 0.5 : (t < -0.5 ? -0.5 : t);
+          ys = t > 0 ? s->y[m] + t * (s->y[m + 1] - s->y[m]) : s->y[m] - t * (s->y[m - 1] - s->y[m]);
+        }
+      }
+      lb[l].yhi = cut ? HUGE_VAL : ys;
     }
   }
+  for (int l = 0; l < nl; l++) lb[l].ylo = l && lb[l - 1].yhi < HUGE_VAL ? lb[l - 1].yhi : -HUGE_VAL;
   return nl;
 }
 
@@ -135,7 +162,10 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
     if (!(pen[l->j] > T)) break;
     // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
     // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = crossing(s, pen, l->j, 1, T, l->hi - 1), yl = crossing(s, pen, l->j, -1, T, l->lo);
+    double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
+    double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
+    if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
+    if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
     double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
     if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
     if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
@@ -289,11 +319,14 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
-  for (int it = 0; it < 2; it++) {   // p.ut + s c - zw(s) sn = u; quadratic from a neighbour's guess
+  // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
+  // depended on the guess would change with the march's starting strip
+  for (int it = 0; it < 8; it++) {
     zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
+    if (fabs(ds) < 1e-10) break;
   }
   *s = sw;
   double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
@@ -308,37 +341,80 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
   st->A[j] = 0.5 * cd / st->r[j];
 }
 
-/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch */
-static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *H2) {
+/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch; *wt
+   its weight among the zones, pen B / (A + B), which vanishes as a zone is born at an inflection of
+   the gap (B = 0 there, its rigid half-width unbounded) */
+static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
   *pen = -(z->gap + dz);
+  *wt = 0;
   if (!(*pen > 0)) return 0;
-  double cd = cos(z->delta), A = 0.5 * cd / z->r, B = fmax(0.5 * (z->k_wheel + z->k_rail), 1e-3 * A);
+  double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
-  *H2 = 2 * H * cd;
+  *wt = B0 > 0 ? *pen * B0 / (A + B0) : 0;
   return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
+}
+
+/* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
+   coarse grid of step h and the ends interpolated where the penetration changes sign: continuous
+   in the pose, whatever the zones */
+static void overlap_extent(const Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
+  for (int dir = -1; dir <= 1; dir += 2) {
+    double sw = s0, prev = 0, u = u0;
+    strip_at(p, u0, h, &sw, tmp, 0);
+    prev = tmp->pen[0];
+    double end = u0;
+    if (prev > 0)
+      for (int k = 1; k < 200; k++) {
+        double un = h * (floor(u0 / h) + (dir > 0 ? k : 1 - k));
+        strip_at(p, un, h, &sw, tmp, 0);
+        double pn = tmp->pen[0];
+        if (!(pn > 0)) { end = u + (un - u) * prev / (prev - pn); break; }
+        u = un;
+        prev = pn;
+        end = un;
+      }
+    if (dir < 0) *lo = end; else *hi = end;
+  }
 }
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, span = 0, pen[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
   s->n = 0;
-  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap, so that the
-    double H2 = 0, du = zone_width(&all[i], dz, t, &pen[i], &H2);   // width changes continuously as
-    if (du > 0) { wsum += pen[i]; dsum += pen[i] / du; span += H2; }   // zones come and go (a
-  }                                  // harmonic mean: the narrowest patch sets it), and their rigid
-  if (!(wsum > 0)) return 0;         // widths fit in the fixed arrays (continuously too)
-  double du = fmax(wsum / dsum, span / (0.5 * FE_STRIPS_MAX));
+  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
+    double wt = 0, du = zone_width(&all[i], dz, t, &pen[i], &wt);   // that the width changes
+    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
+  }                                  // harmonic mean: the narrowest patch sets it)
+  if (!(wsum > 0)) return 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
+  feStrips scratch, *sc = &scratch;
+  // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
+  // in the fixed arrays: 0.8 FE_STRIPS_MAX across them at most
+  double span = 0, hc = 4e-3;
+  int nx = 0;
+  for (int i = 0; i < nall; i++) {
+    if (!(pen[i] > 0)) continue;
+    double a, b;
+    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, sc, &a, &b);
+    int seen = 0;
+    for (int q = 0; q < nx && !seen; q++)
+      if (a < hi[q] && b > lo[q]) { lo[q] = fmin(lo[q], a); hi[q] = fmax(hi[q], b); seen = 1; }
+    if (!seen && nx < FE_MAXBLEND) { lo[nx] = a; hi[nx] = b; nx++; }
+  }
+  for (int q = 0; q < nx; q++) span += hi[q] - lo[q];
+  double du = fmax(wsum / dsum, span / (0.8 * FE_STRIPS_MAX));
+  // the grid u = uc + k du anchored at the zones' weighted centre (continuous as they come and go):
+  // a change of du moves the strips near the patches little, not k du with k in the hundreds
+  double uc = usum / wsum;
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
   // strip out of overlap (the grid moves with du only, so strips never jump); each march a segment
   // of scratch (the left ones reversed), then the segments in order of position
-  feStrips scratch, *sc = &scratch;
   typedef struct { long k0, k1; int at, dir; } Seg;   // grid strips k0..k1, in scratch from `at`
   Seg seg[2 * FE_MAXBLEND];
   int nseg = 0, nsc = 0;
   for (int i = 0; i < nall && nseg + 2 <= 2 * FE_MAXBLEND; i++) {
     if (!(pen[i] > 0)) continue;
-    long kc = lround(all[i].u_rail / du);
+    long kc = lround((all[i].u_rail - uc) / du);
     int covered = 0;
     for (int q = 0; q < nseg; q++) covered |= kc >= seg[q].k0 && kc <= seg[q].k1;
     if (covered) continue;
@@ -351,7 +427,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
         int seen = 0;   // another zone's march got here first
         for (int q = 0; q < nseg && !seen; q++) seen = k >= seg[q].k0 && k <= seg[q].k1;
         if (seen) break;
-        strip_at(&p, (double)k * du, du, &sw, sc, nsc++);
+        strip_at(&p, uc + (double)k * du, du, &sw, sc, nsc++);
         n++;
         if (!(sc->pen[nsc - 1] > 0)) break;
       }
