@@ -402,7 +402,7 @@ static int table_semi_axes(const feContact *c, const feTableZone *t, Patch *p) {
   feHertz h1;
   if (!(dn > 0) || fe_hertzApproachTab(&c->hertz, t->EA / c->Estar, t->EB / c->Estar, c->Estar, 1.0, &h1) != FE_HERTZ_OK)
     return 0;
-  double x = series_approach(h1.N, c->k_serial, dn), sx = sqrt(x);
+  double sx = series_root(h1.N, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   *p = (Patch){ .N = c->k_serial * (dn - x), .a = h1.a * sx, .b = h1.b * sx, .delta = t->zone.delta, .sd = sd,
                 .cd = cd, .yc = t->yc, .r = t->zone.r, .u_rail = t->zone.u_rail, .s_wheel = t->zone.s_wheel,

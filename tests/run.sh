@@ -11,10 +11,12 @@ out=${BUILD}/test-output
 mkdir -p "$out"
 export FERRO_TMP="$out"   # where the Lua tests write their files
 export FERRO BUILD        # test_standalone.lua runs the other tests again without the data
-pass=0; fail=0; skip=0; broken=""
+pass=0; fail=0; skip=0; todo=0; broken=""
 
 count() {  # count() name logfile status
-  s=$(grep -c '^ok .*# SKIP' "$2"); p=$(($(grep -c '^ok ' "$2") - s)); f=$(grep -c '^not ok ' "$2")
+  s=$(grep -c '^ok .*# SKIP' "$2"); p=$(($(grep -c '^ok ' "$2") - s)); k=$(grep -c '^not ok .*# TODO' "$2")
+  f=$(($(grep -c '^not ok ' "$2") - k))
+  todo=$((todo + k))
   if [ "$3" != 0 ] && [ "$f" = 0 ]; then f=1; broken="$broken $1"; fi
   pass=$((pass + p)); fail=$((fail + f)); skip=$((skip + s))
   printf '%-34s %4d passed, %d failed, %d skipped\n' "$1" "$p" "$f" "$s"
@@ -71,5 +73,10 @@ if [ "$skip" != 0 ]; then
   # the other skips (e.g. a Slurm that cannot start here), each with its reason
   grep -h '^ok .*# SKIP' "$out"/*.log 2>/dev/null | grep -v FERRO_DATA | sed 's/^ok [0-9]* - /skipped: /' | head -10
 fi
-echo "$pass passed, $fail failed, $skip skipped"
+if [ "$todo" != 0 ]; then   # TAP TODO: checks known to fail, each with what is not yet right
+  grep -h '^not ok .*# TODO' "$out"/*.log | sed 's/^not ok [0-9]* - /known failure: /'
+  echo "$pass passed, $fail failed, $skip skipped, $todo known failures"
+else
+  echo "$pass passed, $fail failed, $skip skipped"
+fi
 [ "$fail" = 0 ]

@@ -8,7 +8,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 
-static int t_pass, t_fail, t_skip_n, t_num;
+static int t_pass, t_fail, t_skip_n, t_todo_n, t_num;
 static const char *t_case = "";
 
 /* record one check; prints a TAP line */
@@ -66,6 +66,15 @@ static inline void t_skip(const char *reason) {
   printf("ok %d - %s # SKIP %s\n", t_num, t_case, reason);
 }
 
+/* a check known to fail, not yet fixed (TAP TODO): "not ok N - case: what # TODO reason" while it
+   fails, counted as a known failure (not a failure, never a skip); "ok ... # TODO" once it passes */
+static inline void t_todo(int ok, const char *what, const char *reason) {
+  t_num++;
+  if (ok) t_pass++;
+  else t_todo_n++;
+  printf("%sok %d - %s: %s # TODO %s\n", ok ? "" : "not ", t_num, t_case, what, reason);
+}
+
 /* 1 when the reference data file rel can be read; else records a skip naming it and FERRO_DATA */
 static inline int t_have_data(const char *rel) {
   FILE *f = fopen(data_path(rel), "r");
@@ -84,7 +93,8 @@ static inline int t_have_data(const char *rel) {
 
 static int t_done(void) {
   printf("1..%d\n", t_num);
-  printf("%d passed, %d failed, %d skipped\n", t_pass, t_fail, t_skip_n);
+  if (t_todo_n) printf("%d passed, %d failed, %d skipped, %d known failures\n", t_pass, t_fail, t_skip_n, t_todo_n);
+  else printf("%d passed, %d failed, %d skipped\n", t_pass, t_fail, t_skip_n);
   return t_fail ? 1 : 0;
 }
 

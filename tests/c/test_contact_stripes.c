@@ -326,15 +326,12 @@ static void test_sweep_continuity(void) {
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
     // every pose balances to 1e-5 Q0. NOT MET YET at 2 poses of 4001 at 5 mrad (y = 5.225 and
     // 5.435 mm, where the tread patch is born beside the flange-root one with a step of a few tens
-    // of N that stalls the Newton; yaw 0 balances everywhere): recorded as a skip naming the shortfall
+    // of N that stalls the Newton; yaw 0 balances everywhere): a known failure (TAP TODO), not a skip
     printf("# yaw %g mrad: largest residual of the balance %.2f N\n", 1e3 * yaw, worst_res);
-    if (unbalanced == 0) {
-      CHECK(unbalanced == 0);
-    } else {
-      char why[160];
-      snprintf(why, sizeof why, "known shortfall: %d poses unbalanced, largest residual %.0f N", unbalanced, worst_res);
-      t_skip(why);
-    }
+    char why[160];
+    snprintf(why, sizeof why, "%d poses unbalanced, largest residual %.0f N: a tread patch born beside the "
+             "flange-root patch stalls the Newton", unbalanced, worst_res);
+    t_todo(unbalanced == 0, "every pose balances", why);
   }
   pair_free(&p);
 }
