@@ -69,7 +69,9 @@ fi
 [ -n "$broken" ] && echo "crashed or exited non-zero:$broken"
 if [ "$skip" != 0 ]; then
   data=${FERRO_DATA:-${FERRO_SHARED:-../shared}/data}
-  echo "skipped: checks whose reference data are not in $data (set FERRO_DATA to the reference data folder)"
+  if grep -qh '^ok .*# SKIP.*FERRO_DATA' "$out"/*.log 2>/dev/null; then
+    echo "skipped: checks whose reference data are not in $data (set FERRO_DATA to the reference data folder)"
+  fi
   # the other skips (e.g. a Slurm that cannot start here), each with its reason
   grep -h '^ok .*# SKIP' "$out"/*.log 2>/dev/null | grep -v FERRO_DATA | sed 's/^ok [0-9]* - /skipped: /' | head -10
 fi
