@@ -1,6 +1,7 @@
 -- Campaigns (ferro.campaign, ferro campaign FILE): a 20-case sweep of a mass on a spring checked
 -- against the free vibration z0 cos(w t), run by the local pool, by a one-node Slurm started here
 -- and by GNU parallel, with identical merged tables; failures, killed workers, Ctrl-C and resume.
+local files = dofile("tests/lua/files.lua")
 local T = {}
 
 local core = ferro.core
@@ -9,19 +10,9 @@ local here = core.realpath(".")
 
 local function sh(s) return "'" .. tostring(s):gsub("'", "'\\''") .. "'" end
 
-local function read_all(path)
-  local f = io.open(path, "rb")
-  if not f then return nil end
-  local s = f:read("a")
-  f:close()
-  return s
-end
+local read_all = files.read   -- the whole file, or nil
 
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
+local write = files.write
 
 local function rows(csv)
   local out = {}

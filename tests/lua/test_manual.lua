@@ -3,6 +3,7 @@
 -- scratch folder so the files the examples write land there (FERRO_MODELS names the checkout's
 -- models). The only file provided is the measured wheel profile the contact example reads
 -- (wheel.txt: the S1002 sampled, in mm).
+local files = dofile("tests/lua/files.lua")
 local T = {}
 
 local function checkout()
@@ -23,11 +24,7 @@ local function lua_blocks(path)
   return blocks
 end
 
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
+local write = files.write
 
 local function read(path)
   local f = io.open(path)

@@ -1,6 +1,7 @@
 -- Write errors, closing and signals: a recorder on a full device or past a file size limit raises an
 -- error naming the file and the rows really in it; sim:close frees the engine's memory and later
 -- calls fail; SIGTERM during a run writes the recorded rows out before the process ends.
+local files = dofile("tests/lua/files.lua")
 local T = {}
 
 local FERRO = os.getenv("FERRO") or "./ferro"
@@ -18,19 +19,9 @@ local function lines(path)
   return out
 end
 
-local function read_all(path)
-  local f = io.open(path, "rb")
-  if not f then return nil end
-  local s = f:read("a")
-  f:close()
-  return s
-end
+local read_all = files.read   -- the whole file, or nil
 
-local function write_script(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
+local write_script = files.write
 
 function T.record_on_a_full_device(t)
   local sim = ferro.simulation { vehicle = oscillator(), dt = 1e-4 }

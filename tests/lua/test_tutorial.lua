@@ -2,6 +2,7 @@
 -- one script run by the ferro binary in a scratch folder; an epilogue writes what the tutorial made to
 -- a file, checked here against hand calculations (wheel loads, Prud'homme's and Nadal's limits, the
 -- carbody's bounce on its springs) and for the plots' image sizes. Also: a long recording's sample grid.
+local files = dofile("tests/lua/files.lua")
 local T = {}
 
 local function checkout()
@@ -21,11 +22,7 @@ local function read(path)
   return s
 end
 
-local function write(path, text)
-  local f = assert(io.open(path, "w"))
-  f:write(text)
-  f:close()
-end
+local write = files.write
 
 -- the ```lua blocks of a markdown file, in order
 local function lua_blocks(path)
