@@ -5,7 +5,7 @@
 
 #include "assess.h"
 
-static const double complex J = CMPLX(0.0, 1.0);
+static const double complex J = I;   // the imaginary unit (CMPLX is missing from clang 14's headers)
 
 const char *const fe_weight_names[FE_NWEIGHT + 1] = { "Wb", "Wc", "Wd", "Wk", "Wb_iso", "Bz", "By", NULL };
 

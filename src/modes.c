@@ -2,6 +2,9 @@
    pair kept once (omega >= 0); the positions' part of each eigenvector weighed by the DOF masses
    gives the DOFs' shares of the mode's kinetic energy. Runs outside the time loop; allocates. */
 #include <complex.h>
+#ifndef CMPLX   // C11, but absent from glibc's header under clang 14 (make fuzz): finite values only here
+#define CMPLX(x, y) ((double)(x) + I * (double)(y))
+#endif
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>

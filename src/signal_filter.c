@@ -7,7 +7,7 @@
 
 #include "signal_proc.h"
 
-static const double complex J = CMPLX(0.0, 1.0);   // the imaginary unit in double
+static const double complex J = I;   // the imaginary unit
 
 static int add_section(feFilter *f, feBiquad b, char *err, size_t errlen) {
   if (f->nsos >= FE_MAXSOS)
