@@ -41,6 +41,12 @@ static int split_last(const char *name, char *prefix, size_t cap, const char **l
   return 1;
 }
 
+/* the wheelset index of body b, or -1 when b is not a wheelset */
+static int wheelset_of(const feModel *m, int b) {
+  for (int w = 0; w < m->nwheelset; w++) if (m->wheelset_body[w] == b) return w;
+  return -1;
+}
+
 static int parse_body_channel(const feModel *m, int body, const char *q, feChannel *ch,
                               const char **unit) {
   int j;
@@ -53,10 +59,8 @@ static int parse_body_channel(const feModel *m, int body, const char *q, feChann
     *ch = (feChannel){ FE_CH_QVEL, adr + j }; *unit = vel_units[j];
   } else if (q[0] == 'a' && q[1] >= 'x' && q[1] <= 'z' && !q[2]) {
     *ch = (feChannel){ FE_CH_FELT, 3 * body + (q[1] - 'x') }; *unit = "m/s2";
-  } else if (!strcmp(q, "torque") && m->body_level[body] == FE_WHEELSET) {
-    int w = 0;
-    while (m->wheelset_body[w] != body) w++;
-    *ch = (feChannel){ FE_CH_TORQUE, w }; *unit = "N m";
+  } else if (!strcmp(q, "torque") && wheelset_of(m, body) >= 0) {
+    *ch = (feChannel){ FE_CH_TORQUE, wheelset_of(m, body) }; *unit = "N m";
   } else return FE_ERROR;
   return FE_OK;
 }
@@ -68,8 +72,7 @@ static int parse_wheel_channel(const feModel *m, const feData *d, const char *pr
   const char *side;
   if (!d->run.contact || !split_last(prefix, body, sizeof(body), &side)) return FE_ERROR;
   if (strcmp(side, "L") && strcmp(side, "R")) return FE_ERROR;
-  int b = fe_name2body(m, body), w = -1;
-  for (int i = 0; i < m->nwheelset; i++) if (m->wheelset_body[i] == b) w = i;
+  int w = wheelset_of(m, fe_name2body(m, body));
   if (w < 0) return FE_ERROR;
   for (int k = 0; k < FE_WOUT; k++) {
     if (strcmp(q, fe_wheel_out_names[k])) continue;
