@@ -30,8 +30,7 @@ static int advance(const feModel *m, feData *d, feRecorder *rec, const feRunOpti
                    int lead, int trail) {
   int status = FE_OK;
   while (d->time < t_end - 0.5 * d->run.dt && !fe_runDone(d, o)) {
-    if ((status = fe_step(m, d)) != FE_OK) return status;
-    if ((status = fe_runOnTrack(m, d, lead, trail)) != FE_OK) return status;
+    if ((status = fe_runStep(m, d, lead, trail)) != FE_OK) return status;
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) return status;
       fe_recorderSample(rec, m, d);

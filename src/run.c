@@ -63,6 +63,14 @@ int fe_runOnTrack(const feModel *m, feData *d, int lead, int trail) {
 }
 
 /* end reached, within half a step (so 40 s at dt = 2.5e-4 s is exactly 160000 steps) */
+int fe_runStep(const feModel *m, feData *d, int lead, int trail) {
+  double dist0 = d->dist;
+  int status = fe_step(m, d);
+  if (status == FE_OK) status = fe_runOnTrack(m, d, lead, trail);   // no row off the track
+  if (status == FE_OK && d->run.derail) status = fe_derailCheck(m, d, d->dist - dist0);
+  return status;
+}
+
 int fe_runDone(const feData *d, const feRunOption *o) {
   double half = 0.5 * d->run.dt;
   return d->time >= o->time_end - half || fabs(d->dist) >= o->dist_end - half * fabs(d->speed);
@@ -90,11 +98,7 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
     if (status == FE_OK) status = recorded(d, rec, fe_recorderSample(rec, m, d));
   }
   while (status == FE_OK && !fe_runDone(d, o)) {
-    double dist0 = d->dist;
-    status = fe_step(m, d);
-    if (status == FE_OK) status = fe_runOnTrack(m, d, lead, trail);   // no row off the track
-    if (status == FE_OK && d->run.derail) status = fe_derailCheck(m, d, d->dist - dist0);
-    if (status != FE_OK) break;
+    if ((status = fe_runStep(m, d, lead, trail)) != FE_OK) break;
     if (o->env) fe_envelopeSample(o->env, m, d);
     if (rec && fe_recorderDue(rec, d)) {
       if ((status = fe_checkState(m, d)) != FE_OK) break;   // never write a diverged row

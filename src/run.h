@@ -32,5 +32,8 @@ int fe_run(const feModel *m, feData *d, feRecorder *rec, const feRunOption *o, f
 void fe_runEnds(const feModel *m, int *lead, int *trail);
 int fe_runOnTrack(const feModel *m, feData *d, int lead, int trail);
 int fe_runDone(const feData *d, const feRunOption *o);
+// one step of a run, plain or paced: fe_step, then the vehicle still on its track (and contact
+// table), then the derailment criteria when they are set
+int fe_runStep(const feModel *m, feData *d, int lead, int trail);
 
 #endif
