@@ -88,7 +88,7 @@ bench: deps
 	$(FERRO) scripts/bench.lua
 
 asan: deps
-	$(Q)FERRO_SKIP_STOCK_LUA=1 ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
+	$(Q)FERRO_SKIP_STOCK_LUA=1 FERRO_TEST_TIMEOUT=$${FERRO_TEST_TIMEOUT:-2400} ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1 \
 	  $(MAKE) --no-print-directory BUILD=build-asan OPT=-O1 \
 	  SAN="-fsanitize=address,undefined,float-cast-overflow -fno-omit-frame-pointer -fno-sanitize-recover=undefined,float-cast-overflow" test
 

@@ -3,6 +3,7 @@
 # (FERRO_TEST_JOBS at a time, each writing its files in a folder of its own),
 # the stock-Lua module check and the prompt-through-a-pty test. Ends with "N passed, N failed, N skipped"
 # (TAP "ok N - ... # SKIP reason" lines are the skipped ones: tests whose reference data are absent).
+# A line "# NAME finished in S s" as each test ends; a test stopped after FERRO_TEST_TIMEOUT s fails.
 # Environment: FERRO (binary), MODULE (ferro.so), BUILD (object folder), FERRO_DATA (reference data
 # folder, default ../shared/data beside the checkout).
 FERRO=${FERRO:-./ferro}
@@ -12,6 +13,9 @@ mkdir -p "$out"
 export FERRO_TMP="$out"   # where the Lua tests write their files
 export FERRO BUILD        # test_standalone.lua runs the other tests again without the data
 pass=0; fail=0; skip=0; todo=0; broken=""
+# a test still running after FERRO_TEST_TIMEOUT seconds is stopped and counted as failed
+limit=${FERRO_TEST_TIMEOUT:-900}
+export FERRO_TEST_TIMEOUT="$limit"
 
 count() {  # count() name logfile status
   s=$(grep -c '^ok .*# SKIP' "$2"); p=$(($(grep -c '^ok ' "$2") - s)); k=$(grep -c '^not ok .*# TODO' "$2")
@@ -28,9 +32,15 @@ if [ "${1:-}" = --one ]; then
   kind=$2; t=$3
   case "$kind" in c) name=$(basename "$t");; *) name=$(basename "$t" .lua);; esac
   log="$out/${kind}_$name"; mkdir -p "$log.tmp"
-  if [ "$kind" = c ]; then FERRO_TMP="$log.tmp" "$t" > "$log.log" 2>&1
-  else FERRO_TMP="$log.tmp" "$FERRO" tests/lua/runner.lua "$t" > "$log.log" 2>&1; fi
-  echo $? > "$log.status"
+  t0=$(date +%s)
+  if [ "$kind" = c ]; then FERRO_TMP="$log.tmp" timeout -k 10 "$limit" "$t" > "$log.log" 2>&1
+  else FERRO_TMP="$log.tmp" timeout -k 10 "$limit" "$FERRO" tests/lua/runner.lua "$t" > "$log.log" 2>&1; fi
+  st=$?
+  echo $st > "$log.status"
+  if [ $st = 124 ] || [ $st = 137 ]; then
+    echo "not ok - $kind/$name stopped after $limit s (FERRO_TEST_TIMEOUT): it did not finish" >> "$log.log"
+  fi
+  echo "# $kind/$name finished in $(( $(date +%s) - t0 )) s (exit status $st)"
   exit 0
 fi
 

@@ -385,6 +385,23 @@ function C:count_files()
   return done, failed
 end
 
+-- a pending reason Slurm will not get over by itself (a job held after a failed launch or by hand,
+-- a request no node or account can satisfy): the job would stay in the queue for ever. A down node
+-- or partition may come back, so those wait (opts.timeout bounds the wait). squeue: "STATE REASON"
+local STUCK_REASONS = { "launch failed requeued held", "JobHeldAdmin", "JobHeldUser", "BadConstraints",
+                        "InvalidAccount", "InvalidQOS", "DependencyNeverSatisfied" }
+local function slurm_stuck(squeue_out)
+  for line in squeue_out:gmatch("[^\n]+") do
+    local state, reason = line:match("^%s*(%S+)%s*(.-)%s*$")
+    if state == "PENDING" then
+      for _, r in ipairs(STUCK_REASONS) do
+        if reason:find(r, 1, true) then return string.format("state %s, reason '%s'", state, reason) end
+      end
+    end
+  end
+  return nil
+end
+
 function C:run_slurm(pending, opts)
   if #pending == 0 then return nil end
   local script, ntasks = self:write_slurm(pending, opts)
@@ -401,9 +418,14 @@ function C:run_slurm(pending, opts)
   while true do
     local done, failed = self:count_files()
     progress(done, failed, nil)
-    local q, qok = capture("squeue -h -j " .. job .. " -o %T")
+    local q, qok = capture("squeue -h -j " .. job .. " -o '%T %r'")
     if not qok and not q:find("Invalid job id") then fail("campaign %s: squeue failed: %s", self.name, q) end
     if not q:find("%u") or not qok then break end
+    local stuck = slurm_stuck(q)
+    if stuck then
+      fail("campaign %s: Slurm job %s will not run unless it is released or changed by hand: %s (it is left in the " ..
+           "queue; the cases finished so far are kept, --merge merges them)", self.name, job, stuck)
+    end
     if opts.timeout and core.clock() - t0 > opts.timeout then
       fail("campaign %s: Slurm job %s still queued or running after %g s", self.name, job, opts.timeout)
     end
@@ -577,6 +599,7 @@ usage: ferro campaign FILE [options]
   --retry-failed    rerun the cases that failed (finished cases are always kept)
   --merge           only merge the results there are into the table
   --quiet           no progress
+  --timeout S       Slurm: give up waiting for the job after S seconds (the job is left in the queue)
   --case I[,J...]   run these cases here (what every worker does)
 Finished cases are skipped on a rerun; a case killed with its worker is rerun.]]
 
@@ -607,6 +630,9 @@ local function parse_args(args)
     elseif a == "--merge" then o.merge = true
     elseif a == "--quiet" then o.progress = false
     elseif a == "--case" then o.case = value(a)
+    elseif a == "--timeout" then
+      o.timeout = tonumber(value(a))
+      if not o.timeout or o.timeout <= 0 then error("ferro campaign: --timeout expects seconds > 0, got '" .. args[i] .. "'", 0) end
     elseif a:sub(1, 1) == "-" then error("ferro campaign: unknown option '" .. a .. "'\n" .. USAGE, 0)
     elseif file then error("ferro campaign: one campaign file at a time (got '" .. file .. "' and '" .. a .. "')", 0)
     else file = a end
@@ -639,7 +665,7 @@ function main(args)
     if o.progress ~= false then io.stderr:write(string.format("campaign %s: %d of %d cases finished; table %s\n", c.name, summary.done, summary.cases, summary.file)) end
   else
     local ropts = {}
-    for _, k in ipairs { "on", "jobs", "throttle", "chunk", "wait", "retry_failed", "sshloginfile", "progress" } do ropts[k] = o[k] end
+    for _, k in ipairs { "on", "jobs", "throttle", "chunk", "wait", "retry_failed", "sshloginfile", "progress", "timeout" } do ropts[k] = o[k] end
     if #o.sbatch > 0 then ropts.sbatch = o.sbatch end
     summary = c:run(ropts)
     if summary.job and o.wait == false then print(summary.job); return 0 end

@@ -55,8 +55,10 @@ local function osc_file(dir)
   return path
 end
 
+-- a command from the checkout, stopped after 10 min (exit status 124) so that a campaign waiting for
+-- ever fails this test instead of hanging the suite
 local function run(cmd)
-  local ok, _, code = os.execute("cd " .. sh(here) .. " && " .. cmd)
+  local ok, _, code = os.execute("cd " .. sh(here) .. " && timeout -k 10 600 sh -c " .. sh(cmd))
   return ok and 0 or code
 end
 
@@ -108,7 +110,7 @@ function T.slurm_job_array_matches_local(t)
   local conf = out:match("SLURM_CONF=(%S+)")
   local ok, err = pcall(function()
     local st = run("SLURM_CONF=" .. sh(conf) .. " " .. sh(FERRO) .. " campaign " .. sh(osc_file(dir)) ..
-                   " --on slurm --throttle 2 --chunk 3 --quiet")
+                   " --on slurm --throttle 2 --chunk 3 --timeout 300 --quiet")
     t.equal(st, 0, "the job array ran every case")
     local script = read_all(dir .. "/out/slurm/campaign.sbatch") or ""
     t.check(script:find("#SBATCH --array=1-7%2", 1, true) ~= nil, "20 cases in chunks of 3: 7 array tasks, 2 at a time")
@@ -116,7 +118,7 @@ function T.slurm_job_array_matches_local(t)
     -- as on a cluster: submit and return, then merge once the array has left the queue
     os.execute("rm -rf " .. sh(dir .. "/out/cases"))
     local env = "SLURM_CONF=" .. sh(conf) .. " "
-    local p2 = io.popen("cd " .. sh(here) .. " && " .. env .. sh(FERRO) .. " campaign " .. sh(dir .. "/osc.lua") ..
+    local p2 = io.popen("cd " .. sh(here) .. " && " .. env .. "timeout -k 10 120 " .. sh(FERRO) .. " campaign " .. sh(dir .. "/osc.lua") ..
                         " --on slurm --chunk 20 --no-wait --quiet")
     local job = p2:read("a"):match("^(%d+)%s*$")
     p2:close()
@@ -130,6 +132,16 @@ function T.slurm_job_array_matches_local(t)
     end
     t.equal(run(env .. sh(FERRO) .. " campaign " .. sh(dir .. "/osc.lua") .. " --merge --quiet"), 0, "--merge finds every case")
     t.equal(read_all(dir .. "/out/osc.csv"), reference.csv, "the table merged afterwards is the same")
+    -- a job that can never start (held) is reported at once with Slurm's reason, not waited for
+    os.execute("rm -rf " .. sh(dir .. "/out/cases"))
+    local held = io.popen("cd " .. sh(here) .. " && " .. env .. "timeout -k 10 120 " .. sh(FERRO) .. " campaign " ..
+                          sh(dir .. "/osc.lua") .. " --on slurm --sbatch --hold --timeout 60 --quiet 2>&1")
+    local msg = held:read("a")
+    local held_ok = held:close()
+    t.check(not held_ok and msg:find("will not run unless it is released", 1, true) and msg:find("JobHeldUser", 1, true),
+            "a held job array stops the wait with Slurm's reason (got: " .. msg:gsub("%s+$", "") .. ")")
+    local held_job = msg:match("Slurm job (%d+)")
+    if held_job then os.execute(env .. "scancel " .. held_job .. " >/dev/null 2>&1") end
   end)
   os.execute("sh tests/slurm/node.sh stop " .. sh(node) .. " >/dev/null 2>&1")
   local left = io.popen("for f in " .. sh(node) .. "/*.pid; do [ -f \"$f\" ] && echo \"$f\"; done"):read("a")

@@ -35,8 +35,24 @@ free_port() {  # a TCP port nobody listens on, from $1 upwards
   done
 }
 
+# a node that is up may still be unable to run a job (a launch that fails, a node drained at once):
+# a trivial job must have run within 60 s, or the reason is printed and the start fails
+probe() {
+  job=$(sbatch --parsable -o /dev/null -e /dev/null --wrap "touch '$dir/probe.ok'" 2>&1) || {
+    echo "the Slurm node is up but sbatch failed: $job"; return 1; }
+  pn=0
+  while [ $pn -lt 300 ]; do
+    [ -f "$dir/probe.ok" ] && return 0
+    sleep 0.2; pn=$((pn + 1))
+  done
+  why=$(squeue -h -j "$job" -o '%T %r' 2>/dev/null)
+  echo "the Slurm node is up but did not run a trivial job within 60 s (job ${why:-gone}; node $(sinfo -h -N -o '%t %E' 2>/dev/null | head -1)): $(tail -3 "$dir/slurmd.log" 2>/dev/null | tr '\n' ' ')"
+  scancel "$job" 2>/dev/null
+  return 1
+}
+
 start() {
-  for prog in munged mungekey slurmctld slurmd sbatch squeue; do
+  for prog in munged mungekey slurmctld slurmd sbatch squeue sinfo scancel; do
     command -v $prog >/dev/null 2>&1 || [ -x /usr/sbin/$prog ] || { echo "$prog not installed (Debian: slurm-wlm, munge)"; exit 1; }
   done
   PATH=$PATH:/usr/sbin
@@ -86,12 +102,13 @@ NodeName=ferro1 NodeAddr=127.0.0.1 NodeHostname=localhost CPUs=$cpus State=UNKNO
 PartitionName=test Nodes=ferro1 Default=YES MaxTime=INFINITE State=UP
 CONF
   export SLURM_CONF="$dir/slurm.conf"
-  slurmctld -i >"$dir/slurmctld.out" 2>&1 || { echo "slurmctld did not start: $(tail -3 "$dir/slurmctld.log" "$dir/slurmctld.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
-  slurmd -N ferro1 >"$dir/slurmd.out" 2>&1 || { echo "slurmd did not start: $(tail -3 "$dir/slurmd.log" "$dir/slurmd.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
+  slurmctld -i >"$dir/slurmctld.out" 2>&1 || { sleep 1; echo "slurmctld did not start: $(tail -q -n 3 "$dir/slurmctld.log" "$dir/slurmctld.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
+  slurmd -N ferro1 >"$dir/slurmd.out" 2>&1 || { sleep 1; echo "slurmd did not start: $(tail -q -n 3 "$dir/slurmd.log" "$dir/slurmd.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
   n=0
   while [ $n -lt 100 ]; do
     st=$(sinfo -h -N -o %t 2>/dev/null | head -1)
     case "$st" in idle*|mix*|alloc*)
+      probe || { stop; exit 1; }
       if [ -n "$owner" ]; then
         (while kill -0 "$owner" 2>/dev/null && [ -f "$dir/slurmctld.pid" ]; do sleep 1; done; stop) </dev/null >/dev/null 2>&1 &
       fi
