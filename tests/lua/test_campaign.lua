@@ -98,8 +98,11 @@ end
 function T.slurm_job_array_matches_local(t)
   local reference = local_table(t)
   local dir = fresh(t, "slurm")
+  -- a folder as deep as a CI checkout's: slurmd's and munged's sockets must not depend on its length
+  -- (a Unix socket path holds 108 bytes at most)
   local node = dir .. "/node"
   core.mkdir(node)
+  while #node < 120 do node = node .. "/deeper"; core.mkdir(node) end
   local p = io.popen("sh tests/slurm/node.sh start " .. sh(node) .. " " .. core.pid() .. " 2>&1")
   local out = p:read("a")
   local up = p:close()

@@ -1,6 +1,7 @@
 #!/bin/sh
 # A one-node Slurm cluster in a temporary folder, for the campaign tests: munged, slurmctld and slurmd
-# on loopback with a generated slurm.conf (free ports, no accounting, no cgroups).
+# on loopback with a generated slurm.conf (free ports, no accounting, no cgroups); the sockets in a
+# short folder of their own under /tmp, removed by stop.
 #   node.sh start DIR   -> prints "SLURM_CONF=DIR/slurm.conf" when the node is up, or a reason and exit 1
 #   node.sh stop DIR    -> stops the three daemons (by their pid files) and waits for them to end
 # start DIR OWNER: a watchdog stops the daemons when process OWNER (the test) ends without stopping them
@@ -25,6 +26,10 @@ stop() {
     [ -n "$pid" ] && alive "$pid" && kill -9 "$pid" 2>/dev/null
     rm -f "$f"
   done
+  # the socket folder (its name is in DIR/runtime)
+  r=$(cat "$dir/runtime" 2>/dev/null)
+  case "$r" in /tmp/ferro-slurm.*) rm -rf "$r";; esac
+  rm -f "$dir/runtime"
 }
 
 free_port() {  # a TCP port nobody listens on, from $1 upwards
@@ -56,12 +61,16 @@ start() {
     command -v $prog >/dev/null 2>&1 || [ -x /usr/sbin/$prog ] || { echo "$prog not installed (Debian: slurm-wlm, munge)"; exit 1; }
   done
   PATH=$PATH:/usr/sbin
-  mkdir -p "$dir/state" "$dir/spool" "$dir/munge"
-  chmod 700 "$dir/munge"
-  mungekey -c -f -k "$dir/munge/munge.key" >/dev/null 2>&1 || { echo "mungekey cannot create a key"; exit 1; }
-  chmod 600 "$dir/munge/munge.key"
-  munged --force --socket="$dir/munge/munge.sock" --key-file="$dir/munge/munge.key" \
-         --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$dir/munge/seed" \
+  # the sockets (munged's, slurmd's and each job step's, in the spool) go in a short folder of their
+  # own: a Unix socket path holds 108 bytes, less than a deep checkout's test folder may need
+  run=$(mktemp -d /tmp/ferro-slurm.XXXXXX 2>/dev/null) || { echo "cannot create a folder in /tmp for the sockets"; exit 1; }
+  echo "$run" > "$dir/runtime"
+  mkdir -p "$dir/state" "$run/spool" "$run/munge"
+  chmod 700 "$run/munge"
+  mungekey -c -f -k "$run/munge/munge.key" >/dev/null 2>&1 || { echo "mungekey cannot create a key"; stop; exit 1; }
+  chmod 600 "$run/munge/munge.key"
+  munged --force --socket="$run/munge/munge.sock" --key-file="$run/munge/munge.key" \
+         --pid-file="$dir/munged.pid" --log-file="$dir/munged.log" --seed-file="$run/munge/seed" \
          >"$dir/munged.out" 2>&1 || { echo "munged did not start: $(tail -2 "$dir/munged.log" "$dir/munged.out" 2>/dev/null | tr '\n' ' ')"; stop; exit 1; }
   base=$(( 20000 + $$ % 20000 ))
   cport=$(free_port $base); dport=$(free_port $((cport + 1)))
@@ -75,10 +84,10 @@ SlurmdPort=$dport
 SlurmUser=$user
 SlurmdUser=$user
 AuthType=auth/munge
-AuthInfo=socket=$dir/munge/munge.sock
+AuthInfo=socket=$run/munge/munge.sock
 CredType=cred/munge
 StateSaveLocation=$dir/state
-SlurmdSpoolDir=$dir/spool/%n
+SlurmdSpoolDir=$run/spool/%n
 SlurmctldPidFile=$dir/slurmctld.pid
 SlurmdPidFile=$dir/slurmd.pid
 SlurmctldLogFile=$dir/slurmctld.log
