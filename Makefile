@@ -42,9 +42,20 @@ $(BUILD)/%.o: src/%.c | $(BUILD)
 	@echo "CC $<"
 	$(Q)$(CC) $(CFLAGS) $(LUA_CFLAGS) -MMD -MP -c $< -o $@
 
-$(BUILD)/lua_embed.c: $(LUA_FILES) scripts/embed_lua.sh | $(BUILD)
-	@echo "EMBED lua/ferro"
-	$(Q)sh scripts/embed_lua.sh $(LUA_FILES) > $@
+# the embedded library: each file's source and (EMBED=bytecode, the default) its bytecode, made by a
+# small program linked with the same liblua5.4 (EMBED=source: the sources alone, compiled at each start)
+EMBED   ?= bytecode
+HOSTCC  ?= $(CC)
+ifeq ($(EMBED),bytecode)
+EMBED_TOOL := $(BUILD)/lua_bytecode
+endif
+$(BUILD)/lua_bytecode: scripts/lua_bytecode.c | $(BUILD)
+	@echo "CC $<"
+	$(Q)$(HOSTCC) -O1 -Wall -Wextra $(LUA_CFLAGS) $< -o $@ $(LUA_LIBS)
+
+$(BUILD)/lua_embed.c: $(LUA_FILES) scripts/embed_lua.sh $(EMBED_TOOL) | $(BUILD)
+	@echo "EMBED lua/ferro ($(EMBED))"
+	$(Q)sh scripts/embed_lua.sh $(if $(EMBED_TOOL),-b $(EMBED_TOOL)) $(LUA_FILES) > $@.tmp && mv $@.tmp $@
 
 $(BUILD)/lua_embed.o: $(BUILD)/lua_embed.c
 	@echo "CC $<"

@@ -1,4 +1,4 @@
-/* Worker processes of a campaign (see campaign_pool.h): fork/exec into their own process group,
+/* Worker processes of a campaign (see campaign_pool.h): fork/exec or fork into their own process group,
    waitpid with the interrupt flags of interrupt.h so Ctrl-C or SIGTERM wakes the pool. */
 #define _GNU_SOURCE   // sched_getaffinity, CPU_COUNT
 #include <errno.h>
@@ -40,19 +40,25 @@ static void start_child(char *const argv[], const char *log) {
   _exit(127);
 }
 
-pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen) {
+/* the checks before a fork: the log can be written, a worker slot is free */
+static int can_start(const char *log, char *err, size_t errlen) {
   int probe = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
   if (probe < 0) {
     snprintf(err, errlen, "cannot open the log file '%s': %s", log, strerror(errno));
-    return -1;
+    return 0;
   }
   close(probe);
-  if (access(argv[0], X_OK) != 0) {
-    snprintf(err, errlen, "cannot run '%s': %s", argv[0], strerror(errno));
-    return -1;
-  }
   if (nworkers == MAX_WORKERS) {
     snprintf(err, errlen, "cannot start a worker: %d are running already", MAX_WORKERS);
+    return 0;
+  }
+  return 1;
+}
+
+pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen) {
+  if (!can_start(log, err, errlen)) return -1;
+  if (access(argv[0], X_OK) != 0) {
+    snprintf(err, errlen, "cannot run '%s': %s", argv[0], strerror(errno));
     return -1;
   }
   fflush(NULL);
@@ -63,6 +69,40 @@ pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen
   }
   if (pid == 0) start_child(argv, log);
   setpgid(pid, pid);   // also here, so a kill right after the fork reaches the group
+  workers[nworkers++] = pid;
+  return pid;
+}
+
+/* in a forked worker: its own group, its input and output, the signal state of a fresh start */
+static int become_worker(const char *log) {
+  setpgid(0, 0);
+  nworkers = 0;   // the pool's workers are not this one's
+  fe_interrupt = fe_running = fe_terminate = 0;
+  signal(SIGINT, SIG_DFL);
+  fe_interruptInstall();
+  int in = open("/dev/null", O_RDONLY);
+  int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in < 0 || out < 0 || dup2(in, 0) < 0 || dup2(out, 1) < 0 || dup2(out, 2) < 0) return -1;
+  close(in);
+  close(out);
+  return 0;
+}
+
+pid_t fe_poolFork(const char *log, char *err, size_t errlen) {
+  if (!can_start(log, err, errlen)) return -1;
+  fflush(NULL);   // nothing buffered in the pool is written twice
+  pid_t pid = fork();
+  if (pid < 0) {
+    snprintf(err, errlen, "cannot start a worker: fork: %s", strerror(errno));
+    return -1;
+  }
+  if (pid == 0) {
+    if (become_worker(log) == 0) return 0;
+    const char *msg = "ferro campaign: cannot set up the worker's input and log\n";
+    if (write(2, msg, strlen(msg)) < 0) _exit(127);
+    _exit(127);
+  }
+  setpgid(pid, pid);
   workers[nworkers++] = pid;
   return pid;
 }

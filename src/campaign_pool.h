@@ -1,5 +1,5 @@
-/* The process pool of campaigns: worker processes started with fork/exec in a process group of their
-   own (so a Ctrl-C at the terminal reaches the pool, which then stops them), their output sent to a
+/* The process pool of campaigns: worker processes started with fork/exec (or fork alone) in a process
+   group of their own (so a Ctrl-C at the terminal reaches the pool, which then stops them), their output sent to a
    log file, reaped with waitpid. Plain POSIX, no Lua; the binding is lua_campaign.c. */
 #ifndef FERRO_CAMPAIGN_POOL_H
 #define FERRO_CAMPAIGN_POOL_H
@@ -13,6 +13,11 @@ enum { FE_POOL_EXITED = 0, FE_POOL_NONE = 1, FE_POOL_INTERRUPTED = 2, FE_POOL_ER
 // starts argv[0] (a path) with argv, stdin from /dev/null, stdout and stderr to log (truncated);
 // returns its pid, or -1 with a message naming the program or the log in err
 pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen);
+// forks a worker that goes on running this program where it is (no exec: the library and what the
+// pool has loaded are there already): in a process group of its own, stdin from /dev/null, stdout and
+// stderr to log (truncated), SIGTERM and SIGHUP handled as at a start (interrupt.h). Returns its pid
+// in the pool, 0 in the worker, or -1 with a message naming the log in err
+pid_t fe_poolFork(const char *log, char *err, size_t errlen);
 // waits for any worker: FE_POOL_EXITED with *pid, *code (exit status, -1 when killed) and *sig
 // (the signal that ended it, 0 none); FE_POOL_NONE when none is left; FE_POOL_INTERRUPTED when a
 // signal set fe_interrupt (Ctrl-C, SIGTERM) while waiting

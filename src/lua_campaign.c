@@ -4,6 +4,7 @@
 #include <lua.h>
 #include <limits.h>
 #include <signal.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
@@ -34,6 +35,25 @@ static int l_pool_spawn(lua_State *L) {
   if (pid < 0) return luaL_error(L, "%s", err);
   lua_pushinteger(L, pid);
   return 1;
+}
+
+/* core.pool_fork(logfile) -> the worker's pid in the pool, 0 in the worker (campaign_pool.h), which
+   ends with core.pool_exit; raises naming the log */
+static int l_pool_fork(lua_State *L) {
+  char err[512];
+  pid_t pid = fe_poolFork(luaL_checkstring(L, 1), err, sizeof(err));
+  if (pid < 0) return luaL_error(L, "%s", err);
+  lua_pushinteger(L, pid);
+  return 1;
+}
+
+/* core.pool_exit(code): a forked worker ends as a worker program ends: the Lua state closed (its
+   objects finalised: files closed), the output flushed, without the pool's exit handlers */
+static int l_pool_exit(lua_State *L) {
+  int code = (int)luaL_checkinteger(L, 1);
+  lua_close(L);
+  fflush(NULL);
+  _exit(code);
 }
 
 /* core.pool_wait() -> pid, exit code (-1 when killed), signal | nil, "none" | "interrupted" */
@@ -132,7 +152,8 @@ static int l_pid(lua_State *L) {
 }
 
 void fe_luaCampaignRegister(lua_State *L) {
-  static const luaL_Reg funcs[] = { { "pool_spawn", l_pool_spawn }, { "pool_wait", l_pool_wait },
+  static const luaL_Reg funcs[] = { { "pool_spawn", l_pool_spawn }, { "pool_fork", l_pool_fork }, { "pool_exit", l_pool_exit },
+                                    { "pool_wait", l_pool_wait },
                                     { "pool_kill", l_pool_kill }, { "pool_kill_all", l_pool_kill_all }, { "interrupted", l_interrupted },
                                     { "clear_interrupt", l_clear_interrupt }, { "exe_path", l_exe_path },
                                     { "cores", l_cores }, { "realpath", l_realpath }, { "mkdir", l_mkdir }, { "pid", l_pid }, { NULL, NULL } };

@@ -285,7 +285,18 @@ local function worker_argv(self, cases)
   return { campaign.program(), "campaign", self.file, "--dir", self.dir, "--case", cases }
 end
 
--- the local pool: jobs processes at a time; Ctrl-C stops the workers (their cases stay pending)
+-- a worker forked from the pool (opts.fork): case i run in it as `ferro campaign FILE --case I` runs
+-- it, without starting the program and loading the file again; returns the worker's pid in the pool
+function C:fork_case(i)
+  local pid = core.pool_fork(self:log_file(i))
+  if pid ~= 0 then return pid end
+  local ok, err = pcall(self.run_one, self, i)
+  if not ok then io.stderr:write("ferro: ", tostring(err), "\n") end
+  core.pool_exit(ok and 0 or 1)   -- never returns
+end
+
+-- the local pool: jobs processes at a time, started anew (exec) or forked from this one (opts.fork);
+-- Ctrl-C stops the workers (their cases stay pending)
 function C:run_local(pending, opts)
   local jobs = opts.jobs or core.cores()
   local running, nrun, next_i, lost = {}, 0, 1, {}
@@ -301,7 +312,7 @@ function C:run_local(pending, opts)
     while next_i <= #pending or nrun > 0 do
       while nrun < jobs and next_i <= #pending do
         local i = pending[next_i]
-        local pid = core.pool_spawn(worker_argv(self, tostring(i)), self:log_file(i))
+        local pid = opts.fork and self:fork_case(i) or core.pool_spawn(worker_argv(self, tostring(i)), self:log_file(i))
         running[pid], nrun, next_i = i, nrun + 1, next_i + 1
       end
       local pid, code, sig = core.pool_wait()
@@ -525,7 +536,7 @@ function C:merge(notes)
 end
 
 local RUN_FIELDS = util.set { "on", "jobs", "throttle", "chunk", "wait", "retry_failed", "sshloginfile", "sbatch",
-                              "progress", "timeout", "poll" }
+                              "progress", "timeout", "poll", "fork" }
 
 local function check_run_opts(o)
   util.check_fields(o, RUN_FIELDS, "campaign:run")
@@ -537,11 +548,15 @@ local function check_run_opts(o)
     if v ~= nil and (math.type(v) ~= "integer" or v < 1) then fail("campaign:run: field '%s' must be an integer >= 1", k) end
   end
   if o.sshloginfile ~= nil and type(o.sshloginfile) ~= "string" then fail("campaign:run: field 'sshloginfile' must be a file name") end
+  if o.fork ~= nil and type(o.fork) ~= "boolean" then fail("campaign:run: field 'fork' must be true or false") end
   if o.sbatch ~= nil and type(o.sbatch) ~= "table" then fail("campaign:run: field 'sbatch' must be a list of sbatch options") end
 end
 
 -- c:run{ on = "local" | "slurm" | "parallel", jobs = N, throttle = N, chunk = N, wait = true,
---        retry_failed = false, sshloginfile = FILE } -> the merge summary (with .job for Slurm)
+--        retry_failed = false, sshloginfile = FILE, fork = false } -> the merge summary (with .job for
+-- Slurm). fork = true (local): each worker is forked from this process, so it starts from this
+-- process's state (what `ferro campaign FILE` does: there that state is the file run up to its
+-- ferro.campaign{...}, as a worker started anew has it); false: each worker starts the program anew
 function C:run(opts)
   opts = opts or {}
   check_run_opts(opts)
@@ -600,6 +615,8 @@ usage: ferro campaign FILE [options]
   --merge           only merge the results there are into the table
   --quiet           no progress
   --timeout S       Slurm: give up waiting for the job after S seconds (the job is left in the queue)
+  --exec            local: start each worker as a new program (default: forked from the pool, which
+                    has the library and FILE loaded already)
   --case I[,J...]   run these cases here (what every worker does)
 Finished cases are skipped on a rerun; a case killed with its worker is rerun.]]
 
@@ -629,6 +646,7 @@ local function parse_args(args)
     elseif a == "--retry-failed" then o.retry_failed = true
     elseif a == "--merge" then o.merge = true
     elseif a == "--quiet" then o.progress = false
+    elseif a == "--exec" then o.exec = true
     elseif a == "--case" then o.case = value(a)
     elseif a == "--timeout" then
       o.timeout = tonumber(value(a))
@@ -667,6 +685,7 @@ function main(args)
     local ropts = {}
     for _, k in ipairs { "on", "jobs", "throttle", "chunk", "wait", "retry_failed", "sshloginfile", "progress", "timeout" } do ropts[k] = o[k] end
     if #o.sbatch > 0 then ropts.sbatch = o.sbatch end
+    ropts.fork = not o.exec and (o.on == nil or o.on == "local")
     summary = c:run(ropts)
     if summary.job and o.wait == false then print(summary.job); return 0 end
   end

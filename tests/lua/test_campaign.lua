@@ -300,6 +300,45 @@ return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
   t.near(z, -1000 * 9.81 / 2e6, 1e-6, "the loaded model is the equilibrated one: z = -m g / k")
 end
 
+-- the local pool of `ferro campaign` forks its workers: the program starts and the campaign file
+-- runs once, in the pool; each case still runs in a process of its own with a log of its own, and
+-- --exec (every worker a new program) gives the same table
+local FORKED = [[
+local DIR = %q
+local f = io.open(DIR .. "/loads.txt", "a"); f:write(ferro.core.pid(), "\n"); f:close()
+return ferro.campaign { name = "fork", dir = DIR .. "/out", vary = { n = { 1, 2, 3, 4, 5, 6 } },
+  run = function(case)
+    print("case " .. case.n .. " says hello")
+    return { square = case.n * case.n, pid = ferro.core.pid() }
+  end }
+]]
+
+function T.forked_workers_load_the_file_once(t)
+  local dir = fresh(t, "fork")
+  local file = dir .. "/fork.lua"
+  write(file, string.format(FORKED, dir))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet"), 0, "every case finished")
+  local loads = rows(read_all(dir .. "/loads.txt"))
+  t.equal(#loads, 1, "the campaign file ran once, in the pool (the workers are forked from it)")
+  local r = rows(read_all(dir .. "/out/fork.csv"))
+  t.equal(r[1], "case,n,pid,square,error", "the table's columns")
+  local pids, distinct = {}, 0
+  for i = 2, #r do
+    local f = split(r[i])
+    t.equal(tonumber(f[4]), (i - 1) ^ 2, "case " .. (i - 1) .. "'s result")
+    if not pids[f[3]] then distinct = distinct + 1; pids[f[3]] = true end
+    t.check(f[3] ~= loads[1], "case " .. (i - 1) .. " ran in a worker, not in the pool")
+    t.check((read_all(string.format("%s/out/logs/%05d.log", dir, i - 1)) or ""):find("case " .. (i - 1) .. " says hello", 1, true) ~= nil,
+            "case " .. (i - 1) .. "'s output is in its own log")
+  end
+  t.equal(distinct, 6, "each case in a process of its own")
+  os.execute("rm -rf " .. sh(dir .. "/out") .. " && : > " .. sh(dir .. "/loads.txt"))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet --exec"), 0, "--exec: every case finished")
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 7, "--exec: the pool and each of the 6 workers ran the file")
+  local e = rows(read_all(dir .. "/out/fork.csv"))
+  for i = 2, #e do t.equal(split(e[i])[4], split(r[i])[4], "--exec: case " .. (i - 1) .. " the same result") end
+end
+
 function T.bad_input_is_named(t)
   local ok_run = function() return {} end
   t.check_error(function() ferro.campaign { name = "a b", vary = { x = { 1 } }, run = ok_run } end, "field 'name'")
@@ -313,6 +352,7 @@ function T.bad_input_is_named(t)
   t.equal(#c.cases, 6, "every combination")
   t.equal(c.cases[2].y .. c.cases[2].x, "p2", "the first name of order varies slowest")
   t.check_error(function() c:run { on = "cloud" } end, "field 'on' must be \"local\", \"slurm\" or \"parallel\"")
+  t.check_error(function() c:run { fork = "yes" } end, "field 'fork' must be true or false")
   local p = io.popen(sh(FERRO) .. " campaign --bogus 2>&1")
   local msg = p:read("a")
   p:close()
