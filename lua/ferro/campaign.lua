@@ -170,6 +170,9 @@ function C:run_one(i)
   for k, v in pairs(case) do copy[k] = v end
   local info = { index = i, dir = self.dir, model_file = self:model_file() }
   function info.vehicle()
+    local pre = self.preloaded   -- a forked worker's first call: the model the pool loaded before the fork
+    self.preloaded = nil
+    if pre then return pre end
     if not exists(info.model_file) then error("campaign " .. self.name .. ": no saved model (give the campaign a 'model' function)", 2) end
     return require("ferro").load(info.model_file)
   end
@@ -306,6 +309,11 @@ function C:run_local(pending, opts)
     if st == "done" then done = done + 1 elseif st == "failed" then failed = failed + 1 end
   end
   local progress = progress_printer(self, #self.cases, done + failed, opts.progress ~= false)
+  if opts.fork and #pending > 0 and exists(self:model_file()) then
+    -- loaded once here, so each forked worker has it already (a load that fails is left to the cases)
+    local okv, v = pcall(require("ferro").load, self:model_file())
+    self.preloaded = okv and v or nil
+  end
   local interrupted = false
   core.clear_interrupt()
   local ok, err = pcall(function()

@@ -30,6 +30,9 @@ end
 -- skips spaces and comments (-- to the end of the line, or --[[ ]] / --[==[ ]==])
 local function skip(r)
   local src, pos = r.src, r.pos
+  local _, e0 = find(src, "^%s*", pos)   -- the common case: spaces, then no comment
+  pos = e0 + 1
+  if byte(src, pos) ~= 45 or byte(src, pos + 1) ~= 45 then r.pos = pos; return end
   while true do
     local _, e = find(src, "^%s+", pos)
     if e then pos = e + 1 end
@@ -114,23 +117,51 @@ local function read_numeral(r)
   return v
 end
 
+-- [-] numeral
+local function signed(r)
+  local neg = sub(r.src, r.pos, r.pos) == "-"
+  if neg then r.pos = r.pos + 1; skip(r) end
+  local v = read_numeral(r)
+  return neg and -v or v
+end
+
 -- a number: [-] numeral [ / [-] numeral ] (the last form writes nan and the infinities: 0/0, 1/0)
 local function read_number(r)
-  local function signed()
-    local neg = sub(r.src, r.pos, r.pos) == "-"
-    if neg then r.pos = r.pos + 1; skip(r) end
-    local v = read_numeral(r)
-    return neg and -v or v
-  end
-  local v = signed()
+  local v = signed(r)
   skip(r)
   if sub(r.src, r.pos, r.pos) == "/" then
     r.pos = r.pos + 1
     skip(r)
-    local d = signed()
+    local d = signed(r)
     v = (v + 0.0) / d
   end
   return v
+end
+
+-- the entries util.serialise writes, each matched by one pattern (the fast path of read_table):
+-- [name =] [-]decimal or [name =] "plain string" (no escape), then the separator or the closing
+-- brace. Anything else (comments, escapes, hexadecimal, n/d, a key given twice) takes the general
+-- path, which reads the same text to the same value and names every error.
+local NAMED_NUM = "^%s*([%a_][%w_]*)%s*=%s*(%-?)(%d[%d%.]*[eE]?[-+]?%d*)%s*([,;}])"
+local POS_NUM = "^%s*(%-?)(%d[%d%.]*[eE]?[-+]?%d*)%s*([,;}])"
+local NAMED_STR = '^%s*([%a_][%w_]*)%s*=%s*"([^"\\\n]*)"%s*([,;}])'
+local POS_STR = '^%s*"([^"\\\n]*)"%s*([,;}])'
+
+-- one entry at r.pos read by the fast path: key (nil: the next position), value, separator and
+-- the position after it; nil when the entry is not of those forms
+local function fast_entry(src, pos)
+  local _, e, name, neg, num, sep = find(src, NAMED_NUM, pos)
+  if not e then _, e, neg, num, sep = find(src, POS_NUM, pos) end
+  if e then
+    local v = tonumber(num)
+    if v == nil then return nil end
+    return name, neg == "-" and -v or v, sep, e + 1
+  end
+  local str
+  _, e, name, str, sep = find(src, NAMED_STR, pos)
+  if not e then _, e, str, sep = find(src, POS_STR, pos) end
+  if e then return name, str, sep, e + 1 end
+  return nil
 end
 
 local read_value
@@ -140,6 +171,14 @@ local function read_table(r, depth)
   local src, t, n, open = r.src, {}, 0, r.pos
   r.pos = r.pos + 1
   while true do
+    local fkey, fv, fsep, fnext = fast_entry(src, r.pos)
+    if fv ~= nil and t[fkey or n + 1] == nil then
+      if fkey == nil then n = n + 1; fkey = n end
+      t[fkey] = fv
+      r.pos = fnext
+      if fsep == "}" then return t end
+      goto continue
+    end
     skip(r)
     local c = sub(src, r.pos, r.pos)
     if c == "}" then r.pos = r.pos + 1; return t end
@@ -176,6 +215,7 @@ local function read_table(r, depth)
     c = sub(src, r.pos, r.pos)
     if c == "," or c == ";" then r.pos = r.pos + 1
     elseif c ~= "}" then err(r, r.pos, "expected ',' or '}', got %s", token_text(r, r.pos)) end
+    ::continue::
   end
 end
 

@@ -279,6 +279,11 @@ function T.saved_model_shared_by_cases(t)
   local dir = fresh(t, "model")
   local file = dir .. "/model.lua"
   write(file, string.format([[
+local load = ferro.load   -- each load of the saved model noted in loads.txt
+function ferro.load(...)
+  local f = io.open(%q, "a"); f:write(ferro.core.pid(), "\n"); f:close()
+  return load(...)
+end
 return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
   model = function()
     local v = ferro.vehicle { name = "block" }
@@ -290,14 +295,22 @@ return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
   run = function(case, info)
     local v = info.vehicle()
     local sim = ferro.simulation { vehicle = v }
-    return { z = sim:get("1.z") }
+    return { z = sim:get("1.z"), fresh = info.vehicle() ~= v }
   end }
-]], dir .. "/out"))
+]], dir .. "/loads.txt", dir .. "/out"))
   t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --quiet"), 0, "both cases finished")
   t.check(io.open(dir .. "/out/model.lua") ~= nil, "the model was saved in the campaign folder")
   local r = rows(read_all(dir .. "/out/load.csv"))
-  local z = tonumber(split(r[2])[3])
+  local z = tonumber(split(r[2])[4])
   t.near(z, -1000 * 9.81 / 2e6, 1e-6, "the loaded model is the equilibrated one: z = -m g / k")
+  t.equal(split(r[2])[3], "true", "a second info.vehicle() in a case is a vehicle of its own")
+  -- the forked workers find the model loaded by the pool: one load for the cases' first calls, plus
+  -- the second call of each case; with --exec each case loads it twice
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 1 + 2, "the pool loaded the saved model once for the forked workers")
+  os.execute("rm -f " .. sh(dir .. "/loads.txt") .. " " .. sh(dir .. "/out/cases") .. "/*")
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --quiet --exec"), 0, "--exec: both cases finished")
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 4, "--exec: each case loads the model itself")
+  t.equal(rows(read_all(dir .. "/out/load.csv"))[2], r[2], "--exec: the same result")
 end
 
 -- the local pool of `ferro campaign` forks its workers: the program starts and the campaign file
