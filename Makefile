@@ -43,7 +43,8 @@ $(BUILD)/%.o: src/%.c | $(BUILD)
 	$(Q)$(CC) $(CFLAGS) $(LUA_CFLAGS) -MMD -MP -c $< -o $@
 
 # the embedded library: each file's source and (EMBED=bytecode, the default) its bytecode, made by a
-# small program linked with the same liblua5.4 (EMBED=source: the sources alone, compiled at each start)
+# small program linked with the same liblua5.4 (EMBED=source: the sources alone, compiled at each start;
+# the stamp $(BUILD)/embed-$(EMBED) remakes the file when EMBED changes)
 EMBED   ?= bytecode
 HOSTCC  ?= $(CC)
 ifeq ($(EMBED),bytecode)
@@ -53,7 +54,10 @@ $(BUILD)/lua_bytecode: scripts/lua_bytecode.c | $(BUILD)
 	@echo "CC $<"
 	$(Q)$(HOSTCC) -O1 -Wall -Wextra $(LUA_CFLAGS) $< -o $@ $(LUA_LIBS)
 
-$(BUILD)/lua_embed.c: $(LUA_FILES) scripts/embed_lua.sh $(EMBED_TOOL) | $(BUILD)
+$(BUILD)/embed-$(EMBED): | $(BUILD)
+	$(Q)rm -f $(BUILD)/embed-*; touch $@
+
+$(BUILD)/lua_embed.c: $(LUA_FILES) scripts/embed_lua.sh $(EMBED_TOOL) $(BUILD)/embed-$(EMBED) | $(BUILD)
 	@echo "EMBED lua/ferro ($(EMBED))"
 	$(Q)sh scripts/embed_lua.sh $(if $(EMBED_TOOL),-b $(EMBED_TOOL)) $(LUA_FILES) > $@.tmp && mv $@.tmp $@
 

@@ -1,6 +1,7 @@
--- Campaigns: parameter sweeps, each case in a process of its own (ferro campaign FILE --case I),
--- run by a local process pool (ferro.core.pool_*), a Slurm job array or GNU parallel; every case
--- writes its result atomically to DIR/cases/, and the results merge into one CSV (DIR/NAME.csv).
+-- Campaigns: parameter sweeps, each case in a process of its own (forked from the local pool, or the
+-- program ferro campaign FILE --case I), run by a local process pool (ferro.core.pool_*), a Slurm job
+-- array or GNU parallel; every case writes its result atomically to DIR/cases/, and the results
+-- merge into one CSV (DIR/NAME.csv).
 local core = require "ferro.core"
 local util = require "ferro.util"
 local datafile = require "ferro.datafile"
