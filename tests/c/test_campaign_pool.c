@@ -1,6 +1,6 @@
 /* Tests of campaign_pool.c: a worker's exit status and the signal that killed it, its output in
-   its log, a program that cannot start named in the error, every worker stopped by one call, and
-   an interrupt flag waking the wait. */
+   its log, a program that cannot start named in the error, every worker stopped by one call, an
+   interrupt flag waking the wait, and a worker forked without exec. */
 #include <fcntl.h>
 #include <signal.h>
 #include <stdio.h>
@@ -83,6 +83,33 @@ static void test_interrupt_wakes_the_wait(void) {
   CHECK(fe_poolWait(&got, &code, &sig) == FE_POOL_EXITED && got == p && sig == SIGKILL);
 }
 
+/* a forked worker: in a group of its own, its output in its log, stdin from /dev/null, the interrupt
+   flags cleared and SIGTERM handled as at a start; its exit status reaches the pool */
+static void test_forked_worker(void) {
+  fe_interrupt = 1;   // left set in the pool: a worker starts without it
+  pid_t p = fe_poolFork(log_path, err, sizeof(err));
+  if (p == 0) {
+    char c;
+    struct sigaction act;
+    sigaction(SIGTERM, NULL, &act);
+    printf("group %d, flag %d, stdin %s, term %s\n", getpgrp() == getpid(), (int)fe_interrupt,
+           read(0, &c, 1) == 0 ? "empty" : "not empty", act.sa_handler == SIG_DFL ? "default" : "handled");
+    fflush(stdout);
+    _exit(7);
+  }
+  fe_interrupt = 0;
+  CHECK(p > 0);
+  pid_t got = 0;
+  int code = -2, sig = -2;
+  CHECK(fe_poolWait(&got, &code, &sig) == FE_POOL_EXITED);
+  CHECK(got == p && code == 7 && sig == 0);
+  char buf[256];
+  read_log(buf, sizeof(buf));
+  CHECK(strcmp(buf, "group 1, flag 0, stdin empty, term handled\n") == 0);
+  CHECK(fe_poolFork("/no/such/folder/x.log", err, sizeof(err)) == -1);
+  CHECK(strstr(err, "/no/such/folder/x.log") != NULL);
+}
+
 static void test_exe_and_cores(void) {
   char buf[4096];
   CHECK(fe_poolExe(buf, sizeof(buf)) == 0);
@@ -99,6 +126,7 @@ int main(void) {
   T_RUN(test_kill_all);
   T_RUN(test_cannot_start);
   T_RUN(test_interrupt_wakes_the_wait);
+  T_RUN(test_forked_worker);
   T_RUN(test_exe_and_cores);
   unlink(log_path);
   rmdir(dir);

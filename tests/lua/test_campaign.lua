@@ -226,6 +226,20 @@ function T.failures_reported_others_finish_killed_rerun(t)
   t.equal(rows(read_all(dir .. "/out/fail.csv"))[2], "1,7,ok,14,", "with its new parameters")
 end
 
+-- the same failures with every worker a new program (--exec), as Slurm and GNU parallel start them
+function T.failures_reported_with_exec_workers(t)
+  local dir = fresh(t, "fail_exec")
+  write(dir .. "/jobs.txt", "n=1 what=ok\nn=2 what=raise\nn=3 what=exit\nn=4 what=kill\n")
+  local file = dir .. "/fail.lua"
+  write(file, string.format(FAILING, dir))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet --exec"), 1, "ferro campaign --exec exits 1 when cases failed")
+  local r = rows(read_all(dir .. "/out/fail.csv"))
+  t.equal(r[2], "1,1,ok,2,", "case 1 finished")
+  t.check((r[3] or ""):find("^2,2,raise,,.*spring 2 broke$") ~= nil, "case 2 is listed with its error: " .. tostring(r[3]))
+  t.check((r[4] or ""):find("^3,3,exit,,.*exited with status 3") ~= nil, "case 3: its worker's exit status: " .. tostring(r[4]))
+  t.check((r[5] or ""):find("^4,4,kill,,.*killed by signal 9") ~= nil, "case 4: the signal that killed its worker: " .. tostring(r[5]))
+end
+
 -- SIGINT to the pool: the workers stop, the finished cases stay, a rerun finishes the others
 function T.interrupt_keeps_finished_cases(t)
   local dir = fresh(t, "interrupt")
