@@ -12,8 +12,10 @@
 #include <unistd.h>
 
 #include "campaign_pool.h"
+#include "error.h"
 #include "interrupt.h"
 #include "lua_campaign.h"
+#include "savefile.h"
 
 #define MAX_ARGS 64
 
@@ -54,6 +56,18 @@ static int l_pool_exit(lua_State *L) {
   lua_close(L);
   fflush(NULL);
   _exit(code);
+}
+
+/* core.save_result(path, text): a case's result or error file, whole or not at all, without the
+   fsync of core.save_file (savefile.h): the pool reads each back whole and counts one that is not
+   (after a crash of the machine) as no result, so its case runs again */
+static int l_save_result(lua_State *L) {
+  const char *path = luaL_checkstring(L, 1);
+  size_t len;
+  const char *text = luaL_checklstring(L, 2, &len);
+  char err[FE_ERRLEN];
+  if (fe_saveFileFlags(path, text, len, FE_SAVE_NOSYNC, err, sizeof(err)) != FE_OK) return luaL_error(L, "%s", err);
+  return 0;
 }
 
 /* core.pool_wait() -> pid, exit code (-1 when killed), signal | nil, "none" | "interrupted" */
@@ -153,6 +167,7 @@ static int l_pid(lua_State *L) {
 
 void fe_luaCampaignRegister(lua_State *L) {
   static const luaL_Reg funcs[] = { { "pool_spawn", l_pool_spawn }, { "pool_fork", l_pool_fork }, { "pool_exit", l_pool_exit },
+                                    { "save_result", l_save_result },
                                     { "pool_wait", l_pool_wait },
                                     { "pool_kill", l_pool_kill }, { "pool_kill_all", l_pool_kill_all }, { "interrupted", l_interrupted },
                                     { "clear_interrupt", l_clear_interrupt }, { "exe_path", l_exe_path },

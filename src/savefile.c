@@ -1,5 +1,5 @@
 /* fe_saveFile (see savefile.h): temporary file beside the target with the target's permissions, checked
-   writes, fsync, rename. */
+   writes, fsync (unless FE_SAVE_NOSYNC), rename. */
 #define _POSIX_C_SOURCE 200809L
 #include <errno.h>
 #include <stdio.h>
@@ -32,8 +32,8 @@ static mode_t target_mode(const char *path) {
   return 0666 & ~mask;
 }
 
-// writes all of data to fd, then syncs it
-static int write_all(int fd, const char *data, size_t len) {
+// writes all of data to fd, then syncs it (unless sync is 0)
+static int write_all(int fd, const char *data, size_t len, int sync) {
   while (len > 0) {
     ssize_t n = write(fd, data, len);
     if (n < 0 && errno == EINTR) continue;
@@ -41,10 +41,15 @@ static int write_all(int fd, const char *data, size_t len) {
     data += n;
     len -= (size_t)n;
   }
+  if (!sync) return 0;
   return fsync(fd) != 0 && errno != EINVAL ? errno : 0;
 }
 
 int fe_saveFile(const char *path, const char *data, size_t len, char *err, size_t errlen) {
+  return fe_saveFileFlags(path, data, len, 0, err, errlen);
+}
+
+int fe_saveFileFlags(const char *path, const char *data, size_t len, int flags, char *err, size_t errlen) {
   if (check_target(path, err, errlen) != FE_OK) return FE_ERROR;
   size_t n = strlen(path);
   char *tmp = malloc(n + 16);
@@ -58,7 +63,7 @@ int fe_saveFile(const char *path, const char *data, size_t len, char *err, size_
     return fail(err, errlen, "%s: cannot create a file in its folder: %s", path, strerror(e));
   }
   int e = fchmod(fd, target_mode(path)) != 0 ? errno : 0;
-  if (!e) e = write_all(fd, data, len);
+  if (!e) e = write_all(fd, data, len, !(flags & FE_SAVE_NOSYNC));
   if (close(fd) != 0 && !e) e = errno;
   if (!e && rename(tmp, path) != 0) e = errno;
   if (e) {

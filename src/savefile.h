@@ -10,4 +10,10 @@
 // absent (never a device or a folder). On error returns FE_ERROR with a message naming path.
 int fe_saveFile(const char *path, const char *data, size_t len, char *err, size_t errlen);
 
+// fe_saveFile with flags: FE_SAVE_NOSYNC leaves out the fsync (still a whole file or none after a
+// killed process; after a crash of the machine the file may be empty or short, so only for files
+// the reader checks whole, as a campaign's case results)
+enum { FE_SAVE_NOSYNC = 1 };
+int fe_saveFileFlags(const char *path, const char *data, size_t len, int flags, char *err, size_t errlen);
+
 #endif

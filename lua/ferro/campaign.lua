@@ -158,8 +158,10 @@ function C:error_file(i) return self.dir .. "/cases/" .. id(i) .. ".err.lua" end
 function C:log_file(i) return self.dir .. "/logs/" .. id(i) .. ".log" end
 function C:model_file() return self.dir .. "/model.lua" end
 
+-- a case's result or error file: whole or none, not synced to the disk (C:status reads it back whole,
+-- and one cut short by a crash of the machine counts as no result)
 local function save(path, value)
-  core.save_file(path, "return " .. util.serialise(value) .. "\n")
+  core.save_result(path, "return " .. util.serialise(value) .. "\n")
 end
 
 -- the worker's side: case i run here, its result or its error written whole (never half a file)

@@ -1,6 +1,7 @@
 /* Tests of savefile.c: a save the disk refuses (a file size limit, as a full disk or a quota) raises
    an error naming the file, leaves the earlier file byte for byte and no temporary file; a device
-   or a folder is never replaced; the file's permissions are those of a file written in place. */
+   or a folder is never replaced; the file's permissions are those of a file written in place; the
+   same without the fsync (FE_SAVE_NOSYNC). */
 #include <dirent.h>
 #include <signal.h>
 #include <string.h>
@@ -50,6 +51,28 @@ static void test_whole_or_nothing(void) {
   CHECK(fe_saveFile(path, big, sizeof(big), err, sizeof(err)) == FE_OK && file_size(path) == sizeof(big));
 }
 
+/* without the fsync (FE_SAVE_NOSYNC, a campaign's case results): still the whole file or none */
+static void test_nosync_whole_or_nothing(void) {
+  static char big[100000];
+  memset(big, 'y', sizeof(big));
+  CHECK(fe_saveFileFlags(path, "old result\n", 11, FE_SAVE_NOSYNC, err, sizeof(err)) == FE_OK && file_size(path) == 11);
+  pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    struct rlimit r = { 4096, 4096 };
+    setrlimit(RLIMIT_FSIZE, &r);
+    int st = fe_saveFileFlags(path, big, sizeof(big), FE_SAVE_NOSYNC, err, sizeof(err));
+    _exit(st == FE_ERROR && strstr(err, path) && strstr(err, "not saved") ? 0 : 1);
+  }
+  int status = 1;
+  waitpid(pid, &status, 0);
+  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  CHECK(file_size(path) == 11);
+  CHECK(leftovers() == 0);
+  CHECK(fe_saveFileFlags(path, big, sizeof(big), FE_SAVE_NOSYNC, err, sizeof(err)) == FE_OK && file_size(path) == sizeof(big));
+  CHECK(fe_saveFileFlags(dir, "x", 1, FE_SAVE_NOSYNC, err, sizeof(err)) == FE_ERROR && strstr(err, "directory"));
+}
+
 static void test_targets_refused(void) {
   CHECK(fe_saveFile(dir, "x", 1, err, sizeof(err)) == FE_ERROR && strstr(err, "directory"));
   CHECK(fe_saveFile("/dev/full", "x", 1, err, sizeof(err)) == FE_ERROR && strstr(err, "/dev/full") &&
@@ -79,6 +102,7 @@ int main(void) {
   if (!mkdtemp(dir)) return 1;
   snprintf(path, sizeof(path), "%s/m.model", dir);
   T_RUN(test_whole_or_nothing);
+  T_RUN(test_nosync_whole_or_nothing);
   T_RUN(test_targets_refused);
   T_RUN(test_permissions);
   unlink(path);
