@@ -229,6 +229,20 @@ function T.failures_reported_others_finish_killed_rerun(t)
   t.equal(rows(read_all(dir .. "/out/fail.csv"))[2], "1,7,ok,14,", "with its new parameters")
 end
 
+-- the same failures with every worker a new program (--exec), as Slurm and GNU parallel start them
+function T.failures_reported_with_exec_workers(t)
+  local dir = fresh(t, "fail_exec")
+  write(dir .. "/jobs.txt", "n=1 what=ok\nn=2 what=raise\nn=3 what=exit\nn=4 what=kill\n")
+  local file = dir .. "/fail.lua"
+  write(file, string.format(FAILING, dir))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet --exec"), 1, "ferro campaign --exec exits 1 when cases failed")
+  local r = rows(read_all(dir .. "/out/fail.csv"))
+  t.equal(r[2], "1,1,ok,2,", "case 1 finished")
+  t.check((r[3] or ""):find("^2,2,raise,,.*spring 2 broke$") ~= nil, "case 2 is listed with its error: " .. tostring(r[3]))
+  t.check((r[4] or ""):find("^3,3,exit,,.*exited with status 3") ~= nil, "case 3: its worker's exit status: " .. tostring(r[4]))
+  t.check((r[5] or ""):find("^4,4,kill,,.*killed by signal 9") ~= nil, "case 4: the signal that killed its worker: " .. tostring(r[5]))
+end
+
 -- SIGINT to the pool: the workers stop, the finished cases stay, a rerun finishes the others
 function T.interrupt_keeps_finished_cases(t)
   local dir = fresh(t, "interrupt")
@@ -282,6 +296,11 @@ function T.saved_model_shared_by_cases(t)
   local dir = fresh(t, "model")
   local file = dir .. "/model.lua"
   write(file, string.format([[
+local load = ferro.load   -- each load of the saved model noted in loads.txt
+function ferro.load(...)
+  local f = io.open(%q, "a"); f:write(ferro.core.pid(), "\n"); f:close()
+  return load(...)
+end
 return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
   model = function()
     local v = ferro.vehicle { name = "block" }
@@ -293,14 +312,61 @@ return ferro.campaign { name = "load", dir = %q, vary = { g = { 1, 2 } },
   run = function(case, info)
     local v = info.vehicle()
     local sim = ferro.simulation { vehicle = v }
-    return { z = sim:get("1.z") }
+    return { z = sim:get("1.z"), fresh = info.vehicle() ~= v }
   end }
-]], dir .. "/out"))
+]], dir .. "/loads.txt", dir .. "/out"))
   t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --quiet"), 0, "both cases finished")
   t.check(io.open(dir .. "/out/model.lua") ~= nil, "the model was saved in the campaign folder")
   local r = rows(read_all(dir .. "/out/load.csv"))
-  local z = tonumber(split(r[2])[3])
+  local z = tonumber(split(r[2])[4])
   t.near(z, -1000 * 9.81 / 2e6, 1e-6, "the loaded model is the equilibrated one: z = -m g / k")
+  t.equal(split(r[2])[3], "true", "a second info.vehicle() in a case is a vehicle of its own")
+  -- the forked workers find the model loaded by the pool: one load for the cases' first calls, plus
+  -- the second call of each case; with --exec each case loads it twice
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 1 + 2, "the pool loaded the saved model once for the forked workers")
+  os.execute("rm -f " .. sh(dir .. "/loads.txt") .. " " .. sh(dir .. "/out/cases") .. "/*")
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --quiet --exec"), 0, "--exec: both cases finished")
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 4, "--exec: each case loads the model itself")
+  t.equal(rows(read_all(dir .. "/out/load.csv"))[2], r[2], "--exec: the same result")
+end
+
+-- the local pool of `ferro campaign` forks its workers: the program starts and the campaign file
+-- runs once, in the pool; each case still runs in a process of its own with a log of its own, and
+-- --exec (every worker a new program) gives the same table
+local FORKED = [[
+local DIR = %q
+local f = io.open(DIR .. "/loads.txt", "a"); f:write(ferro.core.pid(), "\n"); f:close()
+return ferro.campaign { name = "fork", dir = DIR .. "/out", vary = { n = { 1, 2, 3, 4, 5, 6 } },
+  run = function(case)
+    print("case " .. case.n .. " says hello")
+    return { square = case.n * case.n, pid = ferro.core.pid() }
+  end }
+]]
+
+function T.forked_workers_load_the_file_once(t)
+  local dir = fresh(t, "fork")
+  local file = dir .. "/fork.lua"
+  write(file, string.format(FORKED, dir))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet"), 0, "every case finished")
+  local loads = rows(read_all(dir .. "/loads.txt"))
+  t.equal(#loads, 1, "the campaign file ran once, in the pool (the workers are forked from it)")
+  local r = rows(read_all(dir .. "/out/fork.csv"))
+  t.equal(r[1], "case,n,pid,square,error", "the table's columns")
+  local pids, distinct = {}, 0
+  for i = 2, #r do
+    local f = split(r[i])
+    t.equal(tonumber(f[4]), (i - 1) ^ 2, "case " .. (i - 1) .. "'s result")
+    if not pids[f[3]] then distinct = distinct + 1; pids[f[3]] = true end
+    t.check(f[3] ~= loads[1], "case " .. (i - 1) .. " ran in a worker, not in the pool")
+    t.check((read_all(string.format("%s/out/logs/%05d.log", dir, i - 1)) or ""):find("case " .. (i - 1) .. " says hello", 1, true) ~= nil,
+            "case " .. (i - 1) .. "'s output is in its own log")
+  end
+  t.equal(distinct, 6, "each case in a process of its own")
+  os.execute("rm -rf " .. sh(dir .. "/out") .. " && : > " .. sh(dir .. "/loads.txt"))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet --exec"), 0, "--exec: every case finished")
+  t.equal(#rows(read_all(dir .. "/loads.txt")), 7, "--exec: the pool and each of the 6 workers ran the file")
+  local e = rows(read_all(dir .. "/out/fork.csv"))
+  for i = 2, #e do t.equal(split(e[i])[4], split(r[i])[4], "--exec: case " .. (i - 1) .. " the same result") end
 end
 
 function T.bad_input_is_named(t)
@@ -316,6 +382,7 @@ function T.bad_input_is_named(t)
   t.equal(#c.cases, 6, "every combination")
   t.equal(c.cases[2].y .. c.cases[2].x, "p2", "the first name of order varies slowest")
   t.check_error(function() c:run { on = "cloud" } end, "field 'on' must be \"local\", \"slurm\" or \"parallel\"")
+  t.check_error(function() c:run { fork = "yes" } end, "field 'fork' must be true or false")
   local p = io.popen(sh(FERRO) .. " campaign --bogus 2>&1")
   local msg = p:read("a")
   p:close()
