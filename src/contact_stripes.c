@@ -9,7 +9,9 @@
 
 double fe_stripsEps(const feHertzTable *t, double A, double B) {
   feHertz h;
-  if (fe_hertzApproachTab(t, A, B, 1.0, 1.0, &h) != FE_HERTZ_OK) return 0.5;
+  double a1, b1, K1;          // the table's unit-approach solution, to the bit as fe_hertzApproachTab's
+  if (fe_hertzUnitTab(t, A, B, 1.0, &a1, &b1, &K1)) h.b = b1;
+  else if (fe_hertzApproachTab(t, A, B, 1.0, 1.0, &h) != FE_HERTZ_OK) return 0.5;
   double e = B * h.b * h.b;   // at unit approach; A a^2 + B b^2 = 1
   return e > 0.02 ? (e < 0.98 ? e : 0.98) : 0.02;
 }
@@ -136,16 +138,41 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
   }
 }
 
-/* lateral crossing of pen = T walking from strip j in direction dir (interpolated), at most to the
-   lobe's own edge strip `stop` (its saddle) */
-static double crossing(const feStrips *s, const double *pen, int j, int dir, double T, int stop) {
-  while (1) {
-    int k = j + dir;
-    if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
-    if (j == stop) return s->y[j];
-    if (pen[k] <= T) return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
-    j = k;
+/* the walk from strip j0 in direction dir, once per lobe: it reaches L strips before a window's
+   edge, and rm[i] is the lowest pen of the strips j0 + dir .. j0 + (i + 1) dir, so that the first
+   strip at or below a level is a bisection */
+typedef struct {
+  int j0, dir, L;
+  double rm[FE_STRIPS_MAX];
+} Walk;
+
+static void walk_init(const feStrips *s, const double *pen, int j0, int dir, Walk *w) {
+  w->j0 = j0;
+  w->dir = dir;
+  w->L = 0;
+  double m = HUGE_VAL;
+  for (int j = j0; dir > 0 ? linked(s, j + 1) : linked(s, j); j += dir) {
+    double p = pen[j + dir];
+    if (p < m) m = p;          // a NaN never counts as at or below the level, as in the walk
+    w->rm[w->L++] = m;
   }
+}
+
+/* lateral crossing of pen = T walking from the walk's strip j0 (interpolated), at most to the
+   lobe's own edge strip `stop` (its saddle; -1: none), or the window's edge */
+static double walk_crossing(const feStrips *s, const double *pen, const Walk *w, double T, int stop) {
+  int S = (stop - w->j0) * w->dir, lim = S >= 0 && S < w->L ? S : w->L;
+  int lo = 0, hi = lim;        // the first i < lim with rm[i] <= T, lim when none
+  while (lo < hi) {
+    int mid = (lo + hi) >> 1;
+    if (w->rm[mid] <= T) hi = mid; else lo = mid + 1;
+  }
+  int j = w->j0 + lo * w->dir;
+  if (lo < lim) {
+    int k = j + w->dir;
+    return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
+  }
+  return lim == w->L ? s->y[j] + w->dir * 0.5 * s->w[j] : s->y[j];
 }
 
 /* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
@@ -157,18 +184,21 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   l->eps = 0.55;
   l->B = 0;
   if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
+  Walk wr_, wl_;
+  walk_init(s, pen, l->j, 1, &wr_);
+  walk_init(s, pen, l->j, -1, &wl_);
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
     // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
     // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
-    double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
-    if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
-    if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
+    double yr = fmin(walk_crossing(s, pen, &wr_, T, l->hi - 1), l->yhi);
+    double yl = fmax(walk_crossing(s, pen, &wl_, T, l->lo), l->ylo);
+    if (l->yhi < HUGE_VAL) yr = fmin(walk_crossing(s, pen, &wr_, T, -1), l->yhi);   // through the strip split,
+    if (l->ylo > -HUGE_VAL) yl = fmax(walk_crossing(s, pen, &wl_, T, -1), l->ylo); // cut at the vertex
     double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
-    if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
-    if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
+    if (wr > 0) yr += wr * (walk_crossing(s, pen, &wr_, T, -1) - yr);
+    if (wl > 0) yl += wl * (walk_crossing(s, pen, &wl_, T, -1) - yl);
     double h = 0.5 * (yr - yl);
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
@@ -301,12 +331,13 @@ typedef struct {              // the pose of a wheel over its rail, for the gaps
   double dz;                  // vertical displacement of the wheel [m]
   double slo, shi, ulo, uhi;  // extents of the two profiles
   double r0;
+  int iw, ir;                 // knot intervals of the last points evaluated (profile search hints)
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
   double th = side ? -dphi : dphi;
   Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
-             0, 0, 0, 0, g->r0[side] };
+             0, 0, 0, 0, g->r0[side], -1, -1 };
   p.slo = fe_profileYmin(p.wheel);
   p.shi = fe_profileYmax(p.wheel);
   p.ulo = fe_profileYmin(p.rail);
@@ -316,20 +347,20 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
    gap made normal with the rail's slope, width du along the surface */
-static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
+static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
   // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
   // depended on the guess would change with the march's starting strip
   for (int it = 0; it < 8; it++) {
-    zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
+    zw = fe_profileEvalHint(p->wheel, sw, &p->iw, &zw1, NULL);
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
     if (fabs(ds) < 1e-10) break;
   }
   *s = sw;
-  double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
+  double dr, zr = fe_profileEvalHint(p->rail, u, &p->ir, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
   int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
   double gap = inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
   st->u[j] = u;
@@ -357,7 +388,7 @@ static double zone_width(const feZone *z, double dz, const feHertzTable *t, doub
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
    coarse grid of step h and the ends interpolated where the penetration changes sign: continuous
    in the pose, whatever the zones */
-static void overlap_extent(const Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
+static void overlap_extent(Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
   for (int dir = -1; dir <= 1; dir += 2) {
     double sw = s0, prev = 0, u = u0;
     strip_at(p, u0, h, &sw, tmp, 0);

@@ -151,6 +151,46 @@ double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
 }
 
+/* the interval find_interval gives (x[0] <= t <= x[n-1]), searched from interval i: a step in
+   proportion to the knot spacing there (one step for evenly spaced knots), then doubling steps to
+   bracket t, then the bisection inside the bracket */
+static int find_from(const double *x, int n, double t, int i) {
+  double g = (t - x[i]) / (x[i + 1] - x[i]);
+  if (g > -n && g < n) {
+    i += (int)g;
+    i = i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
+  }
+  int lo, hi, step = 1;
+  if (x[i] <= t) {            // x[lo] <= t, and x[hi] > t or hi = n - 1
+    if (i == n - 2 || t < x[i + 1]) return i;
+    lo = i + 1;
+    for (hi = lo + 1; hi < n - 1 && x[hi] <= t; hi = lo + step) { lo = hi; step *= 2; }
+    if (hi > n - 1) hi = n - 1;
+  } else {
+    hi = i;
+    for (lo = hi - 1; lo > 0 && x[lo] > t; lo = hi - step) { hi = lo; step *= 2; }
+    if (lo < 0) lo = 0;
+  }
+  while (hi - lo > 1) {
+    int mid = (lo + hi) >> 1;
+    if (x[mid] <= t) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
+double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, double *d2z) {
+  const double *x = p->y;
+  int n = p->n, i = *hint;
+  if (t < x[0] || t > x[n - 1]) return fe_profileEval(p, t, dz, d2z);
+  i = i >= 0 && i <= n - 2 ? find_from(x, n, t, i) : find_interval(x, n, t);
+  *hint = i;
+  const double *f = p->z, *m = p->m;
+  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
+  if (dz) *dz = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
+  if (d2z) *d2z = a * m[i] + b * m[i + 1];
+  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+}
+
 /* ---------------------------------------------------------------- S1002 */
 
 /* S1002 sections, coefficients carried over from the

@@ -52,6 +52,9 @@ void fe_profileFree(feProfile *p);
 
 /* z(y), and dz/dy, d2z/dy2 if the pointers are not NULL. Outside the knots: linear extension. */
 double fe_profileEval(const feProfile *p, double y, double *dz, double *d2z);
+/* the same, the knot interval searched from *hint (a neighbouring point's, updated; < 0: none),
+   the same result to the bit: cheap for points that march along the profile */
+double fe_profileEvalHint(const feProfile *p, double y, int *hint, double *dz, double *d2z);
 double fe_profileYmin(const feProfile *p);
 double fe_profileYmax(const feProfile *p);
 
