@@ -187,6 +187,7 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   Walk wr_, wl_;
   walk_init(s, pen, l->j, 1, &wr_);
   walk_init(s, pen, l->j, -1, &wl_);
+  double x0 = 0, g0 = 0;       // the previous iterate and its residual, for the secant
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
@@ -194,16 +195,32 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
     // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
     double yr = fmin(walk_crossing(s, pen, &wr_, T, l->hi - 1), l->yhi);
     double yl = fmax(walk_crossing(s, pen, &wl_, T, l->lo), l->ylo);
-    if (l->yhi < HUGE_VAL) yr = fmin(walk_crossing(s, pen, &wr_, T, -1), l->yhi);   // through the strip split,
-    if (l->ylo > -HUGE_VAL) yl = fmax(walk_crossing(s, pen, &wl_, T, -1), l->ylo); // cut at the vertex
     double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
-    if (wr > 0) yr += wr * (walk_crossing(s, pen, &wr_, T, -1) - yr);
-    if (wl > 0) yl += wl * (walk_crossing(s, pen, &wl_, T, -1) - yl);
+    if (l->yhi < HUGE_VAL || wr > 0) {          // through the strip split, cut at the vertex
+      double yf = walk_crossing(s, pen, &wr_, T, -1);
+      if (l->yhi < HUGE_VAL) yr = fmin(yf, l->yhi);
+      if (wr > 0) yr += wr * (yf - yr);
+    }
+    if (l->ylo > -HUGE_VAL || wl > 0) {
+      double yf = walk_crossing(s, pen, &wl_, T, -1);
+      if (l->ylo > -HUGE_VAL) yl = fmax(yf, l->ylo);
+      if (wl > 0) yl += wl * (yf - yl);
+    }
     double h = 0.5 * (yr - yl);
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
     if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
-    l->eps = e;
+    // the fixed point eps = e(eps) by the secant on e(eps) - eps from the second iterate on (the
+    // plain iteration contracts by 0.1 to 0.3 a step); the plain step where the secant leaves
+    // (0.02, 0.98) or has no slope
+    double g = e - l->eps, x = l->eps, next = e;
+    if (it > 0 && g != g0) {
+      double sec = x - g * (x - x0) / (g - g0);
+      if (sec > 0.02 && sec < 0.98) next = sec;
+    }
+    x0 = x;
+    g0 = g;
+    l->eps = next;
   }
 }
 
