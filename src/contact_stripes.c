@@ -244,9 +244,10 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
     double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j];
     N += f;
     area += 2 * o->a[j] * s->w[j];
-    pm = fmax(pm, sigma > 0 ? fmin(o->p[j], sigma) : o->p[j]);
-    am = fmax(am, o->a[j]);
-    dm = fmax(dm, o->d[j]);
+    double pj = sigma > 0 && !(o->p[j] < sigma) ? sigma : o->p[j];   // fmax, fmin as ternaries (libm
+    pm = pj > pm ? pj : pm;                                          // calls otherwise), NaN-alike
+    am = o->a[j] > am ? o->a[j] : am;
+    dm = o->d[j] > dm ? o->d[j] : dm;
     yc += f * s->y[j];
     u += f * s->u[j];
     sw += f * s->s[j];
@@ -442,6 +443,12 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   int nx = 0;
   for (int i = 0; i < nall; i++) {
     if (!(pen[i] > 0)) continue;
+    // a zone whose two nearest grid points lie inside an extent already found marches the same
+    // grid points out to the same ends: nothing to add
+    double f0 = floor(all[i].u_rail / hc), g0 = hc * (f0 + 0), g1 = hc * (f0 + 1);
+    int inside = 0;
+    for (int q = 0; q < nx; q++) inside |= g0 > lo[q] && g1 < hi[q];
+    if (inside) continue;
     double a, b;
     overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, sc, &a, &b);
     int seen = 0;
@@ -512,7 +519,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   for (int pass = 0; pass < 2; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
-    for (int j = 0; j < s->n; j++) D = fmax(D, o->d[j]);
+    for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
     double y = 0;   // the further lowering from x
     for (int it = 0; it < 30; it++) {
