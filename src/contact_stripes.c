@@ -187,7 +187,6 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   Walk wr_, wl_;
   walk_init(s, pen, l->j, 1, &wr_);
   walk_init(s, pen, l->j, -1, &wl_);
-  double x0 = 0, g0 = 0;       // the previous iterate and its residual, for the secant
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
@@ -210,17 +209,7 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
     if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
-    // the fixed point eps = e(eps) by the secant on e(eps) - eps from the second iterate on (the
-    // plain iteration contracts by 0.1 to 0.3 a step); the plain step where the secant leaves
-    // (0.02, 0.98) or has no slope
-    double g = e - l->eps, x = l->eps, next = e;
-    if (it > 0 && g != g0) {
-      double sec = x - g * (x - x0) / (g - g0);
-      if (sec > 0.02 && sec < 0.98) next = sec;
-    }
-    x0 = x;
-    g0 = g;
-    l->eps = next;
+    l->eps = e;
   }
 }
 
