@@ -553,16 +553,41 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
 /* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
    centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
    force and moment per unit width, returns its slipping cells */
+/* the cells of a strip, the same for every strip of a patch: the step's share hf (half the first),
+   the positions cs where the rigid slip is taken and cc of the cell centres (in half-lengths from the
+   leading edge), and the elliptic pressure shape sqrt(1 - cc^2) there; tabulated up to
+   FE_FASTSIM_NMAX cells, beyond computed in place */
+typedef struct {
+  int nx;
+  double hf[FE_FASTSIM_NMAX], cs[FE_FASTSIM_NMAX], cc[FE_FASTSIM_NMAX], sq[FE_FASTSIM_NMAX];
+} Cells;
+
+static void cell_at(int i, int nx, double *hf, double *cs, double *cc, double *sq) {
+  *hf = i ? 1.0 : 0.5;
+  *cs = 1.0 - (i ? 2.0 * i : 0.5) / nx;
+  *cc = 1.0 - (2.0 * i + 1.0) / nx;
+  *sq = sqrt(1 - *cc * *cc);
+}
+
+static void cells_init(int nx, Cells *c) {
+  c->nx = nx;
+  for (int i = 0; i < nx && i < FE_FASTSIM_NMAX; i++) cell_at(i, nx, &c->hf[i], &c->cs[i], &c->cc[i], &c->sq[i]);
+}
+
 static int strip_fastsim(double aj, double pj, double yy, double dxi, double sigma, const double L[3],
-                         const feCreepInput *in, int nx, double f[3]) {
+                         const feCreepInput *in, const Cells *cl, double f[3]) {
+  int nx = cl->nx;
   double dx = 2 * aj / nx, gx = dx * ((in->xi + dxi) / L[0]), g0 = dx * in->eta / L[1];
   double g1 = dx * aj * in->phi / L[2], px = 0, py = 0;
+  double mp = in->mu * pj, ms = in->mu * sigma, f0 = f[0], f1 = f[1], f2 = f[2];
   int nslip = 0;
   for (int i = 0; i < nx; i++) {
-    double hf = i ? 1.0 : 0.5, cs = 1.0 - (i ? 2.0 * i : 0.5) / nx, cc = 1.0 - (2.0 * i + 1.0) / nx;
+    double hf, cs, cc, sq;
+    if (i < FE_FASTSIM_NMAX) { hf = cl->hf[i]; cs = cl->cs[i]; cc = cl->cc[i]; sq = cl->sq[i]; }
+    else cell_at(i, nx, &hf, &cs, &cc, &sq);
     double qx = px - hf * gx, qy = py - hf * (g0 + cs * g1);
-    double bb = in->mu * pj * sqrt(1 - cc * cc);
-    if (sigma > 0 && bb > in->mu * sigma) bb = in->mu * sigma;
+    double bb = mp * sq;
+    if (sigma > 0 && bb > ms) bb = ms;
     double q2 = qx * qx + qy * qy;
     if (q2 > bb * bb) {
       double sc = bb / sqrt(q2);
@@ -570,12 +595,15 @@ static int strip_fastsim(double aj, double pj, double yy, double dxi, double sig
       qy *= sc;
       nslip++;
     }
-    f[0] += dx * qx;
-    f[1] += dx * qy;
-    f[2] += dx * (cc * aj * qy - yy * qx);
+    f0 += dx * qx;
+    f1 += dx * qy;
+    f2 += dx * (cc * aj * qy - yy * qx);
     px = qx;
     py = qy;
   }
+  f[0] = f0;
+  f[1] = f1;
+  f[2] = f2;
   return nslip;
 }
 
@@ -603,6 +631,8 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
   flexibilities(in, kc, p->N, L);
   double sigma = nrm->sigma;
   int nx = in->nx > 0 ? in->nx : FE_FASTSIM_NX, nslip = 0, ncell = 0;
+  Cells cl;
+  if (!fast) cells_init(nx, &cl);
   double Fx = 0, Fy = 0, Mz = 0, slip_w = 0;
   for (int j = p->j0; j < p->j1; j++) {
     double f[3] = { 0, 0, 0 }, yy = s->y[j] - p->yc;
@@ -616,7 +646,7 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
       if (adh) adh[j] = ad;
       slip_w += (1 - ad) * 2 * nrm->a[j] * s->w[j];
     } else {
-      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, dx_j, sigma, L, in, nx, f);
+      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, dx_j, sigma, L, in, &cl, f);
       if (adh) adh[j] = 1 - (double)ns / nx;
       nslip += ns;
       ncell += nx;
