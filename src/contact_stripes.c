@@ -354,7 +354,9 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
    gap made normal with the rail's slope, width du along the surface */
-static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
+/* the wheel point above rail position u: its profile position *s (from *s, the neighbour's) and
+   height zw (returned) */
+static double wheel_point(Pose *p, double u, double *s) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
   // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
@@ -367,9 +369,26 @@ static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int 
     if (fabs(ds) < 1e-10) break;
   }
   *s = sw;
-  double dr, zr = fe_profileEvalHint(p->rail, u, &p->ir, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
+  return zw;
+}
+
+/* the gap at rail position u of the wheel point (sw, zw) above it, vertical; *dr, *cd the rail's
+   slope there and its cosine (the gap times cd is normal to the rail) */
+static double gap_at(const Pose *p, double u, double sw, double zw, int *ir, double *dr, double *cd) {
+  double zr = fe_profileEvalHint(p->rail, u, ir, dr, NULL);
+  *cd = 1 / sqrt(1 + *dr * *dr);
   int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
-  double gap = inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
+  return inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
+}
+
+/* the penetration normal to the rail at rail position u (the wheel point from *s), as strip_at's */
+static double pen_at(Pose *p, double u, double *s) {
+  double zw = wheel_point(p, u, s), dr, cd, gap = gap_at(p, u, *s, zw, &p->ir, &dr, &cd);
+  return -gap * cd;
+}
+
+static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
+  double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &p->ir, &dr, &cd);
   st->u[j] = u;
   st->s[j] = sw;
   st->delta[j] = atan(dr);
@@ -395,17 +414,15 @@ static double zone_width(const feZone *z, double dz, const feHertzTable *t, doub
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
    coarse grid of step h and the ends interpolated where the penetration changes sign: continuous
    in the pose, whatever the zones */
-static void overlap_extent(Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
+static void overlap_extent(Pose *p, double u0, double s0, double h, double *lo, double *hi) {
+  double s1 = s0, p0 = pen_at(p, u0, &s1);   // the same start both ways
   for (int dir = -1; dir <= 1; dir += 2) {
-    double sw = s0, prev = 0, u = u0;
-    strip_at(p, u0, h, &sw, tmp, 0);
-    prev = tmp->pen[0];
+    double sw = s1, prev = p0, u = u0;
     double end = u0;
     if (prev > 0)
       for (int k = 1; k < 200; k++) {
         double un = h * (floor(u0 / h) + (dir > 0 ? k : 1 - k));
-        strip_at(p, un, h, &sw, tmp, 0);
-        double pn = tmp->pen[0];
+        double pn = pen_at(p, un, &sw);
         if (!(pn > 0)) { end = u + (un - u) * prev / (prev - pn); break; }
         u = un;
         prev = pn;
@@ -439,7 +456,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
     for (int q = 0; q < nx; q++) inside |= g0 > lo[q] && g1 < hi[q];
     if (inside) continue;
     double a, b;
-    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, sc, &a, &b);
+    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, &a, &b);
     int seen = 0;
     for (int q = 0; q < nx && !seen; q++)
       if (a < hi[q] && b > lo[q]) { lo[q] = fmin(lo[q], a); hi[q] = fmax(hi[q], b); seen = 1; }
