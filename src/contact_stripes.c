@@ -339,12 +339,14 @@ typedef struct {              // the pose of a wheel over its rail, for the gaps
   double slo, shi, ulo, uhi;  // extents of the two profiles
   double r0;
   int iw, ir;                 // knot intervals of the last points evaluated (profile search hints)
+  double se, ze, z1e;         // the wheel profile's last evaluation: position, height, slope
+  int has_e;
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
   double th = side ? -dphi : dphi;
   Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
-             0, 0, 0, 0, g->r0[side], -1, -1 };
+             0, 0, 0, 0, g->r0[side], -1, -1, 0, 0, 0, 0 };
   p.slo = fe_profileYmin(p.wheel);
   p.shi = fe_profileYmax(p.wheel);
   p.ulo = fe_profileYmin(p.rail);
@@ -352,21 +354,27 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
   return p;
 }
 
-/* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
-   gap made normal with the rail's slope, width du along the surface */
 /* the wheel point above rail position u: its profile position *s (from *s, the neighbour's) and
    height zw (returned) */
 static double wheel_point(Pose *p, double u, double *s) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
+  else if (p->has_e && fabs(sw - p->se) < 1e-6)   // the neighbour's point: its first step from the
+    sw = p->se - (p->ut + p->se * p->c - p->ze * p->sn - u) / (p->c - p->z1e * p->sn);   // values there
   // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
-  // depended on the guess would change with the march's starting strip
+  // depended on the guess would change with the march's starting strip. A step below 0.1 um leaves
+  // an error of zw'' ds^2 / 2 < 1e-12 m in the height (taken to first order at the last point), so
+  // that a strip from its neighbour's step costs one evaluation of the profile
   for (int it = 0; it < 8; it++) {
     zw = fe_profileEvalHint(p->wheel, sw, &p->iw, &zw1, NULL);
+    p->se = sw;
+    p->ze = zw;
+    p->z1e = zw1;
+    p->has_e = 1;
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
-    if (fabs(ds) < 1e-10) break;
+    if (fabs(ds) < 1e-7) break;
   }
   *s = sw;
   return zw;
@@ -387,6 +395,8 @@ static double pen_at(Pose *p, double u, double *s) {
   return -gap * cd;
 }
 
+/* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
+   gap made normal with the rail's slope, width du along the surface */
 static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
   double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &p->ir, &dr, &cd);
   st->u[j] = u;
