@@ -241,6 +241,45 @@ static void profile_limits(void) {
   CHECK(fe_profileUic60(&p, 1e300, err, sizeof err) == FE_ERROR);
 }
 
+/* fe_profileEvalHint: the S1002 flange tip (28 mm below the tape circle, EN 13715) from any hint,
+   and the same value and slopes as fe_profileEval to the bit wherever the search starts (evenly
+   spaced S1002 knots, unevenly spaced sine knots; at knots, the last knot, outside, bad hints) */
+static void eval_hint_matches_eval(void) {
+  feProfile s, q;
+  CHECK(fe_profileS1002(&s, err, sizeof err) == 0);
+  static double y[60], z[60];
+  for (int i = 0; i < 60; i++) { y[i] = 0.001 * i + 0.0004 * (i % 3) * (i % 3) * 0.5; z[i] = 0.001 * sin(80 * y[i]); }
+  CHECK(fe_profileFromPoints(&q, FE_RAIL, y, z, 60, "uneven", err, sizeof err) == 0);
+  int hints[] = { -1, 0, 1, 7, 1000, 2590, 2591, 2592, 5000 };
+  int h = 2000;
+  CHECK(fabs(fe_profileEvalHint(&s, -0.055, &h, NULL, NULL) + 0.028) < 1e-8);
+  const feProfile *pr[2] = { &s, &q };
+  int bad = 0, n = 0;
+  for (int k = 0; k < 2; k++) {
+    const feProfile *p = pr[k];
+    double lo = p->y[0], hi = p->y[p->n - 1];
+    for (int i = -3; i <= 403; i++) {
+      double t = i == 403 ? hi : (i == -3 ? lo : lo + (hi - lo) * (i + 0.37) / 400.0);
+      if (i == -2) t = lo - 0.001;
+      if (i == -1) t = hi + 0.001;
+      if (i % 50 == 7) t = p->y[(i * 13) % p->n];   // at a knot
+      double z0, d0, c0;
+      z0 = fe_profileEval(p, t, &d0, &c0);
+      for (int m = 0; m < (int)(sizeof hints / sizeof hints[0]) + 1; m++) {
+        int hint = m < (int)(sizeof hints / sizeof hints[0]) ? hints[m] % (p->n + 5) : h;   // and the last one's
+        double d1, c1, z1 = fe_profileEvalHint(p, t, &hint, &d1, &c1);
+        if (m == (int)(sizeof hints / sizeof hints[0])) h = hint;
+        bad += memcmp(&z0, &z1, sizeof z0) || memcmp(&d0, &d1, sizeof d0) || memcmp(&c0, &c1, sizeof c0);
+        n++;
+      }
+    }
+  }
+  printf("# %d evaluations from assorted hints, %d differ from fe_profileEval\n", n, bad);
+  CHECK(bad == 0);
+  fe_profileFree(&s);
+  fe_profileFree(&q);
+}
+
 int main(void) {
   T_RUN(spline_reproduces_smooth_data);
   T_RUN(s1002_analytic_spot_values);
@@ -252,5 +291,6 @@ int main(void) {
   T_RUN(loader_reports_bad_files);
   T_RUN(loader_rejects_misreads);
   T_RUN(profile_limits);
+  T_RUN(eval_hint_matches_eval);
   return t_done();
 }
