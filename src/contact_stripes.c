@@ -9,7 +9,9 @@
 
 double fe_stripsEps(const feHertzTable *t, double A, double B) {
   feHertz h;
-  if (fe_hertzApproachTab(t, A, B, 1.0, 1.0, &h) != FE_HERTZ_OK) return 0.5;
+  double a1, b1, K1;          // the table's unit-approach solution, to the bit as fe_hertzApproachTab's
+  if (fe_hertzUnitTab(t, A, B, 1.0, &a1, &b1, &K1)) h.b = b1;
+  else if (fe_hertzApproachTab(t, A, B, 1.0, 1.0, &h) != FE_HERTZ_OK) return 0.5;
   double e = B * h.b * h.b;   // at unit approach; A a^2 + B b^2 = 1
   return e > 0.02 ? (e < 0.98 ? e : 0.98) : 0.02;
 }
@@ -136,16 +138,41 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
   }
 }
 
-/* lateral crossing of pen = T walking from strip j in direction dir (interpolated), at most to the
-   lobe's own edge strip `stop` (its saddle) */
-static double crossing(const feStrips *s, const double *pen, int j, int dir, double T, int stop) {
-  while (1) {
-    int k = j + dir;
-    if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
-    if (j == stop) return s->y[j];
-    if (pen[k] <= T) return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
-    j = k;
+/* the walk from strip j0 in direction dir, once per lobe: it reaches L strips before a window's
+   edge, and rm[i] is the lowest pen of the strips j0 + dir .. j0 + (i + 1) dir, so that the first
+   strip at or below a level is a bisection */
+typedef struct {
+  int j0, dir, L;
+  double rm[FE_STRIPS_MAX];
+} Walk;
+
+static void walk_init(const feStrips *s, const double *pen, int j0, int dir, Walk *w) {
+  w->j0 = j0;
+  w->dir = dir;
+  w->L = 0;
+  double m = HUGE_VAL;
+  for (int j = j0; dir > 0 ? linked(s, j + 1) : linked(s, j); j += dir) {
+    double p = pen[j + dir];
+    if (p < m) m = p;          // a NaN never counts as at or below the level, as in the walk
+    w->rm[w->L++] = m;
   }
+}
+
+/* lateral crossing of pen = T walking from the walk's strip j0 (interpolated), at most to the
+   lobe's own edge strip `stop` (its saddle; -1: none), or the window's edge */
+static double walk_crossing(const feStrips *s, const double *pen, const Walk *w, double T, int stop) {
+  int S = (stop - w->j0) * w->dir, lim = S >= 0 && S < w->L ? S : w->L;
+  int lo = 0, hi = lim;        // the first i < lim with rm[i] <= T, lim when none
+  while (lo < hi) {
+    int mid = (lo + hi) >> 1;
+    if (w->rm[mid] <= T) hi = mid; else lo = mid + 1;
+  }
+  int j = w->j0 + lo * w->dir;
+  if (lo < lim) {
+    int k = j + w->dir;
+    return s->y[j] + (s->y[k] - s->y[j]) * (pen[j] - T) / (pen[j] - pen[k]);
+  }
+  return lim == w->L ? s->y[j] + w->dir * 0.5 * s->w[j] : s->y[j];
 }
 
 /* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
@@ -157,18 +184,27 @@ static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t
   l->eps = 0.55;
   l->B = 0;
   if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
+  Walk wr_, wl_;
+  walk_init(s, pen, l->j, 1, &wr_);
+  walk_init(s, pen, l->j, -1, &wl_);
   for (int it = 0; it < 6; it++) {
     double T = (1 - l->eps) * l->R;
     if (!(pen[l->j] > T)) break;
     // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
     // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
-    double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
-    if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
-    if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
+    double yr = fmin(walk_crossing(s, pen, &wr_, T, l->hi - 1), l->yhi);
+    double yl = fmax(walk_crossing(s, pen, &wl_, T, l->lo), l->ylo);
     double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
-    if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
-    if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
+    if (l->yhi < HUGE_VAL || wr > 0) {          // through the strip split, cut at the vertex
+      double yf = walk_crossing(s, pen, &wr_, T, -1);
+      if (l->yhi < HUGE_VAL) yr = fmin(yf, l->yhi);
+      if (wr > 0) yr += wr * (yf - yr);
+    }
+    if (l->ylo > -HUGE_VAL || wl > 0) {
+      double yf = walk_crossing(s, pen, &wl_, T, -1);
+      if (l->ylo > -HUGE_VAL) yl = fmax(yf, l->ylo);
+      if (wl > 0) yl += wl * (yf - yl);
+    }
     double h = 0.5 * (yr - yl);
     double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
     l->B = B;
@@ -197,9 +233,10 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
     double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j];
     N += f;
     area += 2 * o->a[j] * s->w[j];
-    pm = fmax(pm, sigma > 0 ? fmin(o->p[j], sigma) : o->p[j]);
-    am = fmax(am, o->a[j]);
-    dm = fmax(dm, o->d[j]);
+    double pj = sigma > 0 && !(o->p[j] < sigma) ? sigma : o->p[j];   // fmax, fmin as ternaries (libm
+    pm = pj > pm ? pj : pm;                                          // calls otherwise), NaN-alike
+    am = o->a[j] > am ? o->a[j] : am;
+    dm = o->d[j] > dm ? o->d[j] : dm;
     yc += f * s->y[j];
     u += f * s->u[j];
     sw += f * s->s[j];
@@ -301,12 +338,15 @@ typedef struct {              // the pose of a wheel over its rail, for the gaps
   double dz;                  // vertical displacement of the wheel [m]
   double slo, shi, ulo, uhi;  // extents of the two profiles
   double r0;
+  int iw, ir;                 // knot intervals of the last points evaluated (profile search hints)
+  double se, ze, z1e;         // the wheel profile's last evaluation: position, height, slope
+  int has_e;
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
   double th = side ? -dphi : dphi;
   Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
-             0, 0, 0, 0, g->r0[side] };
+             0, 0, 0, 0, g->r0[side], -1, -1, 0, 0, 0, 0 };
   p.slo = fe_profileYmin(p.wheel);
   p.shi = fe_profileYmax(p.wheel);
   p.ulo = fe_profileYmin(p.rail);
@@ -314,24 +354,51 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
   return p;
 }
 
-/* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
-   gap made normal with the rail's slope, width du along the surface */
-static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st, int j) {
+/* the wheel point above rail position u: its profile position *s (from *s, the neighbour's) and
+   height zw (returned) */
+static double wheel_point(Pose *p, double u, double *s) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
+  else if (p->has_e && fabs(sw - p->se) < 1e-6)   // the neighbour's point: its first step from the
+    sw = p->se - (p->ut + p->se * p->c - p->ze * p->sn - u) / (p->c - p->z1e * p->sn);   // values there
   // p.ut + s c - zw(s) sn = u by Newton from a neighbour's guess, to convergence: a result that
-  // depended on the guess would change with the march's starting strip
+  // depended on the guess would change with the march's starting strip. A step below 0.1 um leaves
+  // an error of zw'' ds^2 / 2 < 1e-12 m in the height (taken to first order at the last point), so
+  // that a strip from its neighbour's step costs one evaluation of the profile
   for (int it = 0; it < 8; it++) {
-    zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
+    zw = fe_profileEvalHint(p->wheel, sw, &p->iw, &zw1, NULL);
+    p->se = sw;
+    p->ze = zw;
+    p->z1e = zw1;
+    p->has_e = 1;
     double ds = (p->ut + sw * p->c - zw * p->sn - u) / (p->c - zw1 * p->sn);
     sw -= ds;
     zw -= zw1 * ds;
-    if (fabs(ds) < 1e-10) break;
+    if (fabs(ds) < 1e-7) break;
   }
   *s = sw;
-  double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), cd = 1 / sqrt(1 + dr * dr);
+  return zw;
+}
+
+/* the gap at rail position u of the wheel point (sw, zw) above it, vertical; *dr, *cd the rail's
+   slope there and its cosine (the gap times cd is normal to the rail) */
+static double gap_at(const Pose *p, double u, double sw, double zw, int *ir, double *dr, double *cd) {
+  double zr = fe_profileEvalHint(p->rail, u, ir, dr, NULL);
+  *cd = 1 / sqrt(1 + *dr * *dr);
   int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
-  double gap = inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
+  return inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
+}
+
+/* the penetration normal to the rail at rail position u (the wheel point from *s), as strip_at's */
+static double pen_at(Pose *p, double u, double *s) {
+  double zw = wheel_point(p, u, s), dr, cd, gap = gap_at(p, u, *s, zw, &p->ir, &dr, &cd);
+  return -gap * cd;
+}
+
+/* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
+   gap made normal with the rail's slope, width du along the surface */
+static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
+  double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &p->ir, &dr, &cd);
   st->u[j] = u;
   st->s[j] = sw;
   st->delta[j] = atan(dr);
@@ -357,17 +424,15 @@ static double zone_width(const feZone *z, double dz, const feHertzTable *t, doub
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
    coarse grid of step h and the ends interpolated where the penetration changes sign: continuous
    in the pose, whatever the zones */
-static void overlap_extent(const Pose *p, double u0, double s0, double h, feStrips *tmp, double *lo, double *hi) {
+static void overlap_extent(Pose *p, double u0, double s0, double h, double *lo, double *hi) {
+  double s1 = s0, p0 = pen_at(p, u0, &s1);   // the same start both ways
   for (int dir = -1; dir <= 1; dir += 2) {
-    double sw = s0, prev = 0, u = u0;
-    strip_at(p, u0, h, &sw, tmp, 0);
-    prev = tmp->pen[0];
+    double sw = s1, prev = p0, u = u0;
     double end = u0;
     if (prev > 0)
       for (int k = 1; k < 200; k++) {
         double un = h * (floor(u0 / h) + (dir > 0 ? k : 1 - k));
-        strip_at(p, un, h, &sw, tmp, 0);
-        double pn = tmp->pen[0];
+        double pn = pen_at(p, un, &sw);
         if (!(pn > 0)) { end = u + (un - u) * prev / (prev - pn); break; }
         u = un;
         prev = pn;
@@ -394,8 +459,14 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   int nx = 0;
   for (int i = 0; i < nall; i++) {
     if (!(pen[i] > 0)) continue;
+    // a zone whose two nearest grid points lie inside an extent already found marches the same
+    // grid points out to the same ends: nothing to add
+    double f0 = floor(all[i].u_rail / hc), g0 = hc * (f0 + 0), g1 = hc * (f0 + 1);
+    int inside = 0;
+    for (int q = 0; q < nx; q++) inside |= g0 > lo[q] && g1 < hi[q];
+    if (inside) continue;
     double a, b;
-    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, sc, &a, &b);
+    overlap_extent(&p, all[i].u_rail, all[i].s_wheel, hc, &a, &b);
     int seen = 0;
     for (int q = 0; q < nx && !seen; q++)
       if (a < hi[q] && b > lo[q]) { lo[q] = fmin(lo[q], a); hi[q] = fmax(hi[q], b); seen = 1; }
@@ -464,7 +535,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   for (int pass = 0; pass < 2; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
-    for (int j = 0; j < s->n; j++) D = fmax(D, o->d[j]);
+    for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
     double y = 0;   // the further lowering from x
     for (int it = 0; it < 30; it++) {
@@ -509,16 +580,41 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
 /* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
    centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
    force and moment per unit width, returns its slipping cells */
+/* the cells of a strip, the same for every strip of a patch: the step's share hf (half the first),
+   the positions cs where the rigid slip is taken and cc of the cell centres (in half-lengths from the
+   leading edge), and the elliptic pressure shape sqrt(1 - cc^2) there; tabulated up to
+   FE_FASTSIM_NMAX cells, beyond computed in place */
+typedef struct {
+  int nx;
+  double hf[FE_FASTSIM_NMAX], cs[FE_FASTSIM_NMAX], cc[FE_FASTSIM_NMAX], sq[FE_FASTSIM_NMAX];
+} Cells;
+
+static void cell_at(int i, int nx, double *hf, double *cs, double *cc, double *sq) {
+  *hf = i ? 1.0 : 0.5;
+  *cs = 1.0 - (i ? 2.0 * i : 0.5) / nx;
+  *cc = 1.0 - (2.0 * i + 1.0) / nx;
+  *sq = sqrt(1 - *cc * *cc);
+}
+
+static void cells_init(int nx, Cells *c) {
+  c->nx = nx;
+  for (int i = 0; i < nx && i < FE_FASTSIM_NMAX; i++) cell_at(i, nx, &c->hf[i], &c->cs[i], &c->cc[i], &c->sq[i]);
+}
+
 static int strip_fastsim(double aj, double pj, double yy, double dxi, double sigma, const double L[3],
-                         const feCreepInput *in, int nx, double f[3]) {
+                         const feCreepInput *in, const Cells *cl, double f[3]) {
+  int nx = cl->nx;
   double dx = 2 * aj / nx, gx = dx * ((in->xi + dxi) / L[0]), g0 = dx * in->eta / L[1];
   double g1 = dx * aj * in->phi / L[2], px = 0, py = 0;
+  double mp = in->mu * pj, ms = in->mu * sigma, f0 = f[0], f1 = f[1], f2 = f[2];
   int nslip = 0;
   for (int i = 0; i < nx; i++) {
-    double hf = i ? 1.0 : 0.5, cs = 1.0 - (i ? 2.0 * i : 0.5) / nx, cc = 1.0 - (2.0 * i + 1.0) / nx;
+    double hf, cs, cc, sq;
+    if (i < FE_FASTSIM_NMAX) { hf = cl->hf[i]; cs = cl->cs[i]; cc = cl->cc[i]; sq = cl->sq[i]; }
+    else cell_at(i, nx, &hf, &cs, &cc, &sq);
     double qx = px - hf * gx, qy = py - hf * (g0 + cs * g1);
-    double bb = in->mu * pj * sqrt(1 - cc * cc);
-    if (sigma > 0 && bb > in->mu * sigma) bb = in->mu * sigma;
+    double bb = mp * sq;
+    if (sigma > 0 && bb > ms) bb = ms;
     double q2 = qx * qx + qy * qy;
     if (q2 > bb * bb) {
       double sc = bb / sqrt(q2);
@@ -526,12 +622,15 @@ static int strip_fastsim(double aj, double pj, double yy, double dxi, double sig
       qy *= sc;
       nslip++;
     }
-    f[0] += dx * qx;
-    f[1] += dx * qy;
-    f[2] += dx * (cc * aj * qy - yy * qx);
+    f0 += dx * qx;
+    f1 += dx * qy;
+    f2 += dx * (cc * aj * qy - yy * qx);
     px = qx;
     py = qy;
   }
+  f[0] = f0;
+  f[1] = f1;
+  f[2] = f2;
   return nslip;
 }
 
@@ -559,6 +658,8 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
   flexibilities(in, kc, p->N, L);
   double sigma = nrm->sigma;
   int nx = in->nx > 0 ? in->nx : FE_FASTSIM_NX, nslip = 0, ncell = 0;
+  Cells cl;
+  if (!fast) cells_init(nx, &cl);
   double Fx = 0, Fy = 0, Mz = 0, slip_w = 0;
   for (int j = p->j0; j < p->j1; j++) {
     double f[3] = { 0, 0, 0 }, yy = s->y[j] - p->yc;
@@ -572,7 +673,7 @@ static void strips_forward(const feStrips *s, const feStripsNormal *nrm, const f
       if (adh) adh[j] = ad;
       slip_w += (1 - ad) * 2 * nrm->a[j] * s->w[j];
     } else {
-      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, dx_j, sigma, L, in, nx, f);
+      int ns = strip_fastsim(nrm->a[j], nrm->p[j], yy, dx_j, sigma, L, in, &cl, f);
       if (adh) adh[j] = 1 - (double)ns / nx;
       nslip += ns;
       ncell += nx;
