@@ -6,6 +6,11 @@
 
 #include <math.h>
 #include <string.h>
+#ifdef STRIPS_DEBUG
+#include <stdio.h>
+#include <stdlib.h>
+int fe_dbg;
+#endif
 
 double fe_stripsEps(const feHertzTable *t, double A, double B) {
   feHertz h;
@@ -126,12 +131,19 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
       int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
       double S = HUGE_VAL;
       for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
-      double w = through(S, (1 - l->eps) * l->P, l->P);
+      double w = through(S, (1 - lb[m].eps) * lb[m].R, l->P);
       if (l->P + (lb[m].R - l->P) * w > l->R) {
         l->R = l->P + (lb[m].R - l->P) * w;
         l->dom = m;
         l->w = w;
       }
+    }
+    // and its reduction factor and lateral curvature in the same proportion: one patch (w = 1) is
+    // one reduced interpenetration R_m - (R_m - pen) / eps_m over both lobes, whatever the lower
+    // lobe's own width, and w = 0 its own solution (nothing is solved again: continuous in w)
+    if (l->dom >= 0) {
+      l->eps += l->w * (lb[l->dom].eps - l->eps);
+      l->B += l->w * (lb[l->dom].B - l->B);
     }
   }
 }
@@ -148,33 +160,44 @@ static double crossing(const feStrips *s, const double *pen, int j, int dir, dou
   }
 }
 
-/* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
-   curvature and the lateral curvature B = eps R / h^2 that a parabola with the lobe's half-width h
-   at the level (1 - eps) R would have; a fixed point, exact in one pass for a Hertzian gap */
+/* the half-width of a lobe at the level T: to its saddle, or on through it into the neighbour in
+   proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge); 0 when
+   its deepest strip is not above T */
+static double lobe_halfwidth(const feStrips *s, const double *pen, const Lobe *l, double T, const double *sl,
+                             const double *sr, double pl, double pr) {
+  if (!(pen[l->j] > T)) return 0;
+  double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
+  double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
+  if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
+  if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
+  double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
+  if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
+  if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
+  return fmax(0.5 * (yr - yl), 0);
+}
+
+/* Hertz's eps of the lateral curvature B = e R / h^2 that a parabola with the lobe's half-width h at
+   the level (1 - e) R would have, less e; *B that curvature (0: no width at that level) */
+static double eps_residual(const feStrips *s, const double *pen, const feHertzTable *t, const Lobe *l, double e,
+                           const double *sl, const double *sr, double pl, double pr, double *B) {
+  double h = lobe_halfwidth(s, pen, l, (1 - e) * l->R, sl, sr, pl, pr);
+  *B = h > 0 ? e * l->R / (h * h) : 0;
+  return (h > 0 ? fe_stripsEps(t, l->A, *B) : 0.02) - e;   // no width: the slender limit of eps
+}
+
+/* reduction factor of a lobe on its own peak (R = P): eps = B b^2 / R of the Hertz ellipse with the
+   lobe's longitudinal curvature and B = eps R / h^2, h its half-width at the level (1 - eps) R. Two
+   fixed-point steps from the tread's 0.55, the curvature B of the last step kept with its Hertz eps
+   (a Hertz-consistent pair; exact in one step for a Hertzian gap, whose B does not depend on the
+   level). Not iterated to a root: where the width runs on through a saddle as the level sinks, the
+   map's slope exceeds 1 and it has several roots, between which a converged eps would jump as the
+   pose changes; two steps are a continuous function of the pose. */
 static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
                      const double *sr, double pl, double pr) {
-  double A = l->A;
-  l->eps = 0.55;
-  l->B = 0;
-  if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
-  for (int it = 0; it < 6; it++) {
-    double T = (1 - l->eps) * l->R;
-    if (!(pen[l->j] > T)) break;
-    // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
-    // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = fmin(crossing(s, pen, l->j, 1, T, l->hi - 1), l->yhi);
-    double yl = fmax(crossing(s, pen, l->j, -1, T, l->lo), l->ylo);
-    if (l->yhi < HUGE_VAL) yr = fmin(crossing(s, pen, l->j, 1, T, -1), l->yhi);   // through the strip split,
-    if (l->ylo > -HUGE_VAL) yl = fmax(crossing(s, pen, l->j, -1, T, -1), l->ylo); // cut at the vertex
-    double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
-    if (wr > 0) yr += wr * (crossing(s, pen, l->j, 1, T, -1) - yr);
-    if (wl > 0) yl += wl * (crossing(s, pen, l->j, -1, T, -1) - yl);
-    double h = 0.5 * (yr - yl);
-    double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
-    l->B = B;
-    if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
-    l->eps = e;
-  }
+  double B, e = 0.55;
+  for (int it = 0; it < 2; it++) e += eps_residual(s, pen, t, l, e, sl, sr, pl, pr, &B);
+  l->eps = e;
+  l->B = B;
 }
 
 /* force per unit width of a strip: the integral over x of min(p sqrt(1 - x^2/a^2), sigma) */
@@ -232,6 +255,9 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
                         double sigma_max, feStripsNormal *o) {
   double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
   Lobe lb[FE_STRIPS_NLOBE];
+#ifdef STRIPS_DEBUG
+  { static int init; if (!init) { init = 1; if (getenv("FE_DBG")) fe_dbg = atoi(getenv("FE_DBG")); } }
+#endif
   o->npatch = 0;
   o->sigma = sigma_max > 0 ? sigma_max : 0;
   for (int j = 0; j < s->n; j++) {
@@ -240,29 +266,22 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     o->patch[j] = -1;
   }
   int nl = find_lobes(s, pen, lb, saddle);
-  for (int pass = 0; pass < 2; pass++) {   // each lobe on its own peak, then on its reference
-    int moved = 0;
-    if (pass) {
-      double R0[FE_STRIPS_NLOBE];
-      for (int l = 0; l < nl; l++) R0[l] = lb[l].R;
-      blend_references(lb, nl, saddle);
-      for (int l = 0; l < nl; l++) moved |= lb[l].R != R0[l];
-      if (!moved) break;                     // no lobe sees a neighbour: the first pass holds
-    }
-    for (int l = 0; l < nl; l++) {
-      if (!pass) lb[l].R = lb[l].P;
-      if (pass && lb[l].dom < 0) continue;   // its reference did not change
-      lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
-               l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
-    }
+  for (int l = 0; l < nl; l++) {   // each lobe on its own peak, then on its blended reference
+    lb[l].R = lb[l].P;
+    lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
+             l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
   }
-  for (int l = 0; l < nl; l++) {
-    if (!(lb[l].B > 0)) continue;
+  blend_references(lb, nl, saddle);
+#ifdef STRIPS_DEBUG
+  if (fe_dbg) printf("  n %d y0 %.6e w0 %.6e\n", s->n, s->y[0], s->w[0]);
+  if (fe_dbg) for (int l = 0; l < nl; l++) printf("  L%d j %d [%d,%d) P %.4e R %.4e pen %.4e eps %.4f B %.4g dom %d w %.3f sad %.4e\n", l, lb[l].j, lb[l].lo, lb[l].hi, lb[l].P, lb[l].R, pen[lb[l].j], lb[l].eps, lb[l].B, lb[l].dom, lb[l].w, l+1<nl?saddle[l]:0.0);
+#endif
+  for (int l = 0; l < nl; l++) {   // every lobe's strips get their reduced penetration (the edges)
     // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
     // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
     feHertz h;
     double Al = lb[l].A, C = 0;
-    if (fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
+    if (lb[l].B > 0 && fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
       C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
     for (int j = lb[l].lo; j < lb[l].hi; j++) {
       double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;
@@ -272,9 +291,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
       o->p[j] = C * sqrt((s->A[j] + lb[l].B) * d);
     }
   }
-  for (int l = 0; l < nl; l++)   // strips outside every lobe's region keep d < 0 for the edges
-    if (!(lb[l].B > 0))
-      for (int j = lb[l].lo; j < lb[l].hi; j++) o->d[j] = pen[j] - lb[l].R;
   for (int j = 0; j < s->n;) {   // patches: runs of neighbouring strips in contact
     if (!(o->a[j] > 0)) { j++; continue; }
     int j1 = j + 1;
@@ -290,6 +306,10 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     }
     j = j1;
   }
+#ifdef STRIPS_DEBUG
+  if (fe_dbg) { for (int k = 0; k < o->npatch; k++) printf("   patch %d [%d,%d) N %.2f b %.4e\n", k, o->patch_[k].j0, o->patch_[k].j1, o->patch_[k].N, o->patch_[k].b);
+    for (int j = 28; j < 37 && j < s->n; j++) printf("    strip %d pen %.4e d %.4e a %.4e\n", j, pen[j], o->d[j], o->a[j]); }
+#endif
   return o->npatch;
 }
 
@@ -457,26 +477,29 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
   // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). N(x)
-  // between full solutions as N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest reduced penetration),
-  // Newton on that from x = 0 (monotone), then the full solution at x, and once more from there
+  // between full solutions as N0 (1 - y / D)^(3/2) (Hertz's law, D the deepest reduced penetration),
+  // Newton on that from the last full solution, then the full solution at the new x, until ks x =
+  // N(x) to 1e-9 N: the result is the root, not the path to it (the unloaded solution at x = 0 may
+  // hold strips at a saddle that the loaded one does not, and a fixed number of passes would carry
+  // their birth into the result)
   double x = 0;
   fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
-  for (int pass = 0; pass < 2; pass++) {
+  for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = fmax(D, o->d[j]);
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
+    if (pass && fabs(ks * x - N0) <= 1e-9 * N0) break;   // converged
     double y = 0;   // the further lowering from x
     for (int it = 0; it < 30; it++) {
       double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
       double dy = -f / df;
       y += dy;
       if (y > D) y = D;
-      if (fabs(dy) <= 1e-9 * D) break;
+      if (fabs(dy) <= 1e-12 * D) break;
     }
     x += y;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
-    if (fabs(y) * ks <= 1e-6 * N0) break;   // the first pass was enough (a stiff spring)
   }
   return o->npatch;
 }
