@@ -54,7 +54,7 @@ function M.rows(model)
   local out = {}
   for _, ref in ipairs(M.read()) do
     local r = g:solve { y = -1e-3 * ref.y, yaw = -ref.yaw, roll = ref.roll, omega = -ref.vpitch, load = 10e3,
-                        speed = 2, mu = 0.3, creep = "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }
+                        speed = 2, mu = 0.3, creep = M.creep or "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }
     local p = r.left[1]
     for i = 2, #r.left do if r.left[i].N > p.N then p = r.left[i] end end
     out[#out + 1] = { ref = ref, y = ref.y, patches = #r.left, ycp_r = -1e3 * p.u_rail, delta = p.delta,

@@ -203,13 +203,13 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   in.coef = &kc;
   fe_creepages(sx, sy * t[1] + sz * t[2], wn, k->V, c->vmin, &in);
   feCreepResult cr;
-  if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE)) {   // on the strips, each
-    double dxi[FE_STRIPS_MAX];                      // rolling on its own radius (conformal patches)
-    const feStripPatch *sp = &p->sw->n.patch_[p->ip];
-    double vr = fe_creepageReferenceSpeed(k->V, c->vmin);
-    for (int j = sp->j0; j < sp->j1; j++) dxi[j] = -spin * (p->sw->s.r[j] - p->r) / vr;
-    fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, dxi, &cr, p->adh);
-  }
+  // on the strips, in the patch's tangent plane as the half-space theory has it (Kalker's rigid slip
+  // xi - phi y, eta + phi x about the force centre): the strips' own rolling radii would add the
+  // profile's curvature across a wide conformal patch, a longitudinal creepage even in y that the
+  // planar problem (and CONTACT's reference solution) has not, and put the spin's longitudinal slip
+  // on L1 instead of FASTSIM's L3 (doc/validation.md, A-2.2 at y = 0)
+  if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE))
+    fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, NULL, &cr, p->adh);
   else if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
   if (c->no_spin_moment) cr.Mz = 0;
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
@@ -345,9 +345,10 @@ static void semihertz_wheel(const feContact *c, int w, int side, const feWheelse
   for (int i = 0; i < np; i++) {
     const feStripPatch *q = &sw->n.patch_[i];
     if (!(q->N > 0) || !(q->b > 0)) continue;
-    // the equivalent ellipse's half-length from its load, N = (2/3) pi a b p0: smooth as strips
-    // enter the patch (its area grows as the square root of the edge strip's penetration)
-    Patch p = { .N = q->N, .b = q->b, .a = 1.5 * q->N / (M_PI * q->b * q->pmax), .p0 = q->pmax, .delta = q->delta,
+    // the equivalent ellipse for the creep coefficients and flexibilities: the Hertz one with the
+    // patch's second moments of the load (exact for a Hertz patch; a thin lobe at the edge of a wide
+    // conformal patch moves it little, where the edges would; smooth as strips enter the patch)
+    Patch p = { .N = q->N, .b = q->be, .a = q->ae, .p0 = q->pmax, .delta = q->delta,
                 .sd = sin(q->delta), .cd = cos(q->delta), .yc = sg * (g->y_tape[side] + q->s_wheel), .r = q->r,
                 .u_rail = q->u_rail, .s_wheel = q->s_wheel, .kn = 1 / (1 / c->k_serial + 1 / q->kn),
                 .sw = sw, .ip = i, .adh = sw->adh };

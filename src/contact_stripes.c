@@ -6,11 +6,6 @@
 
 #include <math.h>
 #include <string.h>
-#ifdef STRIPS_DEBUG
-#include <stdio.h>
-#include <stdlib.h>
-int fe_dbg;
-#endif
 
 double fe_stripsEps(const feHertzTable *t, double A, double B) {
   feHertz h;
@@ -242,6 +237,16 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
   p->delta = de * iN;
   p->r = r * iN;
   p->kn = dm > 0 ? 1.5 * N / dm : 0;   // Hertz's dN/d(delta) = 3 N / (2 delta) at the deepest strip
+  // the second moments of the load: a strip's semi-elliptic load along x has x^2 / 4 of its a^2
+  // (its plastic cap ignored), its width w^2 / 12 across; an ellipse's load a^2 / 5 and b^2 / 5
+  double mx = 0, my = 0;
+  for (int j = p->j0; j < p->j1; j++) {
+    double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j], dy = s->y[j] - p->yc;
+    mx += f * 0.25 * o->a[j] * o->a[j];
+    my += f * (dy * dy + s->w[j] * s->w[j] / 12);
+  }
+  p->ae = sqrt(5 * mx * iN);
+  p->be = sqrt(5 * my * iN);
 }
 
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
@@ -255,9 +260,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
                         double sigma_max, feStripsNormal *o) {
   double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
   Lobe lb[FE_STRIPS_NLOBE];
-#ifdef STRIPS_DEBUG
-  { static int init; if (!init) { init = 1; if (getenv("FE_DBG")) fe_dbg = atoi(getenv("FE_DBG")); } }
-#endif
   o->npatch = 0;
   o->sigma = sigma_max > 0 ? sigma_max : 0;
   for (int j = 0; j < s->n; j++) {
@@ -272,10 +274,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
              l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
   }
   blend_references(lb, nl, saddle);
-#ifdef STRIPS_DEBUG
-  if (fe_dbg) printf("  n %d y0 %.6e w0 %.6e\n", s->n, s->y[0], s->w[0]);
-  if (fe_dbg) for (int l = 0; l < nl; l++) printf("  L%d j %d [%d,%d) P %.4e R %.4e pen %.4e eps %.4f B %.4g dom %d w %.3f sad %.4e\n", l, lb[l].j, lb[l].lo, lb[l].hi, lb[l].P, lb[l].R, pen[lb[l].j], lb[l].eps, lb[l].B, lb[l].dom, lb[l].w, l+1<nl?saddle[l]:0.0);
-#endif
   for (int l = 0; l < nl; l++) {   // every lobe's strips get their reduced penetration (the edges)
     // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
     // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
@@ -306,10 +304,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     }
     j = j1;
   }
-#ifdef STRIPS_DEBUG
-  if (fe_dbg) { for (int k = 0; k < o->npatch; k++) printf("   patch %d [%d,%d) N %.2f b %.4e\n", k, o->patch_[k].j0, o->patch_[k].j1, o->patch_[k].N, o->patch_[k].b);
-    for (int j = 28; j < 37 && j < s->n; j++) printf("    strip %d pen %.4e d %.4e a %.4e\n", j, pen[j], o->d[j], o->a[j]); }
-#endif
   return o->npatch;
 }
 

@@ -37,6 +37,8 @@ typedef struct {              // one patch: a run of strips in contact
   double delta, r;            // force-weighted contact angle [rad] and rolling radius [m]
   double eps;                 // reduction factor of its main lobe [-]
   double kn;                  // normal stiffness dN/d(penetration) [N/m]
+  double ae, be;              // equivalent ellipse: the Hertz one with the same second moments of
+                              // the load in x and y, a^2/5 and b^2/5 [m] (the patch's own for Hertz)
 } feStripPatch;
 
 typedef struct {              // the normal solution on the strips

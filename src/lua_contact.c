@@ -169,7 +169,12 @@ static void push_wheel(lua_State *L, const feWheelResult *r, const feStripsWheel
   for (int i = 0, k = 0; i < r->npatch; i++) {
     push_patch(L, &r->patch[i]);
     while (sw && k < sw->n.npatch && !(sw->n.patch_[k].N > 0 && sw->n.patch_[k].b > 0)) k++;
-    if (sw && k < sw->n.npatch) { push_strips(L, sw, k++); lua_setfield(L, -2, "strips"); }
+    if (sw && k < sw->n.npatch) {   // the strips' own area, not the equivalent ellipse's
+      lua_pushnumber(L, sw->n.patch_[k].area);
+      lua_setfield(L, -2, "area");
+      push_strips(L, sw, k++);
+      lua_setfield(L, -2, "strips");
+    }
     lua_rawseti(L, -2, i + 1);
   }
   for (int k = 0; k < FE_WOUT; k++) { lua_pushnumber(L, r->out[k]); lua_setfield(L, -2, fe_wheel_out_names[k]); }
