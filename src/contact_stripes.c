@@ -553,19 +553,24 @@ static int strip_fastsim(double aj, double pj, double yy, double dxi, double sig
 }
 
 /* one saturation per strip: the linear (adhesion) strip forces of FASTSIM's flexibilities,
-   -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, reduced by the
-   Johnson-Vermeulen cubic of Shen, Hedrick & Elkins on the strip's own mu N */
+   -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, their resultant
+   reduced as Shen, Hedrick & Elkins do, but by the strip's own law rather than the ellipse's cubic:
+   FASTSIM along one strip under a creep of one direction, traction (a - x) s / L from the leading
+   edge up to the bound mu p sqrt(1 - x^2/a^2), is in closed form F / (mu N) = (2/pi) (atan k +
+   k / (1 + k^2)), k = pi x / 4 with x the linear force over mu N (slip from x = a (k^2 - 1) /
+   (k^2 + 1) to the trailing edge: adhesion share 1 / (1 + k^2)) */
 static double strip_saturated(double aj, double nj, double yy, double dxi, const double L[3], const feCreepInput *in,
                               double f[3]) {
   double a2 = aj * aj, fx = -2 * a2 * (in->xi + dxi) / L[0];
   double fy = -2 * a2 * in->eta / L[1] - 2 * a2 * aj * in->phi / (3 * L[2]);
   double F = sqrt(fx * fx + fy * fy), muN = in->mu * nj;
   if (!(F > 0)) return 1;
-  double x = muN > 0 ? F / muN : HUGE_VAL, e = x < 3 ? 1 - x / 3 + x * x / 27 : 1 / x;
+  double k = muN > 0 ? 0.25 * M_PI * F / muN : HUGE_VAL, k2 = k * k;
+  double e = k < 1e150 ? 0.5 * (atan(k) + k / (1 + k2)) / k : 0.5 * M_PI / k;   // F_sat / F
   f[0] += e * fx;
   f[1] += e * fy;
   f[2] += e * (-yy * fx);
-  return x < 3 ? (1 - x / 3) * (1 - x / 3) : 0;   // adhesion share of the strip (Haines-Ollerton)
+  return 1 / (1 + k2);   // adhesion share of the strip
 }
 
 /* the forward-rolling problem of fe_stripsCreep */
