@@ -24,6 +24,8 @@ typedef struct {              // a local maximum of the interpenetration
   double eps, B;              // reduction factor, equivalent lateral curvature [1/m]
   int dom;                    // the higher lobe whose reference it takes, weight w (-1: none)
   double w;
+  double ts;                  // offset of the saddle's vertex from strip hi, in strips (|ts| <= 1/2)
+  double C;                   // Hertz's p0 / sqrt((A + B) d) of the lobe [Pa/m]
 } Lobe;
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
@@ -88,6 +90,7 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
           double t = 0.5 * (a - c) / den;
           t = t > 0.5 ? 0.5 : (t < -0.5 ? -0.5 : t);
           ys = t > 0 ? s->y[m] + t * (s->y[m + 1] - s->y[m]) : s->y[m] - t * (s->y[m - 1] - s->y[m]);
+          lb[l].ts = t;
         }
       }
       lb[l].yhi = cut ? HUGE_VAL : ys;
@@ -249,6 +252,26 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
   p->be = sqrt(5 * my * iN);
 }
 
+/* strip j's reduced penetration d = R - (R - pen) / eps, half-length sqrt((1 - eps) d / A_j) and
+   peak pressure C sqrt((A_j + B) d) on lobe l, or on lobe l and the neighbour lobe nb (NULL: none)
+   blended in proportion f to nb */
+static void strip_normal(const feStrips *s, const double *pen, const Lobe *l, const Lobe *nb, double f, int j,
+                         feStripsNormal *o) {
+  double R = l->R, eps = l->eps, B = l->B, C = l->C;
+  if (nb && f > 0) {
+    R += f * (nb->R - R);
+    eps += f * (nb->eps - eps);
+    B += f * (nb->B - B);
+    C += f * (nb->C - C);
+  }
+  double d = R - (R - pen[j]) / eps;
+  o->d[j] = d;
+  o->a[j] = o->p[j] = 0;
+  if (!(d > 0) || !(C > 0) || !(B > 0)) return;
+  o->a[j] = sqrt((1 - eps) * d / s->A[j]);
+  o->p[j] = C * sqrt((s->A[j] + B) * d);
+}
+
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
                    feStripsNormal *o) {
   double sh[FE_STRIPS_MAX];
@@ -278,17 +301,17 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
     // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
     feHertz h;
-    double Al = lb[l].A, C = 0;
+    double Al = lb[l].A;
+    lb[l].C = 0;
     if (lb[l].B > 0 && fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
-      C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
-    for (int j = lb[l].lo; j < lb[l].hi; j++) {
-      double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;
-      o->d[j] = d;
-      if (!(d > 0) || !(C > 0)) continue;
-      o->a[j] = sqrt((1 - lb[l].eps) * d / s->A[j]);
-      o->p[j] = C * sqrt((s->A[j] + lb[l].B) * d);
-    }
+      lb[l].C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
+    for (int j = lb[l].lo; j < lb[l].hi; j++) strip_normal(s, pen, &lb[l], NULL, 0, j, o);
   }
+  // the strip at a saddle (the first of lobe l + 1) lies on both sides of the saddle's vertex:
+  // (1/2 + ts) of it on lobe l's side, whose reference, reduction and curvatures it takes in that
+  // proportion, so that nothing jumps as the lowest strip moves on (at the swap ts = +-1/2)
+  for (int l = 0; l + 1 < nl; l++)
+    if (lb[l].yhi < HUGE_VAL) strip_normal(s, pen, &lb[l + 1], &lb[l], 0.5 + lb[l].ts, lb[l].hi, o);
   for (int j = 0; j < s->n;) {   // patches: runs of neighbouring strips in contact
     if (!(o->a[j] > 0)) { j++; continue; }
     int j1 = j + 1;
@@ -356,15 +379,17 @@ static void strip_at(const Pose *p, double u, double du, double *s, feStrips *st
 }
 
 /* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch; *wt
-   its weight among the zones, pen B / (A + B), which vanishes as a zone is born at an inflection of
-   the gap (B = 0 there, its rigid half-width unbounded) */
+   its weight among the zones, pen^(3/2) B / (A + B), as its Hertz load grows: it vanishes as a zone
+   is born at an inflection of the gap (B = 0 there, its rigid half-width unbounded), and a zone born
+   anywhere enters the harmonic mean of the widths as wt / du ~ pen, smoothly (with a weight ~ pen
+   its share grew as sqrt(pen): a zone born on the flange changed the width by 12 % within 50 nm) */
 static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
   *pen = -(z->gap + dz);
   *wt = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
-  *wt = B0 > 0 ? *pen * B0 / (A + B0) : 0;
+  *wt = B0 > 0 ? *pen * sqrt(*pen) * B0 / (A + B0) : 0;
   return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
 }
 

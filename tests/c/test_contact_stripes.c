@@ -288,8 +288,10 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
 
 /* y = -10..10 mm in 5 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
    merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0, and
-   every pose balances (see below; before the saddle, strip-width, grid and peak fixes of contact_stripes.c:
-   jumps of 8.1 kN and about 400 poses of 4001 unbalanced) */
+   every pose balances to 1e-5 Q0 (before the saddle, strip-width, grid and peak fixes of
+   contact_stripes.c: jumps of 8.1 kN and about 400 poses of 4001 unbalanced; before the reduction
+   factors were made continuous, the merged lobes put on the higher lobe's reduced level and the
+   serial spring converged: 2 poses at 5 mrad, y = 5.225 and 5.435 mm, residuals 16.5 and 543 N) */
 static void test_sweep_continuity(void) {
   Pair p;
   if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
@@ -320,19 +322,49 @@ static void test_sweep_continuity(void) {
       memcpy(qp, q, sizeof(qp));
     }
     printf("# yaw %g mrad: %d changes of the patch count, up to %d patches per wheel; %d steps beyond %.0f N "
-           "followed: largest jump %.1f N (y = %.4f mm); %d poses balanced only approximately\n", 1e3 * yaw,
-           changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced);
+           "followed: largest jump %.1f N (y = %.4f mm); %d poses unbalanced, largest residual %.2f N\n", 1e3 * yaw,
+           changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
-    // every pose balances to 1e-5 Q0. NOT MET YET at 2 poses of 4001 at 5 mrad (y = 5.225 and
-    // 5.435 mm, where the tread patch is born beside the flange-root one with a step of a few tens
-    // of N that stalls the Newton; yaw 0 balances everywhere): a known failure (TAP TODO), not a skip
-    printf("# yaw %g mrad: largest residual of the balance %.2f N\n", 1e3 * yaw, worst_res);
-    char why[160];
-    snprintf(why, sizeof why, "%d poses unbalanced, largest residual %.0f N: a tread patch born beside the "
-             "flange-root patch stalls the Newton", unbalanced, worst_res);
-    t_todo(unbalanced == 0, "every pose balances", why);
+    CHECK(unbalanced == 0);            // every pose balances to 1e-5 Q0
   }
+  pair_free(&p);
+}
+
+/* around the two poses that did not balance (5 mrad, y = 5.1 .. 5.6 mm, where a tread patch is born
+   beside the flange-root one), in 1 um steps: every pose balances and between neighbouring poses no
+   force jumps by more than 0.05 % of Q0 (followed down to 2^-24 of the step: a continuous force
+   changes by less, a jump keeps its size; before the fix, births of 1.3 kN and drops of 0.6 kN
+   as the wheel is pressed by 25 nm) */
+static void test_tread_birth_continuity(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  const double tol = 5e-4 * Q0;
+  double q[6] = { 0, 0.0051, 0, 0, 0, 5e-3 }, qp[6], worst = 0, at = 0, worst_step = 0;
+  feRigid rg;
+  fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
+  q[2] = rg.z - 1e-4;
+  q[3] = rg.phi;
+  feWheelResult prev[2], r[2];
+  int unbalanced = 0, two = 0;
+  for (int i = 0; i <= 500; i++) {
+    q[1] = 0.0051 + 1e-6 * i;
+    if (balance(&p, q, r) < 0) unbalanced++;
+    two += r[0].npatch == 2;
+    if (i > 0) {
+      double d = step_change(r, prev), jump = path_jump(&p, qp, prev, q, r, tol, 24);
+      worst_step = fmax(worst_step, d);
+      if (jump > worst) { worst = jump; at = q[1]; }
+    }
+    memcpy(prev, r, sizeof(r));
+    memcpy(qp, q, sizeof(qp));
+  }
+  printf("# 5 mrad, y = 5.1 .. 5.6 mm: %d poses with two patches on the left wheel, %d unbalanced; largest "
+         "change per 1 um step %.1f N, largest jump %.1f N (y = %.4f mm)\n", two, unbalanced, worst_step, worst,
+         1e3 * at);
+  CHECK(two > 0 && two < 501);         // the tread patch is born (or merges) in the window
+  CHECK(unbalanced == 0);
+  CHECK(worst <= tol);
   pair_free(&p);
 }
 
@@ -344,5 +376,6 @@ int main(void) {
   T_RUN(test_plastic_limit);
   T_RUN(test_creep_on_strips);
   T_RUN(test_sweep_continuity);
+  T_RUN(test_tread_birth_continuity);
   return t_done();
 }
