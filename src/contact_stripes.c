@@ -495,29 +495,38 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
 
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). N(x)
-  // between full solutions as N0 (1 - y / D)^(3/2) (Hertz's law, D the deepest reduced penetration),
-  // Newton on that from the last full solution, then the full solution at the new x, until ks x =
-  // N(x) to 1e-9 N: the result is the root, not the path to it (the unloaded solution at x = 0 may
-  // hold strips at a saddle that the loaded one does not, and a fixed number of passes would carry
-  // their birth into the result)
-  double x = 0;
+  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). The
+  // first step from x = 0 by Newton on N(x) ~ N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest
+  // reduced penetration), then secant steps on ks x - N(x) through the last two full solutions,
+  // until ks x = N(x) to 1e-8 N: the result is the root, not the path to it (the unloaded solution
+  // at x = 0 may hold strips at a saddle that the loaded one does not, and a fixed number of
+  // passes would carry their birth into the result)
+  double x = 0, xp = 0, Np = 0;
   fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
   for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = fmax(D, o->d[j]);
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
-    if (pass && fabs(ks * x - N0) <= 1e-9 * N0) break;   // converged
-    double y = 0;   // the further lowering from x
-    for (int it = 0; it < 30; it++) {
-      double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
-      double dy = -f / df;
-      y += dy;
-      if (y > D) y = D;
-      if (fabs(dy) <= 1e-12 * D) break;
+    double r = ks * x - N0, xn = x;
+    if (pass && fabs(r) <= 1e-8 * N0) break;   // converged
+    if (pass > 1 && x != xp && N0 != Np) {     // secant: dN/dx from the last two solutions
+      double slope = (N0 - Np) / (x - xp);
+      xn = x - r / (ks - slope);
+    } else {                                   // Newton on Hertz's law from x
+      double y = 0;
+      for (int it = 0; it < 30; it++) {
+        double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
+        double dy = -f / df;
+        y += dy;
+        if (y > D) y = D;
+        if (fabs(dy) <= 1e-12 * D) break;
+      }
+      xn = x + y;
     }
-    x += y;
+    xp = x;
+    Np = N0;
+    x = xn;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   }
   return o->npatch;
