@@ -47,14 +47,15 @@ end
 
 -- CONTACT's frame has y to the right and z down: y, yaw and the rail position change sign; its
 -- forces are on the rail; the wheelset roll and pitch velocity are the benchmark's own inputs
--- model: the contact model of geo:solve (nil: its default, "multi-hertz")
-function M.rows(model)
+-- model: the contact model of geo:solve (nil: its default, "multi-hertz"); creep: its creep law
+-- (nil: "fastsim")
+function M.rows(model, creep)
   local g = ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 { incline = 1 / 40 },
                                      gauge = 1.435, flange_back = 1.360, r0 = 0.46 }
   local out = {}
   for _, ref in ipairs(M.read()) do
     local r = g:solve { y = -1e-3 * ref.y, yaw = -ref.yaw, roll = ref.roll, omega = -ref.vpitch, load = 10e3,
-                        speed = 2, mu = 0.3, creep = M.creep or "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }
+                        speed = 2, mu = 0.3, creep = creep or "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }
     local p = r.left[1]
     for i = 2, #r.left do if r.left[i].N > p.N then p = r.left[i] end end
     out[#out + 1] = { ref = ref, y = ref.y, patches = #r.left, ycp_r = -1e3 * p.u_rail, delta = p.delta,

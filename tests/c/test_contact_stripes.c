@@ -332,10 +332,11 @@ static void test_sweep_continuity(void) {
 }
 
 /* around the two poses that did not balance (5 mrad, y = 5.1 .. 5.6 mm, where a tread patch is born
-   beside the flange-root one), in 1 um steps: every pose balances and between neighbouring poses no
-   force jumps by more than 0.05 % of Q0 (followed down to 2^-24 of the step: a continuous force
-   changes by less, a jump keeps its size; before the fix, births of 1.3 kN and drops of 0.6 kN
-   as the wheel is pressed by 25 nm) */
+   beside the flange-root one), in 1 um steps: every pose balances, and neither between neighbouring
+   poses nor as the wheelset is lifted or pressed by 0.5 um from each pose does a force jump by more
+   than 0.05 % of Q0 (followed down to 2^-24 of the step: a continuous force changes by less, a jump
+   keeps its size; before the fix, 3 poses unbalanced, and births of 1.3 kN and drops of 0.6 kN of
+   the left wheel's load within 25 nm of lift at y = 5.435 mm) */
 static void test_tread_birth_continuity(void) {
   Pair p;
   if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
@@ -356,6 +357,16 @@ static void test_tread_birth_continuity(void) {
       worst_step = fmax(worst_step, d);
       if (jump > worst) { worst = jump; at = q[1]; }
     }
+    double qa[6], qb[6];   // lifted and pressed
+    feWheelResult ra[2], rb[2];
+    memcpy(qa, q, sizeof qa);
+    memcpy(qb, q, sizeof qb);
+    qa[2] += 5e-7;
+    qb[2] -= 5e-7;
+    wheels(&p, qa, ra);
+    wheels(&p, qb, rb);
+    double jump = path_jump(&p, qa, ra, qb, rb, tol, 24);
+    if (jump > worst) { worst = jump; at = q[1]; }
     memcpy(prev, r, sizeof(r));
     memcpy(qp, q, sizeof(qp));
   }
