@@ -109,10 +109,12 @@ static double through(double S, double T, double P) {
   return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
 }
 
-/* smoothing through merges: a lobe sees a higher neighbour's reference in proportion to how far
-   the saddle S between them rises above the lobe's own reduced level T = (1 - eps) P, w =
-   through(S, T, P): 0 while the two reduced regions are apart (separate patches, each on its own
-   peak), 1 once the saddle is halfway from that level to the peak (one patch) */
+/* smoothing through merges: a lobe sees a higher neighbour m's reference in proportion to how far
+   the saddle S between them rises above m's reduced level T_m = (1 - eps_m) R_m, w =
+   through(S, T_m, P): 0 while m's contact does not reach over the saddle (separate patches, each on
+   its own peak), 1 once the saddle is halfway from that level to the lower peak (one patch). Against
+   the lower lobe's own level, lobes whose saddle lay far below m's contact counted as merged, and
+   the merged lobe lost its load as the wheel was pressed (the load fell with the approach) */
 static void blend_references(Lobe *lb, int nl, const double *saddle) {
   int order[FE_STRIPS_NLOBE];
   for (int l = 0; l < nl; l++) order[l] = l;
