@@ -26,6 +26,8 @@ typedef struct {              // a local maximum of the interpenetration
   double eps, B;              // reduction factor, equivalent lateral curvature [1/m]
   int dom;                    // the higher lobe whose reference it takes, weight w (-1: none)
   double w;
+  double ts;                  // offset of the saddle's vertex from strip hi, in strips (|ts| <= 1/2)
+  double C;                   // Hertz's p0 / sqrt((A + B) d) of the lobe [Pa/m]
 } Lobe;
 
 static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
@@ -90,6 +92,7 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
           double t = 0.5 * (a - c) / den;
           t = t > 0.5 ? 0.5 : (t < -0.5 ? -0.5 : t);
           ys = t > 0 ? s->y[m] + t * (s->y[m + 1] - s->y[m]) : s->y[m] - t * (s->y[m - 1] - s->y[m]);
+          lb[l].ts = t;
         }
       }
       lb[l].yhi = cut ? HUGE_VAL : ys;
@@ -108,10 +111,12 @@ static double through(double S, double T, double P) {
   return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
 }
 
-/* smoothing through merges: a lobe sees a higher neighbour's reference in proportion to how far
-   the saddle S between them rises above the lobe's own reduced level T = (1 - eps) P, w =
-   through(S, T, P): 0 while the two reduced regions are apart (separate patches, each on its own
-   peak), 1 once the saddle is halfway from that level to the peak (one patch) */
+/* smoothing through merges: a lobe sees a higher neighbour m's reference in proportion to how far
+   the saddle S between them rises above m's reduced level T_m = (1 - eps_m) R_m, w =
+   through(S, T_m, P): 0 while m's contact does not reach over the saddle (separate patches, each on
+   its own peak), 1 once the saddle is halfway from that level to the lower peak (one patch). Against
+   the lower lobe's own level, lobes whose saddle lay far below m's contact counted as merged, and
+   the merged lobe lost its load as the wheel was pressed (the load fell with the approach) */
 static void blend_references(Lobe *lb, int nl, const double *saddle) {
   int order[FE_STRIPS_NLOBE];
   for (int l = 0; l < nl; l++) order[l] = l;
@@ -128,12 +133,19 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
       int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
       double S = HUGE_VAL;
       for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
-      double w = through(S, (1 - l->eps) * l->P, l->P);
+      double w = through(S, (1 - lb[m].eps) * lb[m].R, l->P);
       if (l->P + (lb[m].R - l->P) * w > l->R) {
         l->R = l->P + (lb[m].R - l->P) * w;
         l->dom = m;
         l->w = w;
       }
+    }
+    // and its reduction factor and lateral curvature in the same proportion: one patch (w = 1) is
+    // one reduced interpenetration R_m - (R_m - pen) / eps_m over both lobes, whatever the lower
+    // lobe's own width, and w = 0 its own solution (nothing is solved again: continuous in w)
+    if (l->dom >= 0) {
+      l->eps += l->w * (lb[l->dom].eps - l->eps);
+      l->B += l->w * (lb[l->dom].B - l->B);
     }
   }
 }
@@ -175,42 +187,54 @@ static double walk_crossing(const feStrips *s, const double *pen, const Walk *w,
   return lim == w->L ? s->y[j] + w->dir * 0.5 * s->w[j] : s->y[j];
 }
 
-/* reduction factor of a lobe: eps = B b^2 / R of the Hertz ellipse with the lobe's longitudinal
-   curvature and the lateral curvature B = eps R / h^2 that a parabola with the lobe's half-width h
-   at the level (1 - eps) R would have; a fixed point, exact in one pass for a Hertzian gap */
+/* the half-width of a lobe at the level T: to its saddle, or on through it into the neighbour in
+   proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge); 0 when
+   its deepest strip is not above T */
+static double lobe_halfwidth(const feStrips *s, const double *pen, const Lobe *l, const Walk *right,
+                             const Walk *left, double T, const double *sl, const double *sr, double pl, double pr) {
+  if (!(pen[l->j] > T)) return 0;
+  double yr = fmin(walk_crossing(s, pen, right, T, l->hi - 1), l->yhi);
+  double yl = fmax(walk_crossing(s, pen, left, T, l->lo), l->ylo);
+  double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
+  if (l->yhi < HUGE_VAL || wr > 0) {           // through the strip split, cut at the vertex
+    double yf = walk_crossing(s, pen, right, T, -1);
+    if (l->yhi < HUGE_VAL) yr = fmin(yf, l->yhi);
+    if (wr > 0) yr += wr * (yf - yr);
+  }
+  if (l->ylo > -HUGE_VAL || wl > 0) {
+    double yf = walk_crossing(s, pen, left, T, -1);
+    if (l->ylo > -HUGE_VAL) yl = fmax(yf, l->ylo);
+    if (wl > 0) yl += wl * (yf - yl);
+  }
+  return fmax(0.5 * (yr - yl), 0);
+}
+
+/* Hertz's eps of the lateral curvature B = e R / h^2 that a parabola with the lobe's half-width h at
+   the level (1 - e) R would have, less e; *B that curvature (0: no width at that level) */
+static double eps_residual(const feStrips *s, const double *pen, const feHertzTable *t, const Lobe *l,
+                           const Walk *right, const Walk *left, double e, const double *sl, const double *sr,
+                           double pl, double pr, double *B) {
+  double h = lobe_halfwidth(s, pen, l, right, left, (1 - e) * l->R, sl, sr, pl, pr);
+  *B = h > 0 ? e * l->R / (h * h) : 0;
+  return (h > 0 ? fe_stripsEps(t, l->A, *B) : 0.02) - e;   // no width: the slender limit of eps
+}
+
+/* reduction factor of a lobe on its own peak (R = P): eps = B b^2 / R of the Hertz ellipse with the
+   lobe's longitudinal curvature and B = eps R / h^2, h its half-width at the level (1 - eps) R. Two
+   fixed-point steps from the tread's 0.55, the curvature B of the last step kept with its Hertz eps
+   (a Hertz-consistent pair; exact in one step for a Hertzian gap, whose B does not depend on the
+   level). Not iterated to a root: where the width runs on through a saddle as the level sinks, the
+   map's slope exceeds 1 and it has several roots, between which a converged eps would jump as the
+   pose changes; two steps are a continuous function of the pose. */
 static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
                      const double *sr, double pl, double pr) {
-  double A = l->A;
-  l->eps = 0.55;
-  l->B = 0;
-  if (!(pen[l->j] > (1 - l->eps) * l->R)) return;
-  Walk wr_, wl_;
-  walk_init(s, pen, l->j, 1, &wr_);
-  walk_init(s, pen, l->j, -1, &wl_);
-  for (int it = 0; it < 6; it++) {
-    double T = (1 - l->eps) * l->R;
-    if (!(pen[l->j] > T)) break;
-    // the half-width on each side: to the lobe's saddle, or on through it into the neighbour in
-    // proportion to the saddle's weight (a shallow saddle is no edge: continuous as lobes merge)
-    double yr = fmin(walk_crossing(s, pen, &wr_, T, l->hi - 1), l->yhi);
-    double yl = fmax(walk_crossing(s, pen, &wl_, T, l->lo), l->ylo);
-    double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
-    if (l->yhi < HUGE_VAL || wr > 0) {          // through the strip split, cut at the vertex
-      double yf = walk_crossing(s, pen, &wr_, T, -1);
-      if (l->yhi < HUGE_VAL) yr = fmin(yf, l->yhi);
-      if (wr > 0) yr += wr * (yf - yr);
-    }
-    if (l->ylo > -HUGE_VAL || wl > 0) {
-      double yf = walk_crossing(s, pen, &wl_, T, -1);
-      if (l->ylo > -HUGE_VAL) yl = fmax(yf, l->ylo);
-      if (wl > 0) yl += wl * (yf - yl);
-    }
-    double h = 0.5 * (yr - yl);
-    double B = l->eps * l->R / (h * h), e = fe_stripsEps(t, A, B);
-    l->B = B;
-    if (fabs(e - l->eps) < 1e-6) { l->eps = e; break; }
-    l->eps = e;
-  }
+  double B, e = 0.55;
+  Walk right, left;
+  walk_init(s, pen, l->j, 1, &right);
+  walk_init(s, pen, l->j, -1, &left);
+  for (int it = 0; it < 2; it++) e += eps_residual(s, pen, t, l, &right, &left, e, sl, sr, pl, pr, &B);
+  l->eps = e;
+  l->B = B;
 }
 
 /* force per unit width of a strip: the integral over x of min(p sqrt(1 - x^2/a^2), sigma) */
@@ -256,6 +280,36 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
   p->delta = de * iN;
   p->r = r * iN;
   p->kn = dm > 0 ? 1.5 * N / dm : 0;   // Hertz's dN/d(delta) = 3 N / (2 delta) at the deepest strip
+  // the second moments of the load: a strip's semi-elliptic load along x has x^2 / 4 of its a^2
+  // (its plastic cap ignored), its width w^2 / 12 across; an ellipse's load a^2 / 5 and b^2 / 5
+  double mx = 0, my = 0;
+  for (int j = p->j0; j < p->j1; j++) {
+    double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j], dy = s->y[j] - p->yc;
+    mx += f * 0.25 * o->a[j] * o->a[j];
+    my += f * (dy * dy + s->w[j] * s->w[j] / 12);
+  }
+  p->ae = sqrt(5 * mx * iN);
+  p->be = sqrt(5 * my * iN);
+}
+
+/* strip j's reduced penetration d = R - (R - pen) / eps, half-length sqrt((1 - eps) d / A_j) and
+   peak pressure C sqrt((A_j + B) d) on lobe l, or on lobe l and the neighbour lobe nb (NULL: none)
+   blended in proportion f to nb */
+static void strip_normal(const feStrips *s, const double *pen, const Lobe *l, const Lobe *nb, double f, int j,
+                         feStripsNormal *o) {
+  double R = l->R, eps = l->eps, B = l->B, C = l->C;
+  if (nb && f > 0) {
+    R += f * (nb->R - R);
+    eps += f * (nb->eps - eps);
+    B += f * (nb->B - B);
+    C += f * (nb->C - C);
+  }
+  double d = R - (R - pen[j]) / eps;
+  o->d[j] = d;
+  o->a[j] = o->p[j] = 0;
+  if (!(d > 0) || !(C > 0) || !(B > 0)) return;
+  o->a[j] = sqrt((1 - eps) * d / s->A[j]);
+  o->p[j] = C * sqrt((s->A[j] + B) * d);
 }
 
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
@@ -277,41 +331,27 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     o->patch[j] = -1;
   }
   int nl = find_lobes(s, pen, lb, saddle);
-  for (int pass = 0; pass < 2; pass++) {   // each lobe on its own peak, then on its reference
-    int moved = 0;
-    if (pass) {
-      double R0[FE_STRIPS_NLOBE];
-      for (int l = 0; l < nl; l++) R0[l] = lb[l].R;
-      blend_references(lb, nl, saddle);
-      for (int l = 0; l < nl; l++) moved |= lb[l].R != R0[l];
-      if (!moved) break;                     // no lobe sees a neighbour: the first pass holds
-    }
-    for (int l = 0; l < nl; l++) {
-      if (!pass) lb[l].R = lb[l].P;
-      if (pass && lb[l].dom < 0) continue;   // its reference did not change
-      lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
-               l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
-    }
+  for (int l = 0; l < nl; l++) {   // each lobe on its own peak, then on its blended reference
+    lb[l].R = lb[l].P;
+    lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
+             l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
   }
-  for (int l = 0; l < nl; l++) {
-    if (!(lb[l].B > 0)) continue;
+  blend_references(lb, nl, saddle);
+  for (int l = 0; l < nl; l++) {   // every lobe's strips get their reduced penetration (the edges)
     // Hertz's peak pressure p0 = E* sqrt((A + B) d / fd) fn with the shape factors of the lobe's
     // curvature ratio (one table lookup per lobe): C = p0 / sqrt((A + B) d) at its peak strip
     feHertz h;
-    double Al = lb[l].A, C = 0;
-    if (fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
-      C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
-    for (int j = lb[l].lo; j < lb[l].hi; j++) {
-      double d = lb[l].R - (lb[l].R - pen[j]) / lb[l].eps;
-      o->d[j] = d;
-      if (!(d > 0) || !(C > 0)) continue;
-      o->a[j] = sqrt((1 - lb[l].eps) * d / s->A[j]);
-      o->p[j] = C * sqrt((s->A[j] + lb[l].B) * d);
-    }
+    double Al = lb[l].A;
+    lb[l].C = 0;
+    if (lb[l].B > 0 && fe_hertzApproachTab(t, Al, lb[l].B, Estar, lb[l].R, &h) == FE_HERTZ_OK)
+      lb[l].C = h.p0 / sqrt((Al + lb[l].B) * lb[l].R);
+    for (int j = lb[l].lo; j < lb[l].hi; j++) strip_normal(s, pen, &lb[l], NULL, 0, j, o);
   }
-  for (int l = 0; l < nl; l++)   // strips outside every lobe's region keep d < 0 for the edges
-    if (!(lb[l].B > 0))
-      for (int j = lb[l].lo; j < lb[l].hi; j++) o->d[j] = pen[j] - lb[l].R;
+  // the strip at a saddle (the first of lobe l + 1) lies on both sides of the saddle's vertex:
+  // (1/2 + ts) of it on lobe l's side, whose reference, reduction and curvatures it takes in that
+  // proportion, so that nothing jumps as the lowest strip moves on (at the swap ts = +-1/2)
+  for (int l = 0; l + 1 < nl; l++)
+    if (lb[l].yhi < HUGE_VAL) strip_normal(s, pen, &lb[l + 1], &lb[l], 0.5 + lb[l].ts, lb[l].hi, o);
   for (int j = 0; j < s->n;) {   // patches: runs of neighbouring strips in contact
     if (!(o->a[j] > 0)) { j++; continue; }
     int j1 = j + 1;
@@ -409,15 +449,17 @@ static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int 
 }
 
 /* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch; *wt
-   its weight among the zones, pen B / (A + B), which vanishes as a zone is born at an inflection of
-   the gap (B = 0 there, its rigid half-width unbounded) */
+   its weight among the zones, pen^(3/2) B / (A + B), as its Hertz load grows: it vanishes as a zone
+   is born at an inflection of the gap (B = 0 there, its rigid half-width unbounded), and a zone born
+   anywhere enters the harmonic mean of the widths as wt / du ~ pen, smoothly (with a weight ~ pen
+   its share grew as sqrt(pen): a zone born on the flange changed the width by 12 % within 50 nm) */
 static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
   *pen = -(z->gap + dz);
   *wt = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
-  *wt = B0 > 0 ? *pen * B0 / (A + B0) : 0;
+  *wt = B0 > 0 ? *pen * sqrt(*pen) * B0 / (A + B0) : 0;
   return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
 }
 
@@ -527,27 +569,39 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
 
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). N(x)
-  // between full solutions as N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest reduced penetration),
-  // Newton on that from x = 0 (monotone), then the full solution at x, and once more from there
-  double x = 0;
+  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). The
+  // first step from x = 0 by Newton on N(x) ~ N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest
+  // reduced penetration), then secant steps on ks x - N(x) through the last two full solutions,
+  // until ks x = N(x) to 1e-8 N: the result is the root, not the path to it (the unloaded solution
+  // at x = 0 may hold strips at a saddle that the loaded one does not, and a fixed number of
+  // passes would carry their birth into the result)
+  double x = 0, xp = 0, Np = 0;
   fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
-  for (int pass = 0; pass < 2; pass++) {
+  for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
-    double y = 0;   // the further lowering from x
-    for (int it = 0; it < 30; it++) {
-      double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
-      double dy = -f / df;
-      y += dy;
-      if (y > D) y = D;
-      if (fabs(dy) <= 1e-9 * D) break;
+    double r = ks * x - N0, xn = x;
+    if (pass && fabs(r) <= 1e-8 * N0) break;   // converged
+    if (pass > 1 && x != xp && N0 != Np) {     // secant: dN/dx from the last two solutions
+      double slope = (N0 - Np) / (x - xp);
+      xn = x - r / (ks - slope);
+    } else {                                   // Newton on Hertz's law from x
+      double y = 0;
+      for (int it = 0; it < 30; it++) {
+        double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
+        double dy = -f / df;
+        y += dy;
+        if (y > D) y = D;
+        if (fabs(dy) <= 1e-12 * D) break;
+      }
+      xn = x + y;
     }
-    x += y;
+    xp = x;
+    Np = N0;
+    x = xn;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
-    if (fabs(y) * ks <= 1e-6 * N0) break;   // the first pass was enough (a stiff spring)
   }
   return o->npatch;
 }
@@ -635,19 +689,24 @@ static int strip_fastsim(double aj, double pj, double yy, double dxi, double sig
 }
 
 /* one saturation per strip: the linear (adhesion) strip forces of FASTSIM's flexibilities,
-   -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, reduced by the
-   Johnson-Vermeulen cubic of Shen, Hedrick & Elkins on the strip's own mu N */
+   -2 a^2 (xi - phi y)/L1 and -2 a^2 eta/L2 - 2 a^3 phi/(3 L3) per unit width, their resultant
+   reduced as Shen, Hedrick & Elkins do, but by the strip's own law rather than the ellipse's cubic:
+   FASTSIM along one strip under a creep of one direction, traction (a - x) s / L from the leading
+   edge up to the bound mu p sqrt(1 - x^2/a^2), is in closed form F / (mu N) = (2/pi) (atan k +
+   k / (1 + k^2)), k = pi x / 4 with x the linear force over mu N (slip from x = a (k^2 - 1) /
+   (k^2 + 1) to the trailing edge: adhesion share 1 / (1 + k^2)) */
 static double strip_saturated(double aj, double nj, double yy, double dxi, const double L[3], const feCreepInput *in,
                               double f[3]) {
   double a2 = aj * aj, fx = -2 * a2 * (in->xi + dxi) / L[0];
   double fy = -2 * a2 * in->eta / L[1] - 2 * a2 * aj * in->phi / (3 * L[2]);
   double F = sqrt(fx * fx + fy * fy), muN = in->mu * nj;
   if (!(F > 0)) return 1;
-  double x = muN > 0 ? F / muN : HUGE_VAL, e = x < 3 ? 1 - x / 3 + x * x / 27 : 1 / x;
+  double k = muN > 0 ? 0.25 * M_PI * F / muN : HUGE_VAL, k2 = k * k;
+  double e = k < 1e150 ? 0.5 * (atan(k) + k / (1 + k2)) / k : 0.5 * M_PI / k;   // F_sat / F
   f[0] += e * fx;
   f[1] += e * fy;
   f[2] += e * (-yy * fx);
-  return x < 3 ? (1 - x / 3) * (1 - x / 3) : 0;   // adhesion share of the strip (Haines-Ollerton)
+  return 1 / (1 + k2);   // adhesion share of the strip
 }
 
 /* the forward-rolling problem of fe_stripsCreep */
