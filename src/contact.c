@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "contact.h"
+#include "contact_mhstrips.h"
 #include "contact_table.h"
 #include "track_frame.h"
 
@@ -363,6 +364,54 @@ static void semihertz_wheel(const feContact *c, int w, int side, const feWheelse
   r->out[FE_W_NZONE] = np;
 }
 
+/* the patches of the multi-Hertzian contact from strips on the geometry g with weight wt, appended
+   to mp (at most FE_MAXCONTACT in all) */
+static int mhstrips_patches(const feContact *c, const feWheelRail *g, int side, const feWheelsetKin *k, double wt,
+                            feMhsPatch *mp, int np) {
+  double dy, dz, dphi;
+  feZone all[FE_MAXBLEND];
+  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  dphi -= k->rail_roll[side];
+  int na = fe_wheelrailZonesAll(g, side, dy, dphi, all);
+  return np + fe_mhsPatches(g, side, dy, dphi, dz, all, na, &c->hertz, c->Estar, c->k_serial, wt, mp + np,
+                            FE_MAXCONTACT - np);
+}
+
+/* multi-Hertzian from strips (contact_mhstrips.c): per zone a Hertz ellipse shaped by its main and
+   secondary strips; through a rail change the patches on both profiles, each with its weight */
+static void mhstrips_wheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
+                           Stiffness *st) {
+  feMhsPatch mp[FE_MAXCONTACT];
+  const feWheelRail *g = c->geo[w], *next = NULL;
+  double t = 0;
+  for (int i = 0; i < c->nchange; i++) {
+    const feWheelRail *gi = c->change_geo[i * c->nwheelset + w];
+    if (k->s >= c->change_s1[i]) { g = gi; continue; }
+    if (k->s > c->change_s0[i]) { next = gi; t = (k->s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]); }
+    break;
+  }
+  int np = mhstrips_patches(c, g, side, k, 1 - t, mp, 0);
+  if (next) np = mhstrips_patches(c, next, side, k, t, mp, np);
+  double sg = side ? -1 : 1;
+  int main = -1;
+  for (int i = 0; i < np; i++)
+    if (main < 0 || mp[i].N > mp[main].N) main = i;
+  for (int i = 0; i < np; i++) {
+    const feMhsPatch *q = &mp[i];
+    if (!(q->N > 0)) continue;
+    Patch p = { .N = q->N, .a = q->a, .b = q->b, .p0 = q->p0, .delta = q->delta, .sd = sin(q->delta),
+                .cd = cos(q->delta), .yc = sg * (g->y_tape[side] + q->s_wheel), .r = q->r, .u_rail = q->u_rail,
+                .s_wheel = q->s_wheel, .kn = q->kn };
+    if (i == main) {
+      r->out[FE_W_URAIL] = q->u_rail;
+      r->out[FE_W_SWHEEL] = q->s_wheel;
+      r->out[FE_W_PEN] = q->pen_v;
+    }
+    patch_forces(c, &p, side, k, r, st, i == main);
+  }
+  r->out[FE_W_NZONE] = np;
+}
+
 /* cone on a string: linear vertical spring, a flange spring beyond the free play; the ellipse
    scales from the reference one as N^(1/3). The wheel point over the string is found to first order:
    a point r0 below the axle moves laterally by y + r0 phi when the wheelset shifts by y and rolls by
@@ -468,7 +517,8 @@ static void wheel_contact(const feContact *c, int w, int side, const feWheelsetK
   else if (c->kind == FE_CONTACT_SEMIHERTZ) {
     feStripsWheel own;
     semihertz_wheel(c, w, side, k, r, st, sw ? sw : &own);
-  } else multihertz_wheel(c, w, side, k, r, st);
+  } else if (c->kind == FE_CONTACT_MHSTRIPS) mhstrips_wheel(c, w, side, k, r, st);
+  else multihertz_wheel(c, w, side, k, r, st);
   finish_outputs(side, r);
 }
 

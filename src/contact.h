@@ -15,7 +15,8 @@ typedef enum {
   FE_CONTACT_CONE = 0,       // equivalent cone with a Hertz ellipse and a flange spring with free play
   FE_CONTACT_MULTIHERTZ = 1, // one Hertz ellipse per contact zone of the geometry tables
   FE_CONTACT_SEMIHERTZ = 2,  // semi-Hertzian strips across the interpenetration (contact_stripes.h)
-  FE_CONTACT_TABLE = 3       // one Hertz ellipse per wheel at the point of a pre-computed table (contact_table.h)
+  FE_CONTACT_TABLE = 3,      // one Hertz ellipse per wheel at the point of a pre-computed table (contact_table.h)
+  FE_CONTACT_MHSTRIPS = 4    // one Hertz ellipse per zone shaped by a main and two secondary strips (contact_mhstrips.h)
 } feContactKind;
 
 // per-wheel outputs (wheel_out, FE_WOUT values per wheel; zone values are of the main zone)

@@ -12,6 +12,7 @@ const char *const fe_contact_model_names[] = {
   [FE_CONTACT_MULTIHERTZ] = "multi-hertz",
   [FE_CONTACT_SEMIHERTZ] = "semi-hertz",
   [FE_CONTACT_TABLE] = "table",
+  [FE_CONTACT_MHSTRIPS] = "multi-hertz-strips",
   NULL
 };
 
@@ -43,7 +44,7 @@ static const char *one_of(const char *const *names, char *buf, size_t len) {
 
 static int check_names(const feContact *c, char *err, size_t errlen) {
   char list[96];
-  if (c->kind < 0 || c->kind > FE_CONTACT_TABLE)
+  if (c->kind < 0 || c->kind > FE_CONTACT_MHSTRIPS)
     return need(0, c->kind, err, errlen, "model", one_of(fe_contact_model_names, list, sizeof(list)));
   if (c->law < 0 || c->law >= FE_CREEP_NLAW)
     return need(0, c->law, err, errlen, "creep", one_of(fe_creep_law_names, list, sizeof(list)));
@@ -101,7 +102,8 @@ static int check_rail(const feRailSupport *r, char *err, size_t errlen) {
 int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   if (check_names(c, err, errlen) || check_scalars(c, err, errlen)) return FE_ERROR;
   for (int w = 0; w < c->nwheelset; w++) {
-    if ((c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_SEMIHERTZ) && !c->geo[w])
+    if ((c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_SEMIHERTZ || c->kind == FE_CONTACT_MHSTRIPS) &&
+        !c->geo[w])
       return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact geometry", w + 1);
     if (c->kind == FE_CONTACT_TABLE) {
       if (!c->table || !c->table[w]) return fe_fail(FE_ERROR, err, errlen, "wheelset %d has no contact table", w + 1);

@@ -1,0 +1,37 @@
+/* The multi-Hertzian contact built from semi-Hertzian strip data (Chollet, Ayasse et al., "The VOCO
+   multibody software in the context of real time simulation", section 5.3): per contact zone one main
+   strip through its deepest point and one secondary strip at each edge of its reduced patch give the
+   patch's half-widths, secant lateral curvature, reduction factor and centre; each patch is then a Hertz
+   ellipse, all those of a wheel on one serial spring (doc/theory.md, "Multi-Hertzian contact from strips"). */
+#ifndef FERRO_CONTACT_MHSTRIPS_H
+#define FERRO_CONTACT_MHSTRIPS_H
+
+#include "contact_geometry.h"
+#include "contact_hertz.h"
+
+#define FE_MHS_PASSES 2    // passes of the secondary strips (each: one strip either side of each zone)
+#define FE_MHS_HMAX 0.015  // largest half-width sampled either side of a main strip [m]
+
+typedef struct {          // one patch of the multi-Hertzian contact from strips
+  double N;               // normal force [N] (its weight included)
+  double a, b, p0;        // semi-axes of its Hertz ellipse [m], peak pressure [Pa]
+  double A, B;            // longitudinal and secant lateral curvature of the ellipse [1/m]
+  double pen;             // rigid penetration of the main strip normal to the rail [m]
+  double pen_v;           // the same, vertical [m]
+  double eps;             // reduction factor of the penetration [-]
+  double hl, hr;          // half-widths of the reduced patch from the main strip, towards -u and +u,
+                          // along the surface [m]
+  double delta, r;        // force-weighted contact angle [rad] and rolling radius [m]
+  double u_rail, s_wheel; // force-weighted positions on the rail and wheel profiles [m]
+  double kn;              // normal stiffness of the patch with the serial spring [N/m]
+  double weight;          // its share: merges into a higher neighbour, rail-change blends [-]
+} feMhsPatch;
+
+/* the patches of wheel `side` at the pose (dy, dphi, dz) of fe_wheelrailZones, from the zones `all`
+   of fe_wheelrailZonesAll (nall of them) on the profiles of g; Estar [Pa], ks the serial stiffness
+   [N/m], weight a factor on every normal force (1; rail-change blends). Writes at most maxp patches
+   to out and returns their number. No allocation. */
+int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
+                  const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp);
+
+#endif
