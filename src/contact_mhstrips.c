@@ -13,13 +13,19 @@
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
   double P, A;            // its rigid penetration [m] and longitudinal curvature [1/m]
+  double P0;              // the penetration before a merge lowers it [m]
   double Bs[2];           // secant lateral curvatures towards -u, +u [1/m]
   double h[2];            // half-widths of the reduced patch towards -u, +u [m]
   double ys[2];           // along-surface distances of the last secondary strips [m]
+  double yp[2], pp[2];    // the previous ones and their penetrations (yp 0: none yet)
+  double cu[2];           // rail's u per distance along the surface towards each side [-]
+  double dep[2];          // depths of the zone below its two saddles (zone tables), vertical [m]
+  double S[2], D[2], wn[2];  // towards -u, +u: the saddle with a neighbour in overlap [m], the
+                          // neighbour's distance along the surface [m], its table weight (0: none)
   double eps, B;          // reduction factor, lateral curvature of the ellipse
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
-  double w;               // weight of its load (merges and blends)
+  double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
 } Zone;
 
@@ -57,10 +63,34 @@ static double serial_shift(const Zone *z, int n, double ks) {
 }
 
 /* half-width towards side q at the approach d: where the side's parabola P - Bs y^2 meets the
-   reduced level P - eps d, capped at FE_MHS_HMAX */
+   reduced level P - eps d, capped at FE_MHS_HMAX; towards a neighbour in overlap it stops where the
+   parabola reaches their saddle (or at the neighbour), in proportion to the neighbour's weight */
 static double half_width(const Zone *z, int q, double d) {
   double h = sqrt(z->eps * d / z->Bs[q]);
-  return h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
+  h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
+  if (z->wn[q] > 0) {
+    double cap = fmin(sqrt(fmax(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
+    if (cap < h) h += z->wn[q] * (cap - h);
+  }
+  return h;
+}
+
+/* the lateral curvature of side q that puts its edge where the penetration meets the reduced level
+   T = P - eps d: from the vertex's parabola through the new strip (pen at ys), and once there is an
+   earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
+static double side_curvature(const Zone *z, int q, double pen, double d) {
+  double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = 1e-3 * z->A;
+  Bv = fmax(Bv, floor);
+  if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
+    double yp2 = z->yp[q] * z->yp[q], dy2 = y2 - yp2, f = (fabs(dy2) / y2 - 1e-3) / 9e-3;   // 1 % of y^2)
+    if (f > 0) {
+      double Bsec = fmax((z->pp[q] - pen) / dy2, 0.2 * Bv);
+      double T = z->P - z->eps * d, e2 = fmax(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
+      double Bs = fmax(z->eps * d / e2, floor);
+      return f < 1 ? Bv + f * (Bs - Bv) : Bs;
+    }
+  }
+  return Bv;
 }
 
 /* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
@@ -68,13 +98,18 @@ static double half_width(const Zone *z, int q, double d) {
 static void secondary_pass(const feWheelRail *g, int side, double dy, double dphi, double dz, const feHertzTable *t,
                            double Estar, double x, Zone *z, int n, feStrips *st) {
   double u[2 * FE_MAXCONTACT], s[2 * FE_MAXCONTACT];
+  const feProfile *rail = g->spec.rail[side];
+  double ulo = fe_profileYmin(rail) + 1e-5, uhi = fe_profileYmax(rail) - 1e-5;
   for (int k = 0; k < n; k++)
     for (int q = 0; q < 2; q++) {
       double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
       h = fmax(h, 1e-6);
-      z[k].ys[q] = q ? h : -h;
-      u[2 * k + q] = z[k].u0 + z[k].ys[q] * z[k].cd;
-      s[2 * k + q] = z[k].v[1][3] + z[k].ys[q] * z[k].cd;
+      // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
+      double uq = fmin(fmax(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
+      if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
+      z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
+      u[2 * k + q] = uq;
+      s[2 * k + q] = z[k].v[1][3] + (uq - z[k].u0);
     }
   fe_stripsAtRail(g, side, dy, dphi, dz, u, s, 2 * n, st);
   for (int k = 0; k < n; k++) {
@@ -82,8 +117,14 @@ static void secondary_pass(const feWheelRail *g, int side, double dy, double dph
     double d = z[k].P - x;
     for (int q = 0; q < 2; q++) {
       int j = 2 * k + q;
-      double y = z[k].ys[q];
-      z[k].Bs[q] = fmax((z[k].P - st->pen[j]) / (y * y), 1e-3 * z[k].A);
+      // its distance along the surface, the slope changing between the two strips (trapezoid on
+      // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
+      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + 1 / cos(st->delta[j]));
+      z[k].ys[q] = y;
+      z[k].cu[q] = du / y;
+      z[k].Bs[q] = side_curvature(&z[k], q, st->pen[j], d);
+      z[k].yp[q] = y;
+      z[k].pp[q] = st->pen[j];
       double *v = z[k].v[2 * q];
       v[0] = st->delta[j], v[1] = st->r[j], v[2] = st->u[j], v[3] = st->s[j];
     }
@@ -121,28 +162,49 @@ static double saddle(const Zone *L, const Zone *R, double D, double *ys) {
   return L->P - B1 * y * y;
 }
 
-/* neighbouring zones in overlap whose saddle rises above the lower one's reduced level merge: each
-   half-width stops at the saddle, the lower zone's load fades by (1 - w) and the higher one's
-   patch reaches over the lower one's in proportion w = through(S, T_lower, P_lower); its positions
-   take the lower one's in the same proportion. v: positions (delta, r, u, s), Nown: own loads */
-static void merge(Zone *z, int n, double x, double v[][4], const double *Nown) {
+/* the saddle between L and R from the zone tables: each zone's depths below its two saddles give two
+   levels; the one the two zones share (the closest pair) is theirs. S (the parabolas' estimate)
+   where a zone has no saddle on record */
+static double table_saddle(const Zone *L, const Zone *R, double S) {
+  double best = HUGE_VAL, out = S;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) {
+      if (!(L->dep[i] > 0) || !(R->dep[j] > 0)) continue;
+      double sl = L->P - L->dep[i] * L->cd, sr = R->P - R->dep[j] * R->cd, e = fabs(sl - sr);
+      if (e < best) { best = e; out = 0.5 * (sl + sr); }
+    }
+  return fmin(out, fmin(L->P, R->P));
+}
+
+/* neighbouring zones both in overlap: their saddle and distance, for the half-widths */
+static void neighbours(Zone *z, int n) {
+  for (int k = 0; k < n; k++) z[k].wn[0] = z[k].wn[1] = 0;
   for (int k = 0; k + 1 < n; k++) {
     Zone *L = &z[k], *R = &z[k + 1];
-    if (L->dead || R->dead || !(L->P - x > 0) || !(R->P - x > 0)) continue;
-    double D = (R->u0 - L->u0) / (0.5 * (L->cd + R->cd)), ys, S = saddle(L, R, D, &ys);
-    L->h[1] = fmin(L->h[1], ys);
-    R->h[0] = fmin(R->h[0], D - ys);
-    int lo = L->P < R->P ? k : k + 1, hi = lo == k ? k + 1 : k, q = lo == k ? 1 : 0;
-    Zone *zl = &z[lo], *zh = &z[hi];
-    double w = through(S, zl->P - zl->eps * (zl->P - x), zl->P);
-    if (getenv("MHSDBG")) fprintf(stderr, "L P%g u%g h%g,%g Bs%g,%g eps%g / R P%g u%g h%g,%g Bs%g,%g eps%g / x%g D%g S%g ys%g w%g\n", L->P, L->u0, L->h[0], L->h[1], L->Bs[0], L->Bs[1], L->eps, R->P, R->u0, R->h[0], R->h[1], R->Bs[0], R->Bs[1], R->eps, x, D, S, ys, w);
-    if (!(w > 0)) continue;
-    double reach = D + zl->h[q], own = zh->h[1 - q];   // over the lower patch to its far edge
-    zh->h[1 - q] = own + w * (fmax(own, reach) - own);
-    double nl = w * Nown[lo], nh = Nown[hi];
-    if (nl + nh > 0)
-      for (int i = 0; i < 4; i++) v[hi][i] = (nh * v[hi][i] + nl * v[lo][i]) / (nh + nl);
-    zl->w *= 1 - w;
+    if (L->dead || R->dead) continue;
+    double D = (R->u0 - L->u0) / (0.5 * (L->cd + R->cd)), ys, S = table_saddle(L, R, saddle(L, R, D, &ys));
+    L->S[1] = R->S[0] = S;
+    L->D[1] = R->D[0] = D;
+    L->wn[1] = fmin(R->w0, 1);
+    R->wn[0] = fmin(L->w0, 1);
+  }
+}
+
+/* neighbouring zones in overlap whose saddle S rises above the lower one's reduced level merge as the
+   semi-Hertzian lobes do: the lower zone takes the higher one's peak as its reference in proportion
+   w = through(S, T_lower, P_lower), its reference rising by dR = w (P_higher - P_lower), which lowers its
+   approach by dR (1 - eps) / eps (its patch shrinks under the higher one's level, and vanishes once
+   submerged); in proportion to the higher zone's own weight (a zone fading out of a blend of table
+   nodes acts less and less). dR of each zone into ref. */
+static void merge(const Zone *z, int n, double x, double *ref) {
+  for (int k = 0; k < n; k++) ref[k] = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    const Zone *L = &z[k], *R = &z[k + 1];
+    if (!(L->wn[1] > 0) || !(L->P - x > 0) || !(R->P - x > 0)) continue;
+    int lo = L->P < R->P ? k : k + 1;
+    const Zone *zl = &z[lo], *zh = &z[lo == k ? k + 1 : k];
+    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    ref[lo] = fmax(ref[lo], w * fmin(zh->w0, 1) * (zh->P - zl->P));
   }
 }
 
@@ -158,48 +220,50 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; s[k] = s[k - 1]; z[k] = z[k - 1]; }
     u[k] = all[i].u_rail;
     s[k] = all[i].s_wheel;
-    z[k] = (Zone){ .w = all[i].weight * weight, .B = 0.5 * (all[i].k_wheel + all[i].k_rail) };
-    if (getenv("MHSDBG")) fprintf(stderr, "zone u%g pen%g depth%g share%g depth2%g share2%g w%g\n", all[i].u_rail, -(all[i].gap + dz), all[i].depth, all[i].share, all[i].depth2, all[i].share2, all[i].weight);
+    z[k] = (Zone){ .w = all[i].weight * weight, .w0 = all[i].weight, .B = 0.5 * (all[i].k_wheel + all[i].k_rail),
+                   .dep = { all[i].depth, all[i].depth2 } };
   }
   if (!n) return 0;
   fe_stripsAtRail(g, side, dy, dphi, dz, u, s, n, &st);   // the main strips
   for (int k = 0; k < n; k++) {
     Zone *q = &z[k];
     q->u0 = u[k];
-    q->P = st.pen[k];
+    q->P = q->P0 = st.pen[k];
     q->A = st.A[k];
     q->cd = cos(st.delta[k]);
     q->v[1][0] = st.delta[k], q->v[1][1] = st.r[k], q->v[1][2] = st.u[k], q->v[1][3] = st.s[k];
     q->B = fmax(q->B, 1e-3 * q->A);
     q->Bs[0] = q->Bs[1] = q->B;
+    q->cu[0] = q->cu[1] = q->cd;
     q->dead = !(q->P > 0) || !unit_hertz(t, Estar, q);
   }
+  neighbours(z, n);
   double x = 0;
   for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
     secondary_pass(g, side, dy, dphi, dz, t, Estar, x, z, n, &st);
     x = serial_shift(z, n, ks);
   }
-  double v[FE_MAXCONTACT][4], Nown[FE_MAXCONTACT];
+  double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
   for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
     Zone *q = &z[k];
     double d = q->P - x;
-    Nown[k] = 0;
     if (q->dead || !(d > 0)) continue;
     q->h[0] = half_width(q, 0, d);
     q->h[1] = half_width(q, 1, d);
-    double c = 0.5 * (q->h[1] - q->h[0]), b = 0.5 * (q->h[0] + q->h[1]);
-    for (int i = 0; i < 4; i++) v[k][i] = weighted(q, i, c, b);
-    Nown[k] = q->w * q->K1 * d * sqrt(d);
   }
-  merge(z, n, x, v, Nown);
-  for (int k = 0; k < n; k++) {   // the ellipses of the final half-widths
+  merge(z, n, x, dR);
+  for (int k = 0; k < n; k++) {   // the ellipses of the final half-widths, at the lowered approach
     Zone *q = &z[k];
     double d = q->P - x, b = 0.5 * (q->h[0] + q->h[1]);
     if (q->dead || !(d > 0) || !(b > 0)) continue;
+    double c = 0.5 * (q->h[1] - q->h[0]);
+    for (int i = 0; i < 4; i++) v[k][i] = weighted(q, i, c, b);
     q->B = q->eps * d / (b * b);
-    if (!unit_hertz(t, Estar, q)) q->dead = 1;
+    if (!unit_hertz(t, Estar, q)) { q->dead = 1; continue; }
+    q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
   }
   x = serial_shift(z, n, ks);
+  if (getenv("MHSDBG")) for (int k = 0; k < n; k++) fprintf(stderr, "  side %d zone %d u%.3f P%.4g A%.3g Bs%.4g,%.4g h%.3f,%.3f ys%.3f,%.3f S%.4g,%.4g D%.3f,%.3f wn%.2g,%.2g dep%.3g,%.3g eps%.3f B%.4g K1%.4g w%.3g dead%d x%.4g\n", side, k, 1e3*z[k].u0, z[k].P, z[k].A, z[k].Bs[0], z[k].Bs[1], 1e3*z[k].h[0], 1e3*z[k].h[1], 1e3*z[k].ys[0], 1e3*z[k].ys[1], z[k].S[0], z[k].S[1], 1e3*z[k].D[0], 1e3*z[k].D[1], z[k].wn[0], z[k].wn[1], z[k].dep[0], z[k].dep[1], z[k].eps, z[k].B, z[k].K1, z[k].w, z[k].dead, x);
   int np = 0;
   for (int k = 0; k < n && np < maxp; k++) {
     const Zone *q = &z[k];
@@ -214,8 +278,8 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
     p->A = q->A;
     p->B = q->B;
-    p->pen = q->P;
-    p->pen_v = q->P / q->cd;
+    p->pen = q->P0;
+    p->pen_v = q->P0 / q->cd;
     p->eps = q->eps;
     p->hl = q->h[0];
     p->hr = q->h[1];

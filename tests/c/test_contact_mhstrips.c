@@ -1,0 +1,218 @@
+/* Tests of the multi-Hertzian contact from strips (contact_mhstrips.c): a flat wheel on rails with a
+   parabolic crown (a Hertzian gap) at curvature ratios 0.1 to 10 against Hertz's exact solution, and
+   continuity of the forces through the births and merges of patches on S1002 / 60E1 1:40 (the sweep of
+   test_contact_stripes.c, on this model). */
+#include <string.h>
+
+#include "contact.h"
+#include "contact_mhstrips.h"
+#include "error.h"
+#include "t.h"
+
+static char err[FE_ERRLEN];
+static const double Q0 = 54.6e3;      /* static wheel load of the Manchester vehicle 1 [N] */
+static const double Es = 2.1e11 / (2 * (1 - 0.28 * 0.28));   // E* of two steel bodies [Pa]
+
+/* a rail whose head is the parabola z = -k u^2 / 2 over +-25 mm, falling steeply beyond */
+static int crowned_rail(feProfile *r, double k) {
+  enum { N = 161 };
+  double y[N], z[N];
+  for (int i = 0; i < N; i++) {
+    y[i] = -0.040 + 5e-4 * i;
+    double o = fabs(y[i]) > 0.025 ? fabs(y[i]) - 0.025 : 0;
+    z[i] = -0.5 * k * y[i] * y[i] - 80 * o * o;
+  }
+  return fe_profileFromPoints(r, FE_RAIL, y, z, N, "parabolic crown", err, sizeof err);
+}
+
+/* a flat wheel (a cone of conicity 0, r = 0.46 m) on a parabolic crown of curvature 2 B pressed in
+   by 20 um: the patch is Hertz's for A = 1 / (2 r), B, whatever B/A (0.1 to 10: every wheel-rail
+   ellipse), and it sits on the crown's apex */
+static void test_hertz_ratios(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  const double r0 = 0.46, A = 0.5 / r0, delta = 2e-5;
+  feProfile w;
+  if (!CHECK(fe_profileCone(&w, 0, r0, -0.035, 0, err, sizeof err) == 0)) { printf("# %s\n", err); return; }
+  for (int i = 0; i <= 8; i++) {
+    double ratio = pow(10, -1 + 0.25 * i), B = ratio * A;
+    feProfile r;
+    if (!CHECK(crowned_rail(&r, 2 * B) == 0)) { printf("# %s\n", err); continue; }
+    feWheelRailSpec s = { .wheel = { &w, &w }, .rail = { &r, &r }, .no_roll = 1, .dy_max = 0.002, .nphi = 3 };
+    feWheelRail g;
+    if (!CHECK(fe_wheelrailBuild(&g, &s, err, sizeof err) == 0)) { printf("# %s\n", err); fe_profileFree(&r); continue; }
+    feZone all[FE_MAXBLEND];
+    int na = fe_wheelrailZonesAll(&g, FE_LEFT, 0, 0, all), lowest = 0;
+    for (int k = 1; k < na; k++) if (all[k].gap < all[lowest].gap) lowest = k;
+    double dz = -all[lowest].gap - delta;
+    feMhsPatch p[FE_MAXCONTACT];
+    int np = fe_mhsPatches(&g, FE_LEFT, 0, 0, dz, all, na, &t, Es, 1e15, 1, p, FE_MAXCONTACT);
+    feHertz h;
+    fe_hertzApproach(A, B, Es, delta, &h);
+    if (CHECK(np == 1)) {
+      printf("# B/A = %-6.3g a %.4f b %.4f p0 %.4f N %.4f of Hertz's, u_rail %.3g mm\n", ratio, p[0].a / h.a,
+             p[0].b / h.b, p[0].p0 / h.p0, p[0].N / h.N, 1e3 * p[0].u_rail);
+      NEAR_REL(p[0].a, h.a, 0.02);
+      NEAR_REL(p[0].b, h.b, 0.02);
+      NEAR_REL(p[0].p0, h.p0, 0.02);
+      NEAR_REL(p[0].N, h.N, 0.01);
+      NEAR(p[0].u_rail, 0, 1e-4);
+      NEAR(p[0].delta, 0, 1e-3);
+    }
+    fe_wheelrailFree(&g);
+    fe_profileFree(&r);
+  }
+  fe_profileFree(&w);
+}
+
+/* ---------------------------------------------------------------- S1002 on 60E1 1:40 */
+
+typedef struct {
+  feProfile wheel, rail;
+  feWheelRail geo;
+  const feWheelRail *geop;
+  feContact c;
+} Pair;
+
+static int pair_build(Pair *p) {
+  memset(p, 0, sizeof(*p));
+  if (fe_profileS1002(&p->wheel, err, sizeof err) || fe_profileUic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
+  feWheelRailSpec s = { .wheel = { &p->wheel, &p->wheel }, .rail = { &p->rail, &p->rail }, .dy_max = 0.020 };
+  if (fe_wheelrailBuild(&p->geo, &s, err, sizeof err)) return -1;
+  p->geop = &p->geo;
+  fe_contactDefaults(&p->c);
+  p->c.kind = FE_CONTACT_MHSTRIPS;
+  p->c.nwheelset = 1;
+  p->c.geo = &p->geop;
+  fe_contactPrepare(&p->c);
+  return 0;
+}
+
+static void pair_free(Pair *p) {
+  fe_wheelrailFree(&p->geo);
+  fe_profileFree(&p->wheel);
+  fe_profileFree(&p->rail);
+}
+
+static void wheels(const Pair *p, const double q[6], feWheelResult r[2]) {
+  static const double v[6] = { 0, 0, 0, 0, 0.01, 0 };   // braking a little: creep forces on every patch
+  feWheelsetKin k = { .q = q, .v = v, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
+  fe_contactWheel(&p->c, 0, FE_LEFT, &k, &r[0]);
+  fe_contactWheel(&p->c, 0, FE_RIGHT, &k, &r[1]);
+}
+
+static double residual(const feWheelResult r[2]) {
+  return fmax(fabs(r[0].out[FE_W_Q] - Q0), fabs(r[1].out[FE_W_Q] - Q0));
+}
+
+/* both wheel loads Q0 at q[1], q[5]: Newton on (z, phi) from the previous pose, finite-difference
+   Jacobian, bounded and halved steps (as the sweeps of test_contact.c and test_contact_stripes.c) */
+static int balance(const Pair *p, double q[6], feWheelResult r[2]) {
+  wheels(p, q, r);
+  for (int it = 0; it < 60; it++) {
+    double f0 = r[0].out[FE_W_Q] - Q0, f1 = r[1].out[FE_W_Q] - Q0;
+    if (fabs(f0) < 1e-5 * Q0 && fabs(f1) < 1e-5 * Q0) return it;
+    if (r[0].out[FE_W_Q] <= 0 || r[1].out[FE_W_Q] <= 0) {
+      q[2] -= 1e-5;
+      q[3] += (r[0].out[FE_W_Q] <= 0 ? 1 : -1) * 1e-5;
+      wheels(p, q, r);
+      continue;
+    }
+    double h = 1e-8, J[2][2];
+    feWheelResult d[2];
+    q[2] += h; wheels(p, q, d); q[2] -= h;
+    J[0][0] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][0] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    q[3] += h; wheels(p, q, d); q[3] -= h;
+    J[0][1] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
+    J[1][1] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
+    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
+    if (!(fabs(det) > 0)) return -1;
+    double dz = -(J[1][1] * f0 - J[0][1] * f1) / det, dp = -(-J[1][0] * f0 + J[0][0] * f1) / det;
+    double scale = fmax(1, fmax(fabs(dz), fabs(dp)) / 2e-5), res = residual(r);
+    for (int half = 0; half < 12; half++, scale *= 2) {
+      double z = q[2], ph = q[3];
+      q[2] += dz / scale;
+      q[3] += dp / scale;
+      wheels(p, q, d);
+      if (residual(d) < res || half == 11) break;
+      q[2] = z;
+      q[3] = ph;
+    }
+    memcpy(r, d, 2 * sizeof(feWheelResult));
+  }
+  return -1;
+}
+
+/* the larger change between two results of a wheel's normal force or of a component of its force
+   on the wheelset (creep forces included) */
+static double step_change(const feWheelResult r[2], const feWheelResult prev[2]) {
+  double worst = 0;
+  for (int side = 0; side < 2; side++) {
+    worst = fmax(worst, fabs(r[side].out[FE_W_N] - prev[side].out[FE_W_N]));
+    for (int j = 0; j < 3; j++) worst = fmax(worst, fabs(r[side].force[j] - prev[side].force[j]));
+  }
+  return worst;
+}
+
+/* the largest jump of the forces on the straight path from qa to qb, halved where they change by
+   more than tol: 0 for continuous forces, the jump's size otherwise */
+static double path_jump(const Pair *p, const double qa[6], const feWheelResult ra[2], const double qb[6],
+                        const feWheelResult rb[2], double tol, int depth) {
+  double d = step_change(ra, rb);
+  if (d <= tol) return 0;
+  if (depth == 0) return d;
+  double qm[6];
+  feWheelResult rm[2];
+  for (int j = 0; j < 6; j++) qm[j] = 0.5 * (qa[j] + qb[j]);
+  wheels(p, qm, rm);
+  return fmax(path_jump(p, qa, ra, qm, rm, tol, depth - 1), path_jump(p, qm, rm, qb, rb, tol, depth - 1));
+}
+
+/* y = -10..10 mm in 5 um steps at yaw 0 and 5 mrad, both wheels held at Q0: through the births and
+   merges of patches (tread, flange root, flange) no force may jump by more than 0.5 % of Q0, and
+   every pose balances */
+static void test_sweep_continuity(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  const double tol = 0.005 * Q0;
+  for (int k = 0; k < 2; k++) {
+    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0, worst_res = 0;
+    double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
+    feRigid rg;
+    fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
+    q[2] = rg.z - 1e-4;
+    q[3] = rg.phi;
+    feWheelResult prev[2], r[2];
+    int unbalanced = 0, maxp = 0, followed = 0, changes = 0, lastnp = -1;
+    for (int i = 0; i <= 4000; i++) {
+      q[1] = -0.010 + 5e-6 * i;
+      if (balance(&p, q, r) < 0) unbalanced++;
+      worst_res = fmax(worst_res, residual(r));
+      int np = r[0].npatch * 10 + r[1].npatch;
+      if (lastnp >= 0 && np != lastnp) changes++;
+      lastnp = np;
+      for (int side = 0; side < 2; side++) if (r[side].npatch > maxp) maxp = r[side].npatch;
+      if (i > 0 && step_change(r, prev) > tol) {
+        followed++;
+        double jump = path_jump(&p, qp, prev, q, r, tol, 24);
+        if (jump > worst_jump) { worst_jump = jump; at_jump = q[1]; }
+      }
+      memcpy(prev, r, sizeof(r));
+      memcpy(qp, q, sizeof(qp));
+    }
+    printf("# yaw %g mrad: %d changes of the patch count, up to %d patches per wheel; %d steps beyond %.0f N "
+           "followed: largest jump %.1f N (y = %.4f mm); %d poses unbalanced, largest residual %.2f N\n",
+           1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res);
+    CHECK(changes > 0);
+    CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
+    CHECK(unbalanced == 0);
+  }
+  pair_free(&p);
+}
+
+int main(void) {
+  T_RUN(test_hertz_ratios);
+  T_RUN(test_sweep_continuity);
+  return t_done();
+}
