@@ -370,7 +370,9 @@ static int mhstrips_patches(const feContact *c, const feWheelRail *g, int side, 
                             feMhsPatch *mp, int np) {
   double dy, dz, dphi;
   feZone all[FE_MAXBLEND];
-  fe_wheelrailPose(g, side, k->q[1] - k->rail[side][0], k->q[2] - k->rail[side][1], k->q[3], &dy, &dz, &dphi);
+  double y = k->q[1] - k->rail[side][0], z = k->q[2] - k->rail[side][1];
+  if (k->has_cs) fe_wheelrailPoseCS(g, side, y, z, k->q[3], k->cphi, k->sphi, &dy, &dz, &dphi);
+  else fe_wheelrailPose(g, side, y, z, k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int na = fe_wheelrailZonesAll(g, side, dy, dphi, all);
   return np + fe_mhsPatches(g, side, dy, dphi, dz, all, na, &c->hertz, c->Estar, c->k_serial, wt, mp + np,
@@ -563,7 +565,7 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
       k.rail_rate[side][1] += r[4];
       k.rail_roll[side] = r[2];
     }
-  if (c->kind == FE_CONTACT_MULTIHERTZ) {   // the roll's cosine and sine, once for both wheels
+  if (c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_MHSTRIPS) {   // the roll's cosine and sine, once for both wheels
     k.has_cs = 1;
     k.cphi = cos(q[3]);
     k.sphi = sin(q[3]);

@@ -5,10 +5,11 @@
 #include "contact_mhstrips.h"
 
 #include <math.h>
-#include <stdio.h>
-#include <stdlib.h>
 
-#include "contact_stripes.h"
+#include "profile.h"
+
+static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
+static inline double mn(double a, double b) { return a < b ? a : b; }   // (operands never NaN here)
 
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
@@ -27,11 +28,41 @@ typedef struct {          // one zone on its strips
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
+  int iz;                 // its zone in the list given
 } Zone;
+
+typedef struct {          // the pose of a wheel over its rail (as contact_stripes.c lays its strips)
+  const feProfile *wheel, *rail;
+  double c, sn, ut, dz, r0; // cos, sin of the relative roll, tape point on the rail, vertical shift, radius
+  double ulo, uhi;        // the rail profile's extent (strips kept inside it) [m]
+} Pose;
+
+static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
+  double th = side ? -dphi : dphi;
+  Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
+             g->r0[side], 0, 0 };
+  p.ulo = fe_profileYmin(p.rail) + 1e-5;
+  p.uhi = fe_profileYmax(p.rail) - 1e-5;
+  return p;
+}
+
+typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of the rail's slope
+
+/* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
+   from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
+   error of order (zw' sn)^2), then the vertical gap made normal with the rail's slope. A fixed number
+   of operations: smooth in the pose. */
+static void strip(const Pose *p, double u, Strip *o) {
+  double s = (u - p->ut) / p->c, dzw, zw = fe_profileEval(p->wheel, s, &dzw, NULL);
+  s -= (p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
+  zw = fe_profileEval(p->wheel, s, NULL, NULL);
+  double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), ic = sqrt(1 + dr * dr);
+  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
+}
 
 /* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
 static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
-  double B = fmax(z->B, FE_HERTZ_TAB_RMIN * z->A);
+  double B = mx(z->B, FE_HERTZ_TAB_RMIN * z->A);
   if (!fe_hertzUnitTab(t, z->A, B, Estar, &z->a1, &z->b1, &z->K1)) {
     feHertz h;
     if (fe_hertzApproachTab(t, z->A, B, Estar, 1.0, &h) != FE_HERTZ_OK) return 0;
@@ -57,7 +88,7 @@ static double serial_shift(const Zone *z, int n, double ks) {
     }
     double step = f / df;
     x -= step;
-    if (fabs(step) <= 1e-12 * (fabs(x) + 1e-12)) break;
+    if (fabs(step) <= 1e-9 * x) break;
   }
   return x > 0 ? x : 0;
 }
@@ -69,7 +100,7 @@ static double half_width(const Zone *z, int q, double d) {
   double h = sqrt(z->eps * d / z->Bs[q]);
   h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
   if (z->wn[q] > 0) {
-    double cap = fmin(sqrt(fmax(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
+    double cap = mn(sqrt(mx(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
     if (cap < h) h += z->wn[q] * (cap - h);
   }
   return h;
@@ -80,13 +111,13 @@ static double half_width(const Zone *z, int q, double d) {
    earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
 static double side_curvature(const Zone *z, int q, double pen, double d) {
   double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = 1e-3 * z->A;
-  Bv = fmax(Bv, floor);
+  Bv = mx(Bv, floor);
   if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
     double yp2 = z->yp[q] * z->yp[q], dy2 = y2 - yp2, f = (fabs(dy2) / y2 - 1e-3) / 9e-3;   // 1 % of y^2)
     if (f > 0) {
-      double Bsec = fmax((z->pp[q] - pen) / dy2, 0.2 * Bv);
-      double T = z->P - z->eps * d, e2 = fmax(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
-      double Bs = fmax(z->eps * d / e2, floor);
+      double Bsec = mx((z->pp[q] - pen) / dy2, 0.2 * Bv);
+      double T = z->P - z->eps * d, e2 = mx(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
+      double Bs = mx(z->eps * d / e2, floor);
       return f < 1 ? Bv + f * (Bs - Bv) : Bs;
     }
   }
@@ -95,23 +126,21 @@ static double side_curvature(const Zone *z, int q, double pen, double d) {
 
 /* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
    through them, the ellipse's lateral curvature from the mean half-width, its Hertz solution */
-static void secondary_pass(const feWheelRail *g, int side, double dy, double dphi, double dz, const feHertzTable *t,
-                           double Estar, double x, Zone *z, int n, feStrips *st) {
-  double u[2 * FE_MAXCONTACT], s[2 * FE_MAXCONTACT];
-  const feProfile *rail = g->spec.rail[side];
-  double ulo = fe_profileYmin(rail) + 1e-5, uhi = fe_profileYmax(rail) - 1e-5;
+static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double x, Zone *z, int n,
+                           int last) {
+  double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
+  Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
     for (int q = 0; q < 2; q++) {
       double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
-      h = fmax(h, 1e-6);
+      h = mx(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
-      double uq = fmin(fmax(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
+      double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
-      s[2 * k + q] = z[k].v[1][3] + (uq - z[k].u0);
+      strip(pose, uq, &st[2 * k + q]);
     }
-  fe_stripsAtRail(g, side, dy, dphi, dz, u, s, 2 * n, st);
   for (int k = 0; k < n; k++) {
     if (z[k].dead) continue;
     double d = z[k].P - x;
@@ -119,16 +148,16 @@ static void secondary_pass(const feWheelRail *g, int side, double dy, double dph
       int j = 2 * k + q;
       // its distance along the surface, the slope changing between the two strips (trapezoid on
       // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
-      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + 1 / cos(st->delta[j]));
+      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + st[j].ic);
       z[k].ys[q] = y;
       z[k].cu[q] = du / y;
-      z[k].Bs[q] = side_curvature(&z[k], q, st->pen[j], d);
+      z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
       z[k].yp[q] = y;
-      z[k].pp[q] = st->pen[j];
+      z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = st->delta[j], v[1] = st->r[j], v[2] = st->u[j], v[3] = st->s[j];
+      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
-    if (!(d > 0)) continue;
+    if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
     z[k].B = z[k].eps * d / (b * b);
     if (!unit_hertz(t, Estar, &z[k])) z[k].dead = 1;
@@ -157,7 +186,7 @@ static double saddle(const Zone *L, const Zone *R, double D, double *ys) {
   double B1 = L->Bs[1], B2 = R->Bs[0], c = L->P - R->P + B2 * D * D;
   if (!(c > 0)) { *ys = 0; return L->P; }                       // L lies under R's parabola
   if (!(L->P - B1 * D * D - R->P < 0)) { *ys = D; return R->P; } // R lies under L's
-  double a = B2 - B1, y = c / (B2 * D + sqrt(fmax(B2 * B2 * D * D - a * c, 0)));
+  double a = B2 - B1, y = c / (B2 * D + sqrt(mx(B2 * B2 * D * D - a * c, 0)));
   *ys = y;
   return L->P - B1 * y * y;
 }
@@ -173,7 +202,7 @@ static double table_saddle(const Zone *L, const Zone *R, double S) {
       double sl = L->P - L->dep[i] * L->cd, sr = R->P - R->dep[j] * R->cd, e = fabs(sl - sr);
       if (e < best) { best = e; out = 0.5 * (sl + sr); }
     }
-  return fmin(out, fmin(L->P, R->P));
+  return mn(out, mn(L->P, R->P));
 }
 
 /* neighbouring zones both in overlap: their saddle and distance, for the half-widths */
@@ -185,8 +214,8 @@ static void neighbours(Zone *z, int n) {
     double D = (R->u0 - L->u0) / (0.5 * (L->cd + R->cd)), ys, S = table_saddle(L, R, saddle(L, R, D, &ys));
     L->S[1] = R->S[0] = S;
     L->D[1] = R->D[0] = D;
-    L->wn[1] = fmin(R->w0, 1);
-    R->wn[0] = fmin(L->w0, 1);
+    L->wn[1] = mn(R->w0, 1);
+    R->wn[0] = mn(L->w0, 1);
   }
 }
 
@@ -204,35 +233,34 @@ static void merge(const Zone *z, int n, double x, double *ref) {
     int lo = L->P < R->P ? k : k + 1;
     const Zone *zl = &z[lo], *zh = &z[lo == k ? k + 1 : k];
     double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
-    ref[lo] = fmax(ref[lo], w * fmin(zh->w0, 1) * (zh->P - zl->P));
+    ref[lo] = mx(ref[lo], w * mn(zh->w0, 1) * (zh->P - zl->P));
   }
 }
 
 int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                   const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp) {
   Zone z[FE_MAXCONTACT];
-  feStrips st;
-  double u[FE_MAXCONTACT], s[FE_MAXCONTACT];
+  Pose pose = make_pose(g, side, dy, dphi, dz);
+  double u[FE_MAXCONTACT];
   int n = 0;
   for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones in overlap, by rail position
     if (!(-(all[i].gap + dz) > 0) || !(all[i].weight > 0)) continue;
     int k = n++;
-    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; s[k] = s[k - 1]; z[k] = z[k - 1]; }
+    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; z[k] = z[k - 1]; }
     u[k] = all[i].u_rail;
-    s[k] = all[i].s_wheel;
     z[k] = (Zone){ .w = all[i].weight * weight, .w0 = all[i].weight, .B = 0.5 * (all[i].k_wheel + all[i].k_rail),
-                   .dep = { all[i].depth, all[i].depth2 } };
+                   .dep = { all[i].depth, all[i].depth2 }, .iz = i };
   }
   if (!n) return 0;
-  fe_stripsAtRail(g, side, dy, dphi, dz, u, s, n, &st);   // the main strips
-  for (int k = 0; k < n; k++) {
+  for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
     Zone *q = &z[k];
+    const feZone *zk = &all[q->iz];
     q->u0 = u[k];
-    q->P = q->P0 = st.pen[k];
-    q->A = st.A[k];
-    q->cd = cos(st.delta[k]);
-    q->v[1][0] = st.delta[k], q->v[1][1] = st.r[k], q->v[1][2] = st.u[k], q->v[1][3] = st.s[k];
-    q->B = fmax(q->B, 1e-3 * q->A);
+    q->cd = cos(zk->delta);
+    q->P = q->P0 = -(zk->gap + dz) * q->cd;
+    q->A = 0.5 * q->cd / zk->r;
+    q->v[1][0] = zk->delta, q->v[1][1] = zk->r, q->v[1][2] = zk->u_rail, q->v[1][3] = zk->s_wheel;
+    q->B = mx(q->B, 1e-3 * q->A);
     q->Bs[0] = q->Bs[1] = q->B;
     q->cu[0] = q->cu[1] = q->cd;
     q->dead = !(q->P > 0) || !unit_hertz(t, Estar, q);
@@ -240,8 +268,9 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   neighbours(z, n);
   double x = 0;
   for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
-    secondary_pass(g, side, dy, dphi, dz, t, Estar, x, z, n, &st);
-    x = serial_shift(z, n, ks);
+    int last = pass == FE_MHS_PASSES - 1;
+    secondary_pass(&pose, t, Estar, x, z, n, last);
+    if (!last) x = serial_shift(z, n, ks);
   }
   double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
   for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
@@ -263,7 +292,6 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
   }
   x = serial_shift(z, n, ks);
-  if (getenv("MHSDBG")) for (int k = 0; k < n; k++) fprintf(stderr, "  side %d zone %d u%.3f P%.4g A%.3g Bs%.4g,%.4g h%.3f,%.3f ys%.3f,%.3f S%.4g,%.4g D%.3f,%.3f wn%.2g,%.2g dep%.3g,%.3g eps%.3f B%.4g K1%.4g w%.3g dead%d x%.4g\n", side, k, 1e3*z[k].u0, z[k].P, z[k].A, z[k].Bs[0], z[k].Bs[1], 1e3*z[k].h[0], 1e3*z[k].h[1], 1e3*z[k].ys[0], 1e3*z[k].ys[1], z[k].S[0], z[k].S[1], 1e3*z[k].D[0], 1e3*z[k].D[1], z[k].wn[0], z[k].wn[1], z[k].dep[0], z[k].dep[1], z[k].eps, z[k].B, z[k].K1, z[k].w, z[k].dead, x);
   int np = 0;
   for (int k = 0; k < n && np < maxp; k++) {
     const Zone *q = &z[k];

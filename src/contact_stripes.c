@@ -626,6 +626,6 @@ void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const f
 void fe_stripsAtRail(const feWheelRail *g, int side, double dy, double dphi, double dz, const double *u,
                      double *s_wheel, int n, feStrips *s) {
   Pose p = make_pose(g, side, dy, dphi, dz);
-  for (int j = 0; j < n && j < FE_STRIPS_MAX; j++) strip_at(&p, u[j], 0, &s_wheel[j], s, j);
+  for (int j = 0; j < n && j < FE_STRIPS_MAX; j++) strip_at(&p, u[j], 1, &s_wheel[j], s, j);
   s->n = n < FE_STRIPS_MAX ? n : FE_STRIPS_MAX;
 }

@@ -86,8 +86,8 @@ void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const f
                     const double *dxi, feCreepResult *out, double *adh);
 
 /* n single strips at the rail positions u[j] [m] for the pose of fe_stripsLay, into strips 0..n-1 of
-   s (width 0, brk and y unset): penetration normal to the rail, longitudinal curvature, positions,
-   contact angle, rolling radius. s_wheel[j]: a guess of the wheel point in (a neighbour's), the
+   s (brk and y unset; w = 1 / cos(delta), the surface width of a unit du): penetration normal to the
+   rail, longitudinal curvature, positions, contact angle, rolling radius. s_wheel[j]: a guess of the wheel point in (a neighbour's), the
    point found out. For the multi-Hertzian contact from strips (contact_mhstrips.h). No allocation. */
 void fe_stripsAtRail(const feWheelRail *g, int side, double dy, double dphi, double dz, const double *u,
                      double *s_wheel, int n, feStrips *s);
