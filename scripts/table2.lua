@@ -3,10 +3,11 @@
 -- and track irregularities at 0.044, 0.44, 4.4 and 11 m/s, output every 22 mm along the track (and
 -- at 50 Hz in the fifth run), with the paper's nominal time steps and the contact sub-steps. Prints the
 -- table in the paper's format, then probes which larger step diverges.
---   ./ferro scripts/table2.lua [model]      model: multi-hertz, semi-hertz or cone; without one, the
---   multi-Hertzian table (Polach) then the semi-Hertzian one (its per-strip saturation, creep "she")
-local models = arg and arg[1] and { arg[1] } or { "multi-hertz", "semi-hertz" }
-local CREEP = { ["multi-hertz"] = "polach", cone = "polach", ["semi-hertz"] = "she" }
+--   ./ferro scripts/table2.lua [model]      model: multi-hertz, semi-hertz, multi-hertz-strips or cone;
+--   without one, the multi-Hertzian table (Polach), the semi-Hertzian one (its per-strip saturation,
+--   creep "she"), then the multi-Hertzian one from strips (Polach on its ellipses)
+local models = arg and arg[1] and { arg[1] } or { "multi-hertz", "semi-hertz", "multi-hertz-strips" }
+local CREEP = { ["multi-hertz"] = "polach", cone = "polach", ["semi-hertz"] = "she", ["multi-hertz-strips"] = "polach" }
 local out = "build/table2"
 os.execute("mkdir -p " .. out)
 

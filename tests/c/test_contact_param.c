@@ -11,7 +11,8 @@ static void test_registries(void) {
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_MULTIHERTZ], "multi-hertz"));
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_TABLE], "table"));
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_SEMIHERTZ], "semi-hertz"));
-  CHECK(fe_contact_model_names[4] == NULL);
+  CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_MHSTRIPS], "multi-hertz-strips"));
+  CHECK(fe_contact_model_names[5] == NULL);
   const char *laws[] = { "linear", "she", "polach", "fastsim" };
   for (int i = 0; i < FE_CREEP_NLAW; i++) CHECK(fe_creep_law_names[i] && !strcmp(fe_creep_law_names[i], laws[i]));
   CHECK(FE_CREEP_NLAW == 4 && fe_creep_law_names[FE_CREEP_NLAW] == NULL);

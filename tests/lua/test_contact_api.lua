@@ -146,7 +146,7 @@ end
 -- refused by the engine with the field named, what it must be and what it got
 function T.registries_and_engine_checks(t)
   t.check(table.concat(contact.creep_laws, ",") == "linear,she,polach,fastsim", "creep laws from the engine")
-  t.check(table.concat(contact.models, ",") == "cone,multi-hertz,semi-hertz,table", "contact models from the engine")
+  t.check(table.concat(contact.models, ",") == "cone,multi-hertz,semi-hertz,table,multi-hertz-strips", "contact models from the engine")
   t.check(table.concat(contact.fastsim_flexes, ",") == "three,one,blend", "FASTSIM variants from the engine")
   t.check(contact.defaults.E == 2.1e11 and contact.defaults.nu == 0.28 and contact.defaults.creep == "polach",
           "contact defaults from fe_contactDefaults")

@@ -1,0 +1,79 @@
+-- The multi-Hertzian contact from strips (contact = "multi-hertz-strips") against the full
+-- semi-Hertzian model (contact = "semi-hertz") it is a reduction of: the wheel's normal force and
+-- its creep forces FX, FS (sums over its patches) within 5 % of the semi-Hertzian ones on the
+-- Manchester contact benchmark A-2.2 (left wheel, every lateral position, CONTACT's inputs) and on
+-- flange contact of S1002 on 60E1 1:40 (lateral shifts 5 to 9 mm at 2 and 6 mrad of yaw, free
+-- rolling, both wheels balanced at 50 kN); where a semi-Hertzian force is below 10 % of mu N the
+-- tolerance is 5 % of mu N (y = 0 of A-2.2, conformal: FX = 206 N of the semi-Hertzian model, from its
+-- strips' own rolling radii across the patch, against CONTACT's 0 and 103 N here).
+local T = {}
+
+local function geometry()
+  return ferro.contact_geometry { wheel = ferro.profile.s1002(), rail = ferro.profile.uic60 { incline = 1 / 40 },
+                                  gauge = 1.435, flange_back = 1.360, r0 = 0.46 }
+end
+
+-- the wheel's totals over its patches: normal force, creep forces on the rail (as CONTACT gives them)
+local function totals(wheel)
+  local t = { N = 0, FX = 0, FS = 0, n = #wheel, Y = wheel.Y, Q = wheel.Q }
+  for _, p in ipairs(wheel) do t.N, t.FX, t.FS = t.N + p.N, t.FX - p.Fx, t.FS + p.Fy end
+  return t
+end
+
+-- within 5 %; a force below 10 % of mu N within 5 % of mu N (5 % of a force near zero is no measure)
+local function near_force(t, got, want, muN, tag)
+  local tol = math.abs(want) > 0.1 * muN and 0.05 * math.abs(want) or 0.05 * muN
+  t.near(got, want, tol, tag)
+end
+
+local function compare(t, solve, tag, mu)
+  local s, x = totals(solve("semi-hertz")), totals(solve("multi-hertz-strips"))
+  t.near_rel(x.N, s.N, 0.05, tag .. "normal force")
+  near_force(t, x.FX, s.FX, mu * s.N, tag .. "FX")
+  near_force(t, x.FS, s.FS, mu * s.N, tag .. "FS")
+  return s, x
+end
+
+function T.a22_within_5_percent_of_semi_hertz(t)
+  local a22 = dofile("scripts/validate_a22.lua")
+  a22.reference = t.data(a22.file)   -- skips when the reference data are absent
+  local g = geometry()
+  local rows = a22.read()
+  t.equal(#rows, 21, "21 positions y = 0 .. 10 mm")
+  for _, ref in ipairs(rows) do
+    compare(t, function(model)
+      return g:solve { y = -1e-3 * ref.y, yaw = -ref.yaw, roll = ref.roll, omega = -ref.vpitch, load = 10e3,
+                       speed = 2, mu = 0.3, creep = "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }.left
+    end, string.format("A-2.2 y = %.1f mm: ", ref.y), 0.3)
+  end
+end
+
+function T.flange_contact_within_5_percent_of_semi_hertz(t)
+  local g = geometry()
+  for _, yaw in ipairs { 0.002, 0.006 } do
+    for ymm = 5, 9, 0.5 do
+      local s = compare(t, function(model)
+        return g:solve { y = 1e-3 * ymm, yaw = yaw, load = 50e3, speed = 30, mu = 0.3, creep = "fastsim",
+                         model = model }.left
+      end, string.format("yaw %g mrad, y = %.1f mm: ", 1e3 * yaw, ymm), 0.3)
+      if ymm >= 6.5 then t.check(s.n >= 1 and s.Y > 0.5 * s.Q, "flange contact (Y > Q / 2)") end
+    end
+  end
+end
+
+-- the model's name comes from the engine and every place that takes a contact model takes it
+function T.selectable_everywhere(t)
+  local contact = require("ferro.contact")
+  local found = false
+  for _, m in ipairs(contact.models) do found = found or m == "multi-hertz-strips" end
+  t.check(found, "multi-hertz-strips among the contact models")
+  local v = ferro.model("manchester1", { contact = "multi-hertz-strips" })
+  local sim = ferro.simulation { vehicle = v, track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } },
+                                 speed = 10, contact = "multi-hertz-strips", creep = "polach" }
+  sim:run { time = 0.2, progress = false }
+  local Q = sim:get("1.1.1.L.Q")
+  sim:close()
+  t.near_rel(Q, 54.6e3, 0.05, "a vehicle on its wheelsets: wheel load near the static 54.6 kN")
+end
+
+return T
