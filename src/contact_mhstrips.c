@@ -29,6 +29,7 @@ typedef struct {          // one zone on its strips
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
   int iz;                 // its zone in the list given
+  int hint[2][2];         // knot intervals of the last strips either side on the wheel and the rail
 } Zone;
 
 typedef struct {          // the pose of a wheel over its rail (as contact_stripes.c lays its strips)
@@ -38,8 +39,15 @@ typedef struct {          // the pose of a wheel over its rail (as contact_strip
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
-  double th = side ? -dphi : dphi;
-  Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
+  double th = side ? -dphi : dphi, t2 = th * th, c, sn;
+  if (t2 < 2.5e-3) {   // the relative roll is small: Taylor to th^6, within 1e-12 of cos and sin to 0.05 rad
+    c = 1 - t2 / 2 * (1 - t2 / 12 * (1 - t2 / 30));
+    sn = th * (1 - t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42)));
+  } else {
+    c = cos(th);
+    sn = sin(th);
+  }
+  Pose p = { g->spec.wheel[side], g->spec.rail[side], c, sn, g->u_tape[side] + (side ? -dy : dy), dz,
              g->r0[side], 0, 0 };
   p.ulo = fe_profileYmin(p.rail) + 1e-5;
   p.uhi = fe_profileYmax(p.rail) - 1e-5;
@@ -52,11 +60,11 @@ typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of th
    from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
    error of order (zw' sn)^2), then the vertical gap made normal with the rail's slope. A fixed number
    of operations: smooth in the pose. */
-static void strip(const Pose *p, double u, Strip *o) {
-  double s = (u - p->ut) / p->c, dzw, zw = fe_profileEval(p->wheel, s, &dzw, NULL);
+static void strip(const Pose *p, double u, int hint[2], Strip *o) {
+  double s = (u - p->ut) / p->c, dzw, zw = fe_profileEvalNear(p->wheel, s, &hint[0], &dzw, NULL);
   s -= (p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
-  zw = fe_profileEval(p->wheel, s, NULL, NULL);
-  double dr, zr = fe_profileEval(p->rail, u, &dr, NULL), ic = sqrt(1 + dr * dr);
+  zw = fe_profileEvalNear(p->wheel, s, &hint[0], NULL, NULL);
+  double dr, zr = fe_profileEvalNear(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
 }
 
@@ -139,7 +147,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
-      strip(pose, uq, &st[2 * k + q]);
+      strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
     if (z[k].dead) continue;
@@ -249,7 +257,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; z[k] = z[k - 1]; }
     u[k] = all[i].u_rail;
     z[k] = (Zone){ .w = all[i].weight * weight, .w0 = all[i].weight, .B = 0.5 * (all[i].k_wheel + all[i].k_rail),
-                   .dep = { all[i].depth, all[i].depth2 }, .iz = i };
+                   .dep = { all[i].depth, all[i].depth2 }, .iz = i, .hint = { { -1, -1 }, { -1, -1 } } };
   }
   if (!n) return 0;
   for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
@@ -263,7 +271,12 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->B = mx(q->B, 1e-3 * q->A);
     q->Bs[0] = q->Bs[1] = q->B;
     q->cu[0] = q->cu[1] = q->cd;
-    q->dead = !(q->P > 0) || !unit_hertz(t, Estar, q);
+    // where to put the secondary strips: the reduction factor of the zone's own curvatures by
+    // eps ~ 1 / (1 + (B/A)^(1/3)) (Hertz's within 2 % for B/A from 0.1 to 10: 1/2 for a circle,
+    // 0.549 for a tread at B/A = 0.55, and eps(B/A) + eps(A/B) = 1 as Hertz's); the ellipse's own
+    // comes from the Hertz table at the end
+    q->eps = 1 / (1 + cbrt(q->B / q->A));
+    q->dead = !(q->P > 0);
   }
   neighbours(z, n);
   double x = 0;

@@ -9,7 +9,7 @@
 #include "contact_geometry.h"
 #include "contact_hertz.h"
 
-#define FE_MHS_PASSES 2    // passes of the secondary strips (each: one strip either side of each zone)
+#define FE_MHS_PASSES 1    // passes of the secondary strips (each: one strip either side of each zone)
 #define FE_MHS_HMAX 0.015  // largest half-width sampled either side of a main strip [m]
 
 typedef struct {          // one patch of the multi-Hertzian contact from strips

@@ -151,6 +151,24 @@ double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
 }
 
+double fe_profileEvalNear(const feProfile *p, double t, int *hint, double *dz, double *d2z) {
+  const double *x = p->y;
+  int n = p->n, i = *hint;
+  if (t < x[0] || t > x[n - 1]) return fe_profileEval(p, t, dz, d2z);   // the linear extension
+  if (i < 0 || i > n - 2) i = find_interval(x, n, t);                    // no hint: the search
+  else {
+    for (int k = 0; k < 4 && t < x[i] && i > 0; k++) i--;               // a few knots either way,
+    for (int k = 0; k < 4 && t >= x[i + 1] && i < n - 2; k++) i++;      // else the search
+    if (t < x[i] || t > x[i + 1]) i = find_interval(x, n, t);
+  }
+  *hint = i;
+  const double *f = p->z, *m = p->m;
+  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
+  if (dz) *dz = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
+  if (d2z) *d2z = a * m[i] + b * m[i + 1];
+  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+}
+
 /* ---------------------------------------------------------------- S1002 */
 
 /* S1002 sections, coefficients carried over from the

@@ -52,6 +52,9 @@ void fe_profileFree(feProfile *p);
 
 /* z(y), and dz/dy, d2z/dy2 if the pointers are not NULL. Outside the knots: linear extension. */
 double fe_profileEval(const feProfile *p, double y, double *dz, double *d2z);
+/* the same with the knot interval looked for from *hint (the one a call near y returned; -1: none)
+   and written back: for callers that evaluate near the same place again (the same value) */
+double fe_profileEvalNear(const feProfile *p, double y, int *hint, double *dz, double *d2z);
 double fe_profileYmin(const feProfile *p);
 double fe_profileYmax(const feProfile *p);
 
