@@ -207,7 +207,7 @@ static void test_sweep_continuity(void) {
            1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
-    // every pose balances to 1e-5 Q0. NOT MET YET at about ten poses of 4001 (y = 6.3 to 6.4 mm either
+    // every pose balances to 1e-5 Q0. NOT MET YET at about ten poses of 4001 (|y| = 6.30 to 6.53 mm, either
     // way, where the flange zone takes over from the flange-root zone: the flange patch's ellipse is
     // shaped by one strip either side, and the wheel load grows more slowly with the approach than
     // on the strips, so the Newton stalls): a known failure (TAP TODO), not a skip
