@@ -58,12 +58,13 @@ typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of th
 
 /* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
    from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
-   error of order (zw' sn)^2), then the vertical gap made normal with the rail's slope. A fixed number
-   of operations: smooth in the pose. */
+   error of order (zw' sn)^2), the wheel's height there from its Taylor series at the first point, then
+   the vertical gap made normal with the rail's slope. A fixed number of operations: smooth in the pose. */
 static void strip(const Pose *p, double u, int hint[2], Strip *o) {
-  double s = (u - p->ut) / p->c, dzw, zw = fe_profileEvalNear(p->wheel, s, &hint[0], &dzw, NULL);
-  s -= (p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
-  zw = fe_profileEvalNear(p->wheel, s, &hint[0], NULL, NULL);
+  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalNear(p->wheel, s, &hint[0], &dzw, &d2zw);
+  double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
+  s += ds;
+  zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
   double dr, zr = fe_profileEvalNear(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
 }
@@ -251,18 +252,26 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   Pose pose = make_pose(g, side, dy, dphi, dz);
   double u[FE_MAXCONTACT];
   int n = 0;
+  int idx[FE_MAXCONTACT];
   for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones in overlap, by rail position
     if (!(-(all[i].gap + dz) > 0) || !(all[i].weight > 0)) continue;
     int k = n++;
-    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; z[k] = z[k - 1]; }
+    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; }
     u[k] = all[i].u_rail;
-    z[k] = (Zone){ .w = all[i].weight * weight, .w0 = all[i].weight, .B = 0.5 * (all[i].k_wheel + all[i].k_rail),
-                   .dep = { all[i].depth, all[i].depth2 }, .iz = i, .hint = { { -1, -1 }, { -1, -1 } } };
+    idx[k] = i;
   }
   if (!n) return 0;
   for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
     Zone *q = &z[k];
-    const feZone *zk = &all[q->iz];
+    const feZone *zk = &all[idx[k]];
+    q->w = zk->weight * weight;
+    q->w0 = zk->weight;
+    q->B = 0.5 * (zk->k_wheel + zk->k_rail);
+    q->dep[0] = zk->depth;
+    q->dep[1] = zk->depth2;
+    q->iz = idx[k];
+    q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
+    q->hint[0][0] = q->hint[0][1] = q->hint[1][0] = q->hint[1][1] = -1;
     q->u0 = u[k];
     q->cd = cos(zk->delta);
     q->P = q->P0 = -(zk->gap + dz) * q->cd;
