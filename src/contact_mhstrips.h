@@ -1,15 +1,13 @@
-/* The multi-Hertzian contact built from semi-Hertzian strip data (Chollet, Ayasse et al., "The VOCO
-   multibody software in the context of real time simulation", section 5.3): per contact zone one main
-   strip through its deepest point and one secondary strip at each edge of its reduced patch give the
-   patch's half-widths, secant lateral curvature, reduction factor and centre; each patch is then a Hertz
-   ellipse, all those of a wheel on one serial spring (doc/theory.md, "Multi-Hertzian contact from strips"). */
+/* The multi-Hertzian contact from semi-Hertzian strip data (VOCO paper, section 5.3): per zone a main
+   strip and a secondary strip at each edge of its reduced patch give the half-widths, lateral curvature
+   and centre of one Hertz ellipse (doc/theory.md, "Multi-Hertzian contact from strips"). */
 #ifndef FERRO_CONTACT_MHSTRIPS_H
 #define FERRO_CONTACT_MHSTRIPS_H
 
 #include "contact_geometry.h"
 #include "contact_hertz.h"
 
-#define FE_MHS_PASSES 1    // passes of the secondary strips (each: one strip either side of each zone)
+#define FE_MHS_PASSES 1    // passes of secondary strips (each: one strip either side of each zone)
 #define FE_MHS_HMAX 0.015  // largest half-width sampled either side of a main strip [m]
 
 typedef struct {          // one patch of the multi-Hertzian contact from strips
