@@ -620,12 +620,3 @@ void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const f
   double muN = in->mu * p->N;
   out->sat = muN > 0 ? sqrt(out->Fx * out->Fx + out->Fy * out->Fy) / muN : 0;
 }
-
-/* ---------------------------------------------------------------- single strips */
-
-void fe_stripsAtRail(const feWheelRail *g, int side, double dy, double dphi, double dz, const double *u,
-                     double *s_wheel, int n, feStrips *s) {
-  Pose p = make_pose(g, side, dy, dphi, dz);
-  for (int j = 0; j < n && j < FE_STRIPS_MAX; j++) strip_at(&p, u[j], 1, &s_wheel[j], s, j);
-  s->n = n < FE_STRIPS_MAX ? n : FE_STRIPS_MAX;
-}

@@ -85,11 +85,4 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
 void fe_stripsCreep(const feStrips *s, const feStripsNormal *nrm, int k, const feCreepInput *in, int fast,
                     const double *dxi, feCreepResult *out, double *adh);
 
-/* n single strips at the rail positions u[j] [m] for the pose of fe_stripsLay, into strips 0..n-1 of
-   s (brk and y unset; w = 1 / cos(delta), the surface width of a unit du): penetration normal to the
-   rail, longitudinal curvature, positions, contact angle, rolling radius. s_wheel[j]: a guess of the wheel point in (a neighbour's), the
-   point found out. For the multi-Hertzian contact from strips (contact_mhstrips.h). No allocation. */
-void fe_stripsAtRail(const feWheelRail *g, int side, double dy, double dphi, double dz, const double *u,
-                     double *s_wheel, int n, feStrips *s);
-
 #endif
