@@ -241,7 +241,25 @@ static void profile_limits(void) {
   CHECK(fe_profileUic60(&p, 1e300, err, sizeof err) == FE_ERROR);
 }
 
+/* fe_profileEvalNear gives fe_profileEval's values whatever its hint: none, right, a few knots off,
+   far off, stale after a jump, outside the profile */
+static void eval_near_matches_eval(void) {
+  feProfile w;
+  if (!CHECK(fe_profileS1002(&w, err, sizeof err) == 0)) return;
+  int hint = -1, worst = 0;
+  double y = -0.060;
+  for (int i = 0; i < 4000; i++) {
+    y = i % 97 == 0 ? -0.080 + 0.15 * ((i * 37) % 101) / 100.0 : y + (i % 3 ? 2e-5 : -3e-4);  // walks and jumps
+    if (i % 211 == 0) hint = (i * 13) % w.n;                                           // a stale hint
+    double d1, d2, e1, e2, a = fe_profileEvalNear(&w, y, &hint, &d1, &d2), b = fe_profileEval(&w, y, &e1, &e2);
+    if (fabs(a - b) > 1e-15 || fabs(d1 - e1) > 1e-12 || fabs(d2 - e2) > 1e-9) worst++;
+  }
+  CHECK(worst == 0);
+  fe_profileFree(&w);
+}
+
 int main(void) {
+  T_RUN(eval_near_matches_eval);
   T_RUN(spline_reproduces_smooth_data);
   T_RUN(s1002_analytic_spot_values);
   T_RUN(s1002_matches_manchester_point_list);
