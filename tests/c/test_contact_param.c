@@ -11,7 +11,8 @@ static void test_registries(void) {
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_MULTIHERTZ], "multi-hertz"));
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_TABLE], "table"));
   CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_SEMIHERTZ], "semi-hertz"));
-  CHECK(fe_contact_model_names[4] == NULL);
+  CHECK(!strcmp(fe_contact_model_names[FE_CONTACT_MHSTRIPS], "multi-hertz-strips"));
+  CHECK(fe_contact_model_names[5] == NULL);
   const char *laws[] = { "linear", "she", "polach", "fastsim" };
   for (int i = 0; i < FE_CREEP_NLAW; i++) CHECK(fe_creep_law_names[i] && !strcmp(fe_creep_law_names[i], laws[i]));
   CHECK(FE_CREEP_NLAW == 4 && fe_creep_law_names[FE_CREEP_NLAW] == NULL);
@@ -53,6 +54,15 @@ static void test_check(void) {
   c = valid(geo);
   c.fastsim_n = FE_FASTSIM_NMAX + 1;
   CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'fastsim_grid'"));
+  c = valid(geo);                    // plasticity: the semi-Hertzian model's only, never silently ignored
+  c.sigma_max = 400e6;
+  c.kind = FE_CONTACT_SEMIHERTZ;
+  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_OK);
+  c.kind = FE_CONTACT_MHSTRIPS;
+  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'sigma_max'") &&
+        strstr(err, "\"multi-hertz-strips\""));
+  c.kind = FE_CONTACT_MULTIHERTZ;
+  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'sigma_max'"));
   c = valid(none);
   CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "wheelset 1 has no contact geometry"));
   feCone cone;

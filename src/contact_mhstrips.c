@@ -1,0 +1,344 @@
+/* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips at
+   the zones, secondary strips marched to the edges of each reduced patch by secants, the merge of a
+   lower zone into a higher neighbour, the Hertz ellipses on one serial spring, and the force-weighted
+   positions. Fixed arrays, no allocation. */
+#include "contact_mhstrips.h"
+
+#include <math.h>
+
+#include "profile.h"
+
+static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
+static inline double mn(double a, double b) { return a < b ? a : b; }   // (operands never NaN here)
+
+typedef struct {          // one zone on its strips
+  double u0, cd;          // main strip's rail position [m], cosine of its contact angle
+  double P, A;            // its rigid penetration [m] and longitudinal curvature [1/m]
+  double P0;              // the penetration before a merge lowers it [m]
+  double Bs[2];           // secant lateral curvatures towards -u, +u [1/m]
+  double h[2];            // half-widths of the reduced patch towards -u, +u [m]
+  double ys[2];           // along-surface distances of the last secondary strips [m]
+  double yp[2], pp[2];    // the previous ones and their penetrations (yp 0: none yet)
+  double cu[2];           // rail's u per distance along the surface towards each side [-]
+  double dep[2];          // depths of the zone below its two saddles (zone tables), vertical [m]
+  double S[2], D[2], wn[2];  // towards -u, +u: the saddle with a neighbour in overlap [m], the
+                          // neighbour's distance along the surface [m], its table weight (0: none)
+  double eps, B;          // reduction factor, lateral curvature of the ellipse
+  double a1, b1, K1;      // its Hertz solution at unit approach
+  double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
+  double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
+  int dead;
+  int iz;                 // its zone in the list given
+  int hint[2][2];         // knot intervals of the last strips either side on the wheel and the rail
+} Zone;
+
+typedef struct {          // the pose of a wheel over its rail (as contact_stripes.c lays its strips)
+  const feProfile *wheel, *rail;
+  double c, sn, ut, dz, r0; // cos, sin of the relative roll, tape point on the rail, vertical shift, radius
+  double ulo, uhi;        // the rail profile's extent (strips kept inside it) [m]
+} Pose;
+
+static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
+  double th = side ? -dphi : dphi, t2 = th * th, c, sn;
+  if (t2 < 2.5e-3) {   // the relative roll is small: Taylor to th^6, within 1e-12 of cos and sin to 0.05 rad
+    c = 1 - t2 / 2 * (1 - t2 / 12 * (1 - t2 / 30));
+    sn = th * (1 - t2 / 6 * (1 - t2 / 20 * (1 - t2 / 42)));
+  } else {
+    c = cos(th);
+    sn = sin(th);
+  }
+  Pose p = { g->spec.wheel[side], g->spec.rail[side], c, sn, g->u_tape[side] + (side ? -dy : dy), dz,
+             g->r0[side], 0, 0 };
+  p.ulo = fe_profileYmin(p.rail) + 1e-5;
+  p.uhi = fe_profileYmax(p.rail) - 1e-5;
+  return p;
+}
+
+typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of the rail's slope
+
+/* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
+   from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
+   error of order (zw' sn)^2), the wheel's height there from its Taylor series at the first point, then
+   the vertical gap made normal with the rail's slope. A fixed number of operations: smooth in the pose. */
+static void strip(const Pose *p, double u, int hint[2], Strip *o) {
+  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalHint(p->wheel, s, &hint[0], &dzw, &d2zw);
+  double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
+  s += ds;
+  zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
+  double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
+  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
+}
+
+/* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
+static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
+  double B = mx(z->B, FE_HERTZ_TAB_RMIN * z->A);
+  if (!fe_hertzUnitTab(t, z->A, B, Estar, &z->a1, &z->b1, &z->K1)) {
+    feHertz h;
+    if (fe_hertzApproachTab(t, z->A, B, Estar, 1.0, &h) != FE_HERTZ_OK) return 0;
+    z->a1 = h.a, z->b1 = h.b, z->K1 = h.N;
+  }
+  double e = B * z->b1 * z->b1;
+  z->eps = e > 0.02 ? (e < 0.98 ? e : 0.98) : 0.02;
+  return 1;
+}
+
+/* the serial spring of the wheel's patches: ks x = sum w K1 (P - x)^1.5, by Newton from x = 0 (a
+   concave, increasing residual: the iterates rise monotonically to the root) */
+static double serial_shift(const Zone *z, int n, double ks) {
+  double x = 0;
+  for (int it = 0; it < 40; it++) {
+    double f = ks * x, df = ks;
+    for (int k = 0; k < n; k++) {
+      double d = z[k].P - x;
+      if (z[k].dead || !(d > 0)) continue;
+      double s = sqrt(d), wk = z[k].w * z[k].K1;
+      f -= wk * d * s;
+      df += 1.5 * wk * s;
+    }
+    double step = f / df;
+    x -= step;
+    if (fabs(step) <= 1e-9 * x) break;
+  }
+  return x > 0 ? x : 0;
+}
+
+/* half-width towards side q at the approach d: where the side's parabola P - Bs y^2 meets the
+   reduced level P - eps d, capped at FE_MHS_HMAX; towards a neighbour in overlap it stops where the
+   parabola reaches their saddle (or at the neighbour), in proportion to the neighbour's weight */
+static double half_width(const Zone *z, int q, double d) {
+  double h = sqrt(z->eps * d / z->Bs[q]);
+  h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
+  if (z->wn[q] > 0) {
+    double cap = mn(sqrt(mx(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
+    if (cap < h) h += z->wn[q] * (cap - h);
+  }
+  return h;
+}
+
+/* the lateral curvature of side q that puts its edge where the penetration meets the reduced level
+   T = P - eps d: from the vertex's parabola through the new strip (pen at ys), and once there is an
+   earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
+static double side_curvature(const Zone *z, int q, double pen, double d) {
+  double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = 1e-3 * z->A;
+  Bv = mx(Bv, floor);
+  if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
+    double yp2 = z->yp[q] * z->yp[q], dy2 = y2 - yp2, f = (fabs(dy2) / y2 - 1e-3) / 9e-3;   // 1 % of y^2)
+    if (f > 0) {
+      double Bsec = mx((z->pp[q] - pen) / dy2, 0.2 * Bv);
+      double T = z->P - z->eps * d, e2 = mx(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
+      double Bs = mx(z->eps * d / e2, floor);
+      return f < 1 ? Bv + f * (Bs - Bv) : Bs;
+    }
+  }
+  return Bv;
+}
+
+/* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
+   through them, the ellipse's lateral curvature from the mean half-width, its Hertz solution */
+static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double x, Zone *z, int n,
+                           int last) {
+  double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
+  Strip st[2 * FE_MAXCONTACT];
+  for (int k = 0; k < n; k++)
+    for (int q = 0; q < 2; q++) {
+      double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
+      h = mx(h, 1e-6);
+      // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
+      double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
+      if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
+      z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
+      u[2 * k + q] = uq;
+      strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
+    }
+  for (int k = 0; k < n; k++) {
+    if (z[k].dead) continue;
+    double d = z[k].P - x;
+    for (int q = 0; q < 2; q++) {
+      int j = 2 * k + q;
+      // its distance along the surface, the slope changing between the two strips (trapezoid on
+      // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
+      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + st[j].ic);
+      z[k].ys[q] = y;
+      z[k].cu[q] = du / y;
+      z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
+      z[k].yp[q] = y;
+      z[k].pp[q] = st[j].pen;
+      double *v = z[k].v[2 * q];
+      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+    }
+    if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
+    double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
+    z[k].B = z[k].eps * d / (b * b);
+    if (!unit_hertz(t, Estar, &z[k])) z[k].dead = 1;
+  }
+}
+
+/* the force-weighted mean of a quantity across the patch from its values at the three strips: the
+   parabola through them, averaged over [c - b, c + b] with the Hertz line load (1 - (y - c)^2/b^2) */
+static double weighted(const Zone *z, int i, double c, double b) {
+  double yl = -z->ys[0], yr = z->ys[1], v0 = z->v[1][i];
+  double gl = (z->v[0][i] - v0) / yl, gr = (z->v[2][i] - v0) / yr;
+  double beta = (gr + gl) / (yl + yr), alpha = gr - beta * yr;
+  return v0 + alpha * c + beta * (c * c + 0.2 * b * b);
+}
+
+/* how far a saddle S above the reduced level T of a lobe of peak P joins it to its neighbour: 0 at
+   the level, 1 once the saddle is halfway from the level to the peak (as the semi-Hertzian lobes) */
+static double through(double S, double T, double P) {
+  double w = (S - T) / (0.5 * (P - T));
+  return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
+}
+
+/* the saddle between neighbouring zones L (at 0) and R (at D along the surface) where L's parabola
+   towards +u, P_L - B_L y^2, meets R's towards -u, P_R - B_R (D - y)^2; its distance from L in *ys */
+static double saddle(const Zone *L, const Zone *R, double D, double *ys) {
+  double B1 = L->Bs[1], B2 = R->Bs[0], c = L->P - R->P + B2 * D * D;
+  if (!(c > 0)) { *ys = 0; return L->P; }                       // L lies under R's parabola
+  if (!(L->P - B1 * D * D - R->P < 0)) { *ys = D; return R->P; } // R lies under L's
+  double a = B2 - B1, y = c / (B2 * D + sqrt(mx(B2 * B2 * D * D - a * c, 0)));
+  *ys = y;
+  return L->P - B1 * y * y;
+}
+
+/* the saddle between L and R from the zone tables: each zone's depths below its two saddles give two
+   levels; the one the two zones share (the closest pair) is theirs. S (the parabolas' estimate)
+   where a zone has no saddle on record */
+static double table_saddle(const Zone *L, const Zone *R, double S) {
+  double best = HUGE_VAL, out = S;
+  for (int i = 0; i < 2; i++)
+    for (int j = 0; j < 2; j++) {
+      if (!(L->dep[i] > 0) || !(R->dep[j] > 0)) continue;
+      double sl = L->P - L->dep[i] * L->cd, sr = R->P - R->dep[j] * R->cd, e = fabs(sl - sr);
+      if (e < best) { best = e; out = 0.5 * (sl + sr); }
+    }
+  return mn(out, mn(L->P, R->P));
+}
+
+/* neighbouring zones both in overlap: their saddle and distance, for the half-widths */
+static void neighbours(Zone *z, int n) {
+  for (int k = 0; k < n; k++) z[k].wn[0] = z[k].wn[1] = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    Zone *L = &z[k], *R = &z[k + 1];
+    if (L->dead || R->dead) continue;
+    double D = (R->u0 - L->u0) / (0.5 * (L->cd + R->cd)), ys, S = table_saddle(L, R, saddle(L, R, D, &ys));
+    L->S[1] = R->S[0] = S;
+    L->D[1] = R->D[0] = D;
+    L->wn[1] = mn(R->w0, 1);
+    R->wn[0] = mn(L->w0, 1);
+  }
+}
+
+/* neighbouring zones in overlap whose saddle S rises above the lower one's reduced level merge as the
+   semi-Hertzian lobes do: the lower zone takes the higher one's peak as its reference in proportion
+   w = through(S, T_lower, P_lower), its reference rising by dR = w (P_higher - P_lower), which lowers its
+   approach by dR (1 - eps) / eps (its patch shrinks under the higher one's level, and vanishes once
+   submerged); in proportion to the higher zone's own weight (a zone fading out of a blend of table
+   nodes acts less and less). dR of each zone into ref. */
+static void merge(const Zone *z, int n, double x, double *ref) {
+  for (int k = 0; k < n; k++) ref[k] = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    const Zone *L = &z[k], *R = &z[k + 1];
+    if (!(L->wn[1] > 0) || !(L->P - x > 0) || !(R->P - x > 0)) continue;
+    int lo = L->P < R->P ? k : k + 1;
+    const Zone *zl = &z[lo], *zh = &z[lo == k ? k + 1 : k];
+    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    ref[lo] = mx(ref[lo], w * mn(zh->w0, 1) * (zh->P - zl->P));
+  }
+}
+
+int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
+                  const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp) {
+  Zone z[FE_MAXCONTACT];
+  Pose pose = make_pose(g, side, dy, dphi, dz);
+  double u[FE_MAXCONTACT];
+  int n = 0;
+  int idx[FE_MAXCONTACT];
+  for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones in overlap, by rail position
+    if (!(-(all[i].gap + dz) > 0) || !(all[i].weight > 0)) continue;
+    int k = n++;
+    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; }
+    u[k] = all[i].u_rail;
+    idx[k] = i;
+  }
+  if (!n) return 0;
+  for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
+    Zone *q = &z[k];
+    const feZone *zk = &all[idx[k]];
+    q->w = zk->weight * weight;
+    q->w0 = zk->weight;
+    q->B = 0.5 * (zk->k_wheel + zk->k_rail);
+    q->dep[0] = zk->depth;
+    q->dep[1] = zk->depth2;
+    q->iz = idx[k];
+    q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
+    q->hint[0][0] = q->hint[0][1] = q->hint[1][0] = q->hint[1][1] = -1;
+    q->u0 = u[k];
+    q->cd = cos(zk->delta);
+    q->P = q->P0 = -(zk->gap + dz) * q->cd;
+    q->A = 0.5 * q->cd / zk->r;
+    q->v[1][0] = zk->delta, q->v[1][1] = zk->r, q->v[1][2] = zk->u_rail, q->v[1][3] = zk->s_wheel;
+    q->B = mx(q->B, 1e-3 * q->A);
+    q->Bs[0] = q->Bs[1] = q->B;
+    q->cu[0] = q->cu[1] = q->cd;
+    // where to put the secondary strips: the reduction factor of the zone's own curvatures by
+    // eps ~ 1 / (1 + (B/A)^(1/3)) (Hertz's within 2 % for B/A from 0.1 to 10: 1/2 for a circle,
+    // 0.549 for a tread at B/A = 0.55, and eps(B/A) + eps(A/B) = 1 as Hertz's); the ellipse's own
+    // comes from the Hertz table at the end
+    q->eps = 1 / (1 + cbrt(q->B / q->A));
+    q->dead = !(q->P > 0);
+  }
+  neighbours(z, n);
+  double x = 0;
+  for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
+    int last = pass == FE_MHS_PASSES - 1;
+    secondary_pass(&pose, t, Estar, x, z, n, last);
+    if (!last) x = serial_shift(z, n, ks);
+  }
+  double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
+  for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
+    Zone *q = &z[k];
+    double d = q->P - x;
+    if (q->dead || !(d > 0)) continue;
+    q->h[0] = half_width(q, 0, d);
+    q->h[1] = half_width(q, 1, d);
+  }
+  merge(z, n, x, dR);
+  for (int k = 0; k < n; k++) {   // the ellipses of the final half-widths, at the lowered approach
+    Zone *q = &z[k];
+    double d = q->P - x, b = 0.5 * (q->h[0] + q->h[1]);
+    if (q->dead || !(d > 0) || !(b > 0)) continue;
+    double c = 0.5 * (q->h[1] - q->h[0]);
+    for (int i = 0; i < 4; i++) v[k][i] = weighted(q, i, c, b);
+    q->B = q->eps * d / (b * b);
+    if (!unit_hertz(t, Estar, q)) { q->dead = 1; continue; }
+    q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
+  }
+  x = serial_shift(z, n, ks);
+  int np = 0;
+  for (int k = 0; k < n && np < maxp; k++) {
+    const Zone *q = &z[k];
+    double d = q->P - x;
+    if (q->dead || !(d > 0) || !(q->w > 0)) continue;
+    double sd = sqrt(d);
+    feMhsPatch *p = &out[np++];
+    p->weight = q->w;
+    p->N = q->w * q->K1 * d * sd;
+    p->a = q->a1 * sd;
+    p->b = q->b1 * sd;
+    p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
+    p->A = q->A;
+    p->B = q->B;
+    p->pen = q->P0;
+    p->pen_v = q->P0 / q->cd;
+    p->eps = q->eps;
+    p->hl = q->h[0];
+    p->hr = q->h[1];
+    p->delta = v[k][0];
+    p->r = v[k][1];
+    p->u_rail = v[k][2];
+    p->s_wheel = v[k][3];
+    double kh = 1.5 * q->w * q->K1 * sd;
+    p->kn = ks * kh / (ks + kh);
+  }
+  return np;
+}
