@@ -3,6 +3,7 @@
    are known; nothing is allocated after fe_recorderOpen. */
 #include <errno.h>
 #include <math.h>
+#include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 #include <unistd.h>
@@ -241,11 +242,85 @@ int fe_recorderOpen(feRecorder *r, const char *path, const feChannel *ch, const 
   return FE_OK;
 }
 
+/* the ten significant digits of v > 0 (finite, normal) correctly rounded, as an integer in
+   [1e9, 1e10), and its decimal exponent; 0 when the scaled value lies too near a rounding tie for
+   the double arithmetic to decide it (about 1e-5 of the cases) or v is out of the scaled range */
+static int digits10(double v, uint64_t *digits, int *exp10) {
+  static const double p10[23] = { 1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12,
+                                  1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22 };
+  int e2;
+  frexp(v, &e2);                                   // v in [2^(e2-1), 2^e2)
+  int e10 = (int)floor((e2 - 1) * 0.30102999566398120);   // floor(log10 v), or one less
+  for (int pass = 0; pass < 3; pass++) {
+    int k = 9 - e10;                               // m = v 10^k, in [1e9, 1e10) when e10 is right
+    double m;                                      // within 2 roundings: |error| < 5e-16 m < 5e-6
+    if (k >= 0 && k <= 22) m = v * p10[k];
+    else if (k > 22 && k <= 44) m = v * p10[22] * p10[k - 22];
+    else if (k < 0 && k >= -22) m = v / p10[-k];
+    else if (k < -22 && k >= -44) m = v / p10[22] / p10[-k - 22];
+    else return 0;
+    if (!(m < 1.1e10)) { e10++; continue; }
+    double fl = floor(m), frac = m - fl;           // exact: m < 2^34
+    if (fabs(frac - 0.5) < 1e-5) return 0;         // too near a tie: let the C library round it
+    uint64_t n = (uint64_t)fl + (frac > 0.5);
+    if (n < 1000000000ULL) { e10--; continue; }
+    if (n >= 10000000000ULL) { e10++; continue; }
+    *digits = n;
+    *exp10 = e10;
+    return 1;
+  }
+  return 0;
+}
+
+/* v as printf's "%.10g" writes it, to the byte (test_output.c checks it against snprintf), about
+   twenty times cheaper; buf holds at least 32 bytes; returns the length */
+int fe_formatG10(double v, char *buf) {
+  uint64_t n;
+  int x;
+  if (v == 0) {
+    int neg = signbit(v) != 0;
+    memcpy(buf, "-0", 3);
+    if (!neg) buf[0] = '0', buf[1] = 0;
+    return 1 + neg;
+  }
+  if (!isnormal(v) || !digits10(fabs(v), &n, &x)) return snprintf(buf, 32, "%.10g", v);
+  char d[10], *o = buf;
+  for (int i = 9; i >= 0; i--) { d[i] = (char)('0' + n % 10); n /= 10; }
+  int nd = 10;                                     // significant digits left after the trailing zeros
+  while (nd > 1 && d[nd - 1] == '0') nd--;
+  if (v < 0) *o++ = '-';
+  if (x >= -4 && x < 10) {                         // %f style
+    if (x < 0) {
+      *o++ = '0', *o++ = '.';
+      for (int i = 0; i < -x - 1; i++) *o++ = '0';
+      for (int i = 0; i < nd; i++) *o++ = d[i];
+    } else {
+      for (int i = 0; i <= x; i++) *o++ = d[i];
+      if (nd > x + 1) {
+        *o++ = '.';
+        for (int i = x + 1; i < nd; i++) *o++ = d[i];
+      }
+    }
+  } else {                                         // %e style, at least two exponent digits
+    *o++ = d[0];
+    if (nd > 1) {
+      *o++ = '.';
+      for (int i = 1; i < nd; i++) *o++ = d[i];
+    }
+    *o++ = 'e', *o++ = x < 0 ? '-' : '+';
+    int ax = x < 0 ? -x : x;
+    if (ax >= 100) *o++ = (char)('0' + ax / 100);
+    *o++ = (char)('0' + ax / 10 % 10), *o++ = (char)('0' + ax % 10);
+  }
+  *o = 0;
+  return (int)(o - buf);
+}
+
 int fe_recorderWrite(feRecorder *r, const feModel *m, const feData *d) {
   char cell[40];
   for (int i = 0; i < r->nchannel; i++) {
     cell[0] = ',';                         // the separator, then the value (no %s to format)
-    int k = snprintf(cell + 1, sizeof(cell) - 1, "%.10g", fe_channelValue(m, d, r->channel[i]));
+    int k = fe_formatG10(fe_channelValue(m, d, r->channel[i]), cell + 1);
     if (put(r, i ? cell : cell + 1, (size_t)k + (i ? 1 : 0)) != FE_OK) return FE_ERROR;
   }
   if (put(r, "\n", 1) != FE_OK) return FE_ERROR;

@@ -69,5 +69,7 @@ int fe_recorderFlush(feRecorder *r);                                       // bu
 // flushes and closes: FE_ERROR (message in err) when a write or the close failed
 int fe_recorderFinish(feRecorder *r, char *err, size_t errlen);
 void fe_recorderClose(feRecorder *r);   // fe_recorderFinish, errors dropped (cleanup paths)
+// v as "%.10g" formats it (the recorder's cells), byte for byte; buf >= 32 bytes; returns the length
+int fe_formatG10(double v, char *buf);
 
 #endif

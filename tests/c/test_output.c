@@ -6,6 +6,7 @@
 #include <math.h>
 #include <signal.h>
 #include <sys/resource.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -227,7 +228,55 @@ static void test_size_limit(void) {
   fe_freeModel(&m);
 }
 
+/* one value through fe_formatG10 against the C library's "%.10g"; returns 1 when they agree */
+static int same_as_printf(double v) {
+  char want[64], got[64];
+  snprintf(want, sizeof(want), "%.10g", v);
+  int n = fe_formatG10(v, got);
+  if (n == (int)strlen(want) && !strcmp(want, got)) return 1;
+  printf("# %.17g: printf '%s', fe_formatG10 '%s' (%d)\n", v, want, got, n);
+  return 0;
+}
+
+static uint64_t rng_state = 0x9e3779b97f4a7c15ULL;
+static uint64_t rng(void) {                      /* xorshift64* */
+  rng_state ^= rng_state >> 12, rng_state ^= rng_state << 25, rng_state ^= rng_state >> 27;
+  return rng_state * 0x2545f4914f6cdd1dULL;
+}
+
+/* the recorder's cells: fe_formatG10 writes what printf's "%.10g" writes, byte for byte, on random
+   bit patterns (every exponent, NaN and infinities among them), on decimal values of ten and eleven
+   digits (exact ties such as 12345678905 and the cases next to them), on powers of ten and the
+   values that round up to the next decade, on the switch between the fixed and the exponent form
+   (1e-5, 1e10) and on signed zeros and subnormals */
+static void test_format_g10(void) {
+  int bad = 0;
+  for (int i = 0; i < 300000; i++) {
+    uint64_t u = rng();
+    double v;
+    memcpy(&v, &u, sizeof(v));
+    bad += !same_as_printf(v);
+  }
+  for (int i = 0; i < 300000; i++) {             /* decimal mantissas, ties among them */
+    double m = (double)(rng() % 100000000000ULL);
+    int e = (int)(rng() % 80) - 45;
+    bad += !same_as_printf(m * pow(10, e)) + !same_as_printf(-m / pow(10, -e));
+    bad += !same_as_printf(nextafter(m * pow(10, e), 0)) + !same_as_printf(nextafter(m * pow(10, e), 1e300));
+  }
+  for (int e = -330; e <= 310; e++) {
+    double p = pow(10, e);
+    bad += !same_as_printf(p) + !same_as_printf(nextafter(p, 0)) + !same_as_printf(nextafter(p, 1e300));
+    bad += !same_as_printf(9.9999999995 * p) + !same_as_printf(9.99999999949 * p) + !same_as_printf(-p);
+  }
+  const double edge[] = { 0.0, -0.0, 1e-5, 9.9999999995e-5, 0.0001, 1e10, 9999999999.5, 9999999999.4,
+                          12345678905.0, 12345678915.0, 0.5, 1.5, 2.5e-7, 5e-324, 2.2250738585072014e-308,
+                          1.7976931348623157e308, -1.74165315e-24, 220.5, 0.02, 1.0 / 3 };
+  for (size_t i = 0; i < sizeof(edge) / sizeof(edge[0]); i++) bad += !same_as_printf(edge[i]);
+  CHECK(bad == 0);
+}
+
 int main(void) {
+  T_RUN(test_format_g10);
   T_RUN(test_channel_names);
   T_RUN(test_grid);
   T_RUN(test_open_errors);
