@@ -4,6 +4,7 @@
    No allocation. */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "contact.h"
@@ -20,6 +21,8 @@ const char *const fe_wheel_out_units[FE_WOUT] = {
   "N", "N", "N", "-", "-", "-", "1/m", "N", "N", "N m", "m", "m", "Pa", "N",
   "m", "m", "rad", "m", "m", "-", "m", "m", "rad"
 };
+
+static void series_table(feContact *c);
 
 void fe_contactDefaults(feContact *c) {
   memset(c, 0, sizeof(*c));
@@ -47,6 +50,7 @@ void fe_contactPrepare(feContact *c) {
   for (int i = 0; i < 3; i++) c->creep_factor[i] = c->creep_factor[i] > 0 ? c->creep_factor[i] : 1;
   c->Estar = fe_hertzEstar(c->E, c->nu, c->E, c->nu);
   fe_hertzTableInit(&c->hertz);
+  series_table(c);
   int n = c->fastsim_n > 0 ? c->fastsim_n : FE_FASTSIM_NX;
   fe_fastsimGrid(n, c->fastsim_n > 0 ? n : FE_FASTSIM_NY, FE_FASTSIM_ELLIPTIC, &c->grid);
   for (int w = 0; w < c->nwheelset && c->cone; w++) {
@@ -79,15 +83,42 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
   k->C33 = a->C33 + w * (b->C33 - a->C33);
 }
 
+/* the root alpha in (0, 1] of alpha^2 + s alpha^3 = 1 (s > 0): bisection to the last bit */
+static double series_alpha(double s) {
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200 && hi - lo > 0; it++) {
+    double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    if (mid * mid * (1 + s * mid) > 1) hi = mid; else lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+static void series_table(feContact *c) {
+  for (int i = 0; i <= FE_SERIES_NTAB; i++)
+    c->series_alpha[i] = series_alpha(ldexp(1 + (i % 32) / 32.0, i / 32 + FE_SERIES_EMIN));
+}
+
 /* elastic approach x of the Hertz contact in series with the serial stiffness ks under a total
    approach dn: K x^1.5 = ks (dn - x), solved for t = sqrt(x): K t^3 + ks t^2 - ks dn = 0, a convex,
-   increasing cubic for t > 0, by Newton from t = sqrt(dn) above the root (monotone, no square root in
-   the loop); converged to round-off, returns t (x = t^2) */
-static double series_root(double K, double ks, double dn) {
-  double t = sqrt(dn), tol = 1e-12 * t, kd = ks * dn;
+   increasing cubic for t > 0. With t = alpha sqrt(dn) it reads alpha^2 + s alpha^3 = 1, s = K
+   sqrt(dn) / ks: alpha from the table (c->series_alpha, linear in s between the nodes, within 1e-4),
+   then Halley's steps (cubic convergence: two steps reach round-off); outside the table, or
+   without it, from t = sqrt(dn) above the root. Converged to round-off, returns t (x = t^2) */
+static double series_root(const feContact *c, double K, double ks, double dn) {
+  double t0 = sqrt(dn), t = t0, kd = ks * dn, s = K * t0 * (1 / ks);   // 1 / ks beside the sqrt
+  uint64_t bits;
+  memcpy(&bits, &s, sizeof(bits));
+  int64_t node = (int64_t)(bits >> 47) - ((int64_t)(1023 + FE_SERIES_EMIN) << 5);   // 32 e + j
+  if (node >= 0 && node < FE_SERIES_NTAB) {
+    double f = (double)(bits & ((1ULL << 47) - 1)) * 0x1p-47;   // position in the cell, [0, 1)
+    double a0 = c->series_alpha[node], a1 = c->series_alpha[node + 1];
+    if (a0 > 0 && a1 > 0) t = t0 * (a0 + f * (a1 - a0));
+  }
+  double tol = 1e-12 * t;
   for (int it = 0; it < 30; it++) {
-    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t;
-    double step = h / dh;
+    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t, d2h = 6 * kt + 2 * ks;
+    double step = 2 * h * dh / (2 * dh * dh - h * d2h);
     t -= step;
     if (fabs(step) <= tol) break;
   }
@@ -146,7 +177,7 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
     if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
     a1 = h1.a, b1 = h1.b, K1 = h1.N;
   }
-  double sx = series_root(K1, c->k_serial, dn), x = sx * sx;
+  double sx = series_root(c, K1, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   p->N = c->k_serial * (dn - x);
   p->a = a1 * sx;
@@ -402,7 +433,7 @@ static int table_semi_axes(const feContact *c, const feTableZone *t, Patch *p) {
   feHertz h1;
   if (!(dn > 0) || fe_hertzApproachTab(&c->hertz, t->EA / c->Estar, t->EB / c->Estar, c->Estar, 1.0, &h1) != FE_HERTZ_OK)
     return 0;
-  double sx = series_root(h1.N, c->k_serial, dn), x = sx * sx;
+  double sx = series_root(c, h1.N, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   *p = (Patch){ .N = c->k_serial * (dn - x), .a = h1.a * sx, .b = h1.b * sx, .delta = t->zone.delta, .sd = sd,
                 .cd = cd, .yc = t->yc, .r = t->zone.r, .u_rail = t->zone.u_rail, .s_wheel = t->zone.s_wheel,

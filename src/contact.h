@@ -61,6 +61,8 @@ typedef struct {          // cone on a string
   feKalkerCoef kalker;    // Kalker's coefficients of the ellipse (fixed a/b; fe_contactPrepare)
 } feCone;
 
+#define FE_SERIES_EMIN (-30)    // the series root's table covers s in [2^-30, 2^30), 32 nodes an octave
+#define FE_SERIES_NTAB (60 * 32)
 #define FE_KALKER_NTAB 241  // Kalker coefficient tables over min(a/b, b/a) in [1/60, 1]
 
 typedef struct {          // co-running rail masses under each wheel ("rail roll"), on supports
@@ -103,6 +105,8 @@ typedef struct feContact {
   double G_creep;           // shear modulus of the creep stiffness [Pa] (0: E / (2 (1 + nu)))
   int no_spin_moment;       // 1: no spin creep moment Mz on the wheel (the creep forces keep the spin)
   const struct feContactTable **table;  // per wheelset (nwheelset), the table model
+  double series_alpha[FE_SERIES_NTAB + 1];  // the Hertz-serial root: alpha^2 + s alpha^3 = 1 at
+                          // s = 2^(e + FE_SERIES_EMIN) (1 + j/32), node 32 e + j (fe_contactPrepare)
 } feContact;
 
 typedef struct {          // one wheelset relative to its track
