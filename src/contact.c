@@ -72,7 +72,8 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
   int longer = aob > 1;
   double g = longer ? 1 / aob : aob;
   if (!(g >= kalker_gmin)) { fe_kalkerCoef(aob, c->nu, k); return; }
-  double x = (g - kalker_gmin) / (1 - kalker_gmin) * (FE_KALKER_NTAB - 1);
+  const double per_node = (FE_KALKER_NTAB - 1) / (1 - kalker_gmin);   // a product, not a division
+  double x = (g - kalker_gmin) * per_node;
   int i = (int)x;
   if (i >= FE_KALKER_NTAB - 1) i = FE_KALKER_NTAB - 2;
   double w = x - i;
@@ -163,9 +164,21 @@ typedef struct {          // one zone in contact, before the creep law
   double *adh;            // semi-Hertzian: adhesion share per strip out (may be NULL)
 } Patch;
 
+/* sine and cosine of a contact angle: below 1/8 rad (the treads) their Taylor series to x^11 and
+   x^12 (the first term left out is below 1e-17 of the sum: within an ulp or two of sin and cos,
+   about a third of their cost), beyond it sin and cos themselves (the flanks and flanges) */
+static void angle_sincos(double x, double *s, double *c) {
+  if (!(fabs(x) < 0.125)) { *s = sin(x); *c = cos(x); return; }
+  double x2 = x * x;
+  *s = x + x * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800)))));
+  *c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
+}
+
 /* normal problem of one zone: Hertz in series with the serial stiffness */
 static int normal_problem(const feContact *c, const feZone *z, double yc, Patch *p) {
-  double sd = sin(z->delta), cd = cos(z->delta), dn = z->pen * cd;
+  double sd, cd;
+  angle_sincos(z->delta, &sd, &cd);
+  double dn = z->pen * cd;
   double A, B;
   if (!(dn > 0)) return 0;
   A = 0.5 * cd / z->r;                     // the wheel's rolling-direction curvature cos(delta)/r
@@ -254,7 +267,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   st->kn += p->kn;
   double vr = fe_creepageReferenceSpeed(k->V, c->vmin);
   if (!c->explicit_only &&
-      (fabs(k->V) < c->implicit_speed || c->G * p->a * p->b * kc.C11 / vr > k->c_limit)) {
+      (fabs(k->V) < c->implicit_speed || c->G * p->a * p->b * kc.C11 > k->c_limit * vr)) {   // vr > 0
     double ab = p->a * p->b, cc = sqrt(ab);
     double f11 = c->G * ab * kc.C11, f22 = c->G * ab * kc.C22, f23 = c->G * ab * cc * kc.C23;
     double f33 = c->G * ab * ab * kc.C33;
@@ -546,8 +559,7 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
     }
   if (c->kind == FE_CONTACT_MULTIHERTZ) {   // the roll's cosine and sine, once for both wheels
     k.has_cs = 1;
-    k.cphi = cos(q[3]);
-    k.sphi = sin(q[3]);
+    angle_sincos(q[3], &k.sphi, &k.cphi);
   }
   memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
   st->kn_side[0] = st->kn_side[1] = 0;

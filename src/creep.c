@@ -113,9 +113,9 @@ double fe_creepageBackwardWeight(double V, double vmin) {
 }
 
 void fe_creepages(double vx, double vy, double wz, double V, double vmin, feCreepInput *in) {
-  double vr = fe_creepageReferenceSpeed(V, vmin);
-  in->xi = vx / vr;
-  in->eta = vy / vr;
-  in->phi = wz / vr;
-  in->rev = 0.5 * (1.0 - V / vr);
+  double vr = fe_creepageReferenceSpeed(V, vmin), iv = 1.0 / vr;   /* one division for three */
+  in->xi = vx * iv;
+  in->eta = vy * iv;
+  in->phi = wz * iv;
+  in->rev = 0.5 * (1.0 - V / vr);   /* V / vr: exactly 1 rolling forward, so rev is exactly 0 */
 }

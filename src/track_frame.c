@@ -77,11 +77,12 @@ void fe_trackFrames(const feModel *m, feData *d) {
   taylor_step(m, d, d->dist - d->frame_s);
 }
 
-/* sine and cosine of a cant angle (|phi| < 0.2 rad: Taylor to phi^7 and phi^8, error below 1e-10) */
+/* sine and cosine of a cant angle (|phi| < 0.2 rad: Taylor to phi^7 and phi^8, error below 1e-10);
+   times the reciprocals of the constants rather than over them (the same to round-off, no division) */
 static void small_sincos(double phi, double *sp, double *cp) {
   double p2 = phi * phi;
-  *sp = phi * (1 - p2 / 6 * (1 - p2 / 20 * (1 - p2 / 42)));
-  *cp = 1 - p2 / 2 * (1 - p2 / 12 * (1 - p2 / 30 * (1 - p2 / 56)));
+  *sp = phi * (1 - p2 * (1.0 / 6) * (1 - p2 * (1.0 / 20) * (1 - p2 * (1.0 / 42))));
+  *cp = 1 - p2 * 0.5 * (1 - p2 * (1.0 / 12) * (1 - p2 * (1.0 / 30) * (1 - p2 * (1.0 / 56))));
 }
 
 void fe_trackBodyLoads(const feModel *m, feData *d, double g) {
