@@ -24,6 +24,9 @@ const char *const fe_wheel_out_units[FE_WOUT] = {
 
 static void series_table(feContact *c);
 
+/* fmax inlined (a library call at -O2): the number of the two when one is NaN */
+static inline double max_num(double a, double b) { return a >= b || b != b ? a : b; }
+
 void fe_contactDefaults(feContact *c) {
   memset(c, 0, sizeof(*c));
   c->kind = FE_CONTACT_MULTIHERTZ;
@@ -123,7 +126,7 @@ static double series_root(const feContact *c, double K, double ks, double dn) {
     t -= step;
     if (fabs(step) <= tol) break;
   }
-  return fmax(t, 0);
+  return max_num(t, 0);
 }
 
 typedef struct {          // what limits the step of a wheelset on its contacts
@@ -183,7 +186,7 @@ static int normal_problem(const feContact *c, const feZone *z, double yc, Patch 
   if (!(dn > 0)) return 0;
   A = 0.5 * cd / z->r;                     // the wheel's rolling-direction curvature cos(delta)/r
   B = 0.5 * (z->k_wheel + z->k_rail);
-  B = fmax(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
+  B = max_num(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
   double a1, b1, K1;                       // the Hertz solution at unit approach, scaled by sqrt(x)
   if (!fe_hertzUnitTab(&c->hertz, A, B, c->Estar, &a1, &b1, &K1)) {
     feHertz h1;
@@ -254,7 +257,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
     for (int j = sp->j0; j < sp->j1; j++) dxi[j] = -spin * (p->sw->s.r[j] - p->r) / vr;
     fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, dxi, &cr, p->adh);
   }
-  else if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
+  else if (fe_creepForces(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
   if (c->no_spin_moment) cr.Mz = 0;
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
   double rc[3] = { xc, p->yc, -p->r };
@@ -633,12 +636,12 @@ void fe_contactForces(const feModel *m, feData *d) {
     if (rs) wdt = fmax(wdt, rail_omega(&d->run.contact->rail, &st) * dt);
     for (int side = 0; side < 2; side++) {
       int wi = 2 * w + side;
-      jump = fmax(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
+      jump = max_num(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
       d->wheel_Nnext[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];   // wheel_N once fe_step commits
     }
     // sub-steps counted in double and bounded by max_substeps before the conversion (a tiny
     // jerk_tol or a diverging force would overflow an int)
-    double nd = ceil(fmax(wdt / 0.5, jump / d->run.contact->jerk_tol));
+    double nd = ceil(max_num(wdt / 0.5, jump / d->run.contact->jerk_tol));
     if (d->equilibrating || d->nstep == 0) nd = ceil(wdt / 0.5);
     int n = nd < d->run.contact->max_substeps ? (int)nd : d->run.contact->max_substeps;
     // a wheelset whose creep damping is stiff for the step (c dt / m > 0.1) is integrated linearly

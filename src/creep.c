@@ -48,7 +48,8 @@ static int bad_input(const feCreepInput *in) {
          !isfinite(in->xi + in->eta + in->phi + in->N + in->mu);
 }
 
-int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
+/* fe_creep's work; with_sat = 0 leaves out->sat 0 (the contact stage does not read it) */
+static int creep_solve(feCreepLaw law, const feCreepInput *in, feCreepResult *out, int with_sat) {
   *out = (feCreepResult){0};
   out->slip = -1.0;
   if ((unsigned)law >= FE_CREEP_NLAW) return FE_CREEP_ELAW;
@@ -62,15 +63,17 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   /* rolling towards -x: evaluate in the frame turned by 180 deg about z (xi, eta and Fx, Fy change
      sign, phi and Mz do not), blended with the forward result by the weight rev */
   double rev = in->rev > 0.0 ? (in->rev < 1.0 ? in->rev : 1.0) : 0.0;
-  feCreepResult f = {0};
   int st;
-  if (rev < 1.0 && (st = eval(law, in, &k, &f))) return st;
-  if (rev == 0.0) {   /* rolling forward, the usual case: the forward result alone */
-    out->Fx = f.Fx;
-    out->Fy = f.Fy;
-    out->Mz = f.Mz;
-    out->slip = laws[law].slip ? f.slip : -1.0;
+  if (rev == 0.0) {   /* rolling forward, the usual case: the forward result alone, written in place
+                         (the laws write Fx, Fy, Mz and slip only) */
+    if ((st = eval(law, in, &k, out))) {
+      *out = (feCreepResult){ .coef = k, .slip = -1.0 };
+      return st;
+    }
+    if (!laws[law].slip) out->slip = -1.0;
   } else {
+    feCreepResult f = {0};
+    if (rev < 1.0 && (st = eval(law, in, &k, &f))) return st;
     feCreepResult bw = {0};
     if (rev > 0.0) {
       feCreepInput m = *in;
@@ -88,9 +91,18 @@ int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   out->Tg = fabs(out->Fx * in->xi) + fabs(out->Fy * in->eta);
   out->Tg_spin = fabs(out->Mz * in->phi);
   double muN = in->mu * in->N;
-  out->sat = muN > 0.0 ? fe_norm2(out->Fx, out->Fy) / muN : 0.0;
+  if (with_sat) out->sat = muN > 0.0 ? fe_norm2(out->Fx, out->Fy) / muN : 0.0;
   return FE_CREEP_OK;
 }
+
+int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
+  return creep_solve(law, in, out, 1);
+}
+
+int fe_creepForces(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
+  return creep_solve(law, in, out, 0);
+}
+
 
 const char *fe_creepStrerror(int status) {
   switch (status) {

@@ -15,6 +15,9 @@
 
 /* the entry point: one law, one contact; no allocation, usable per wheel and step */
 int fe_creep(feCreepLaw law, const feCreepInput *in, feCreepResult *out);
+/* fe_creep without the utilisation (out->sat left 0): the contact stage's call, one square root and
+   one division fewer per patch */
+int fe_creepForces(feCreepLaw law, const feCreepInput *in, feCreepResult *out);
 const char *fe_creepStrerror(int status);
 
 /* the registries, NULL-terminated in enum order (luaL_checkoption lists): creep laws (feCreepLaw)

@@ -23,6 +23,10 @@ void fe_trackBodyLoads(const feModel *m, feData *d, double g);
 
 // geometric terms of connection c added to its relative displacement and velocity (b - a), at the
 // connection point rho = (lateral, height above rail) (conn_rho); inline: called per connection
+// (always: gcc at -O2 otherwise calls it, and the loop of fe_connForces keeps less in registers)
+#if defined(__GNUC__)
+__attribute__((always_inline))
+#endif
 static inline void fe_trackConnection(const feModel *m, const feData *d, int c, double disp[6],
                                       double vel[6]) {
   if (!m->conn_body[2 * c]) return;     // to the track: the frame at the other body, no terms
