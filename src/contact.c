@@ -505,10 +505,21 @@ int fe_contactTableRange(const feModel *m, feData *d) {
 }
 
 /* one wheel of any model, outputs finished; what limits the step added to st */
+/* n doubles set to 0 by plain stores: gcc -O2 expands a memset of a few hundred bytes (the wheel's
+   outputs) into `rep stos`, whose start-up costs more than the stores themselves */
+static inline void clear_doubles(double *p, int n) {
+  for (int i = 0; i < n; i++) {
+    p[i] = 0;
+#if defined(__GNUC__)
+    __asm__("" : : "r"(p) : "memory");   // keeps it a loop of stores (no memset)
+#endif
+  }
+}
+
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                           Stiffness *st, feStripsWheel *sw) {
   memset(r->force, 0, sizeof(r->force));    // the patches are written as they come
-  memset(r->out, 0, sizeof(r->out));
+  clear_doubles(r->out, FE_WOUT);
   r->npatch = 0;
   if (c->kind == FE_CONTACT_CONE) cone_wheel(c, w, side, k, r, st);
   else if (c->kind == FE_CONTACT_TABLE) table_wheel(c, w, side, k, r, st);
@@ -540,11 +551,15 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
                              const double *rs, double force[6], double rf[6], Stiffness *st) {
   const feContact *c = d->run.contact;
   int b = m->wheelset_body[w];
-  feWheelsetKin k = { .q = q, .v = v, .V = d->speed, .r0 = m->body_r0[b],
-                      .s = d->run.s_start + d->dist + m->body_pos[3 * b],
-                      // creep damping of one zone that makes c dt / m exceed 0.5 on the wheelset's
-                      // translation: beyond it the step integrates the wheelset implicitly
-                      .c_limit = 0.5 * m->body_mass[b] / d->run.dt };
+  feWheelsetKin k;   // every field set one by one: an initialiser clears the struct with `rep stos` first
+  k.q = q, k.v = v, k.V = d->speed, k.r0 = m->body_r0[b];
+  k.s = d->run.s_start + d->dist + m->body_pos[3 * b];
+  // creep damping of one zone that makes c dt / m exceed 0.5 on the wheelset's translation: beyond
+  // it the step integrates the wheelset implicitly
+  k.c_limit = 0.5 * m->body_mass[b] / d->run.dt;
+  k.frame_roll = k.frame_yaw = 0;
+  k.rail_roll[0] = k.rail_roll[1] = 0;
+  k.has_cs = 0, k.cphi = 1, k.sphi = 0;
   if (d->run.track) {
     k.frame_roll = d->speed * d->body_frame[FE_NFRAME * b + FE_F_DPHI];
     k.frame_yaw = d->speed * d->body_frame[FE_NFRAME * b + FE_F_KAPPA];

@@ -62,7 +62,13 @@ static inline void apply_force(double *restrict q, const double *restrict r,
 }
 
 /* kinematics and force of every connection in one pass, forces added to qfrc. The arrays are
-   held in locals so that the compiler keeps them in registers across the stores */
+   held in locals so that the compiler keeps them in registers across the stores. gcc's pairing of
+   scalar operations into vector ones (SLP) is off here: it read the force each element type had
+   just written as single doubles in pairs, a failed store-to-load forwarding (a stall of a dozen
+   cycles) on every connection; the arithmetic is the same, to the bit */
+#if defined(__GNUC__) && !defined(__clang__)
+__attribute__((optimize("no-tree-slp-vectorize")))
+#endif
 void fe_connForces(const feModel *m, feData *d) {
   feConnCtx ctx = { .m = m, .d = d, .dt = d->run.dt, .damping = !d->equilibrating };
   const int *order = m->conn_order, *cbody = m->conn_body, *dofadr = m->body_dofadr;
