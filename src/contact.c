@@ -100,31 +100,32 @@ static double series_alpha(double s) {
 
 static void series_table(feContact *c) {
   for (int i = 0; i <= FE_SERIES_NTAB; i++)
-    c->series_alpha[i] = series_alpha(ldexp(1 + (i % 32) / 32.0, i / 32 + FE_SERIES_EMIN));
+    c->series_alpha[i] = series_alpha(ldexp(1 + (i % 256) / 256.0, i / 256 + FE_SERIES_EMIN));
 }
 
 /* elastic approach x of the Hertz contact in series with the serial stiffness ks under a total
    approach dn: K x^1.5 = ks (dn - x), solved for t = sqrt(x): K t^3 + ks t^2 - ks dn = 0, a convex,
    increasing cubic for t > 0. With t = alpha sqrt(dn) it reads alpha^2 + s alpha^3 = 1, s = K
-   sqrt(dn) / ks: alpha from the table (c->series_alpha, linear in s between the nodes, within 1e-4),
-   then Halley's steps (cubic convergence: two steps reach round-off); outside the table, or
-   without it, from t = sqrt(dn) above the root. Converged to round-off, returns t (x = t^2) */
+   sqrt(dn) / ks: alpha from the table (c->series_alpha, linear in s between the nodes, within
+   8.5e-7), then Halley's steps; outside the table, or without it, from t = sqrt(dn) above the root.
+   Halley converges cubically, the relative error after a step within |step / t|^3 here (the
+   cubic's f'''/(6 f') <= 1/3 and f''/(2 f') <= 1): a step below 2e-6 t leaves less than 1e-17,
+   round-off, so one step ends it from the table. Returns t (x = t^2) */
 static double series_root(const feContact *c, double K, double ks, double dn) {
   double t0 = sqrt(dn), t = t0, kd = ks * dn, s = K * t0 * (1 / ks);   // 1 / ks beside the sqrt
   uint64_t bits;
   memcpy(&bits, &s, sizeof(bits));
-  int64_t node = (int64_t)(bits >> 47) - ((int64_t)(1023 + FE_SERIES_EMIN) << 5);   // 32 e + j
+  int64_t node = (int64_t)(bits >> 44) - ((int64_t)(1023 + FE_SERIES_EMIN) << 8);   // 256 e + j
   if (node >= 0 && node < FE_SERIES_NTAB) {
-    double f = (double)(bits & ((1ULL << 47) - 1)) * 0x1p-47;   // position in the cell, [0, 1)
+    double f = (double)(bits & ((1ULL << 44) - 1)) * 0x1p-44;   // position in the cell, [0, 1)
     double a0 = c->series_alpha[node], a1 = c->series_alpha[node + 1];
     if (a0 > 0 && a1 > 0) t = t0 * (a0 + f * (a1 - a0));
   }
-  double tol = 1e-12 * t;
   for (int it = 0; it < 30; it++) {
     double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t, d2h = 6 * kt + 2 * ks;
     double step = 2 * h * dh / (2 * dh * dh - h * d2h);
     t -= step;
-    if (fabs(step) <= tol) break;
+    if (fabs(step) <= 2e-6 * t) break;
   }
   return max_num(t, 0);
 }

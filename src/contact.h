@@ -61,8 +61,8 @@ typedef struct {          // cone on a string
   feKalkerCoef kalker;    // Kalker's coefficients of the ellipse (fixed a/b; fe_contactPrepare)
 } feCone;
 
-#define FE_SERIES_EMIN (-30)    // the series root's table covers s in [2^-30, 2^30), 32 nodes an octave
-#define FE_SERIES_NTAB (60 * 32)
+#define FE_SERIES_EMIN (-16)    // the series root's table covers s in [2^-16, 2^16), 256 nodes an octave
+#define FE_SERIES_NTAB (32 * 256)
 #define FE_KALKER_NTAB 241  // Kalker coefficient tables over min(a/b, b/a) in [1/60, 1]
 
 typedef struct {          // co-running rail masses under each wheel ("rail roll"), on supports
@@ -106,7 +106,7 @@ typedef struct feContact {
   int no_spin_moment;       // 1: no spin creep moment Mz on the wheel (the creep forces keep the spin)
   const struct feContactTable **table;  // per wheelset (nwheelset), the table model
   double series_alpha[FE_SERIES_NTAB + 1];  // the Hertz-serial root: alpha^2 + s alpha^3 = 1 at
-                          // s = 2^(e + FE_SERIES_EMIN) (1 + j/32), node 32 e + j (fe_contactPrepare)
+                          // s = 2^(e + FE_SERIES_EMIN) (1 + j/256), node 256 e + j (fe_contactPrepare)
 } feContact;
 
 typedef struct {          // one wheelset relative to its track

@@ -2,6 +2,7 @@
    pose through every birth, death, split and merge of contact zones (a quasi-static sweep under
    load of S1002 wheels on 60E1 1:40 rails), and the normal damping never makes a zone pull or
    carry a force its elastic indentation does not. */
+#include <math.h>
 #include <string.h>
 
 #include "contact.h"
@@ -203,6 +204,63 @@ static void normal_damping_is_bounded_by_the_elastic_force(void) {
   pair_free(&p);
 }
 
+/* the root of K x^1.5 = ks (dn - x) by bisection on x in [0, dn] to the last bit */
+static double series_bisect(double K, double ks, double dn) {
+  double lo = 0, hi = dn;
+  for (int it = 0; it < 2000; it++) {
+    double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    if (K * mid * sqrt(mid) > ks * (dn - mid)) hi = mid; else lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+/* each zone's normal force is the Hertz contact (K1 x^1.5, K1 from fe_hertzUnitTab for the zone's
+   curvatures) in series with the serial spring (ks (dn - x)), its approach x solved to round-off: every patch of
+   both wheels at three lateral shifts (one and two zones, the flange) and serial stiffnesses from
+   1e6 to 1e14 N/m (the Hertz share from almost all to almost nothing: the solver's table and the
+   paths beyond it) against a bisection of the same equation */
+static void serial_spring_split_to_round_off(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  static const double still[6] = { 0 };
+  double worst = 0;
+  int patches = 0;
+  for (double ks = 1e6; ks <= 1.01e14; ks *= 10) {
+    p.c.k_serial = ks;
+    for (int iy = 0; iy < 3; iy++) {
+      double y = (double[]){ 0, 0.004, 0.0085 }[iy];
+      feRigid rg;
+      fe_wheelrailRigidSolve(&p.geo, y, &rg);
+      double q[6] = { y, 0, rg.z - 4e-5, rg.phi, 0, 0 };
+      feWheelsetKin k = { .q = q, .v = still, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
+      for (int side = 0; side < 2; side++) {
+        feWheelResult r;
+        fe_contactWheel(&p.c, 0, side, &k, &r);
+        double dy, dz, dphi;
+        fe_wheelrailPose(&p.geo, side, q[1], q[2], q[3], &dy, &dz, &dphi);
+        feZone zone[FE_MAXCONTACT];
+        int nz = fe_wheelrailZones(&p.geo, side, dy, dphi, dz, zone, FE_MAXCONTACT), np = 0;
+        for (int i = 0; i < nz && np < r.npatch; i++) {
+          double cd = cos(zone[i].delta), dn = zone[i].pen * cd, A = 0.5 * cd / zone[i].r;
+          double B = fmax(0.5 * (zone[i].k_wheel + zone[i].k_rail), FE_HERTZ_TAB_RMIN * A), a1, b1, K1;
+          if (!(dn > 0) || !fe_hertzUnitTab(&p.c.hertz, A, B, p.c.Estar, &a1, &b1, &K1)) continue;
+          /* the Hertz approach x, seen in the semi-axis a = a1 sqrt(x) (N = ks (dn - x) loses the
+             digits dn and x share when the serial spring is the stiffer, in either solution) */
+          double x = series_bisect(K1, ks, dn), a = a1 * sqrt(x);
+          worst = fmax(worst, fabs(r.patch[np].a - a) / a);
+          np++;
+        }
+        patches += np;
+      }
+    }
+  }
+  printf("# %d patches: Hertz approach (semi-axis a) within %.2e of the bisected series root\n", patches, worst);
+  CHECK(patches >= 9 * 6);
+  CHECK(worst < 1e-14);
+  pair_free(&p);
+}
+
 /* a zone of the tables born at a saddle starts from zero load; a neighbour dying into a zone hands
    its share back: the indentation rule at its limits */
 static void zone_indentation_limits(void) {
@@ -253,6 +311,7 @@ int main(void) {
   T_RUN(zone_indentation_limits);
   T_RUN(zone_indentation_share_rule);
   T_RUN(normal_damping_is_bounded_by_the_elastic_force);
+  T_RUN(serial_spring_split_to_round_off);
   T_RUN(sweep_under_load_is_continuous);
   return t_done();
 }
