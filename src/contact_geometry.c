@@ -474,9 +474,9 @@ static double max2(double a, double b) { return a > b ? a : b; }
 static double min2(double a, double b) { return a < b ? a : b; }
 
 /* cube root of x >= 0 to round-off (within 4 ulp of cbrt, as before, at a quarter of its cost): a
-   first guess from the exponent (2^floor(e/3) cbrt(2^(e mod 3))) and a cubic in the mantissa m in
-   [1, 2) (interpolating cbrt(m) at the Chebyshev nodes: within 1.1e-4), refined by two Halley steps
-   (cubic convergence: 1e-12, round-off); cbrt itself for 0, subnormals, inf and NaN */
+   first guess from the exponent (2^floor(e/3) cbrt(2^(e mod 3))) and a quintic in the mantissa m in
+   [1, 2) (interpolating cbrt(m) at the Chebyshev nodes: within 1.8e-6), refined by one Halley step
+   (cubic convergence: below 1e-17, round-off); cbrt itself for 0, subnormals, inf and NaN */
 static double cube_root(double x) {
   if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
   static const double cbrt2[3] = { 1, 1.2599210498948732, 1.5874010519681994 };
@@ -488,13 +488,10 @@ static double cube_root(double x) {
   memcpy(&m, &mb, sizeof m);
   memcpy(&scale, &sb, sizeof scale);
   double u = m - 1.5;
-  double y = (1.1447918716844296 + u * (0.2543427306341777 + u * (-0.05899331361608746 + u * 0.022148699208244606)))
-             * (cbrt2[r] * scale);
-  for (int it = 0; it < 2; it++) {
-    double y3 = y * y * y;
-    y *= (y3 + 2 * x) / (2 * y3 + x);
-  }
-  return y;
+  double y = (1.144712948162971 + u * (0.25438164562453464 + u * (-0.05643629468272812 + u * (0.020886322742380475
+             + u * (-0.010271170742075526 + u * 0.005072953325262378))))) * (cbrt2[r] * scale);
+  double y3 = y * y * y;
+  return y * ((y3 + 2 * x) / (2 * y3 + x));
 }
 
 static double indentation(const feZone *z, double pen) {
