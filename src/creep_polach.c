@@ -32,7 +32,7 @@ int fe_creepPolach(const feCreepInput *in, const feKalkerCoef *k, feCreepResult 
   if (s > 0.0) {   /* |(C11 sx, C22 sy)| / s: the creep coefficient in the direction of the creepage */
     double cjj_sc = fe_norm2(k->C11 * sx, k->C22 * sy) * (syc == sy ? 1.0 : sc / s);
     double eps = 0.25 * G * M_PI * c2 * cjj_sc * iQmu, ea = kA * eps;
-    F = 2.0 * Qmu / M_PI * (ea / (1.0 + ea * ea) + atan(kS * eps));
+    F = Qmu * (2.0 / M_PI) * (ea / (1.0 + ea * ea) + atan(kS * eps));   /* 2/pi a constant */
   }
   double ks = 1.0 + 6.3 * (1.0 - exp(-a / b));
   double em = 8.0 / 3.0 * G * b * c * k->C23 * syc * iQmu / ks;
