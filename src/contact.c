@@ -4,6 +4,7 @@
    No allocation. */
 #include <math.h>
 #include <stddef.h>
+#include <stdint.h>
 #include <string.h>
 
 #include "contact.h"
@@ -21,6 +22,11 @@ const char *const fe_wheel_out_units[FE_WOUT] = {
   "N", "N", "N", "-", "-", "-", "1/m", "N", "N", "N m", "m", "m", "Pa", "N",
   "m", "m", "rad", "m", "m", "-", "m", "m", "rad"
 };
+
+static void series_table(feContact *c);
+
+/* fmax inlined (a library call at -O2): the number of the two when one is NaN */
+static inline double max_num(double a, double b) { return a >= b || b != b ? a : b; }
 
 void fe_contactDefaults(feContact *c) {
   memset(c, 0, sizeof(*c));
@@ -48,6 +54,7 @@ void fe_contactPrepare(feContact *c) {
   for (int i = 0; i < 3; i++) c->creep_factor[i] = c->creep_factor[i] > 0 ? c->creep_factor[i] : 1;
   c->Estar = fe_hertzEstar(c->E, c->nu, c->E, c->nu);
   fe_hertzTableInit(&c->hertz);
+  series_table(c);
   int n = c->fastsim_n > 0 ? c->fastsim_n : FE_FASTSIM_NX;
   fe_fastsimGrid(n, c->fastsim_n > 0 ? n : FE_FASTSIM_NY, FE_FASTSIM_ELLIPTIC, &c->grid);
   for (int w = 0; w < c->nwheelset && c->cone; w++) {
@@ -69,7 +76,8 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
   int longer = aob > 1;
   double g = longer ? 1 / aob : aob;
   if (!(g >= kalker_gmin)) { fe_kalkerCoef(aob, c->nu, k); return; }
-  double x = (g - kalker_gmin) / (1 - kalker_gmin) * (FE_KALKER_NTAB - 1);
+  const double per_node = (FE_KALKER_NTAB - 1) / (1 - kalker_gmin);   // a product, not a division
+  double x = (g - kalker_gmin) * per_node;
   int i = (int)x;
   if (i >= FE_KALKER_NTAB - 1) i = FE_KALKER_NTAB - 2;
   double w = x - i;
@@ -80,19 +88,47 @@ static void kalker_lookup(const feContact *c, double aob, feKalkerCoef *k) {
   k->C33 = a->C33 + w * (b->C33 - a->C33);
 }
 
+/* the root alpha in (0, 1] of alpha^2 + s alpha^3 = 1 (s > 0): bisection to the last bit */
+static double series_alpha(double s) {
+  double lo = 0, hi = 1;
+  for (int it = 0; it < 200 && hi - lo > 0; it++) {
+    double mid = 0.5 * (lo + hi);
+    if (mid <= lo || mid >= hi) break;
+    if (mid * mid * (1 + s * mid) > 1) hi = mid; else lo = mid;
+  }
+  return 0.5 * (lo + hi);
+}
+
+static void series_table(feContact *c) {
+  for (int i = 0; i <= FE_SERIES_NTAB; i++)
+    c->series_alpha[i] = series_alpha(ldexp(1 + (i % 256) / 256.0, i / 256 + FE_SERIES_EMIN));
+}
+
 /* elastic approach x of the Hertz contact in series with the serial stiffness ks under a total
    approach dn: K x^1.5 = ks (dn - x), solved for t = sqrt(x): K t^3 + ks t^2 - ks dn = 0, a convex,
-   increasing cubic for t > 0, by Newton from t = sqrt(dn) above the root (monotone, no square root in
-   the loop); converged to round-off, returns t (x = t^2) */
-static double series_root(double K, double ks, double dn) {
-  double t = sqrt(dn), tol = 1e-12 * t, kd = ks * dn;
-  for (int it = 0; it < 30; it++) {
-    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t;
-    double step = h / dh;
-    t -= step;
-    if (fabs(step) <= tol) break;
+   increasing cubic for t > 0. With t = alpha sqrt(dn) it reads alpha^2 + s alpha^3 = 1, s = K
+   sqrt(dn) / ks: alpha from the table (c->series_alpha, linear in s between the nodes, within
+   8.5e-7), then Halley's steps; outside the table, or without it, from t = sqrt(dn) above the root.
+   Halley converges cubically, the relative error after a step within |step / t|^3 here (the
+   cubic's f'''/(6 f') <= 1/3 and f''/(2 f') <= 1): a step below 2e-6 t leaves less than 1e-17,
+   round-off, so one step ends it from the table. Returns t (x = t^2) */
+static double series_root(const feContact *c, double K, double ks, double dn) {
+  double t0 = sqrt(dn), t = t0, kd = ks * dn, s = K * t0 * (1 / ks);   // 1 / ks beside the sqrt
+  uint64_t bits;
+  memcpy(&bits, &s, sizeof(bits));
+  int64_t node = (int64_t)(bits >> 44) - ((int64_t)(1023 + FE_SERIES_EMIN) << 8);   // 256 e + j
+  if (node >= 0 && node < FE_SERIES_NTAB) {
+    double f = (double)(bits & ((1ULL << 44) - 1)) * 0x1p-44;   // position in the cell, [0, 1)
+    double a0 = c->series_alpha[node], a1 = c->series_alpha[node + 1];
+    if (a0 > 0 && a1 > 0) t = t0 * (a0 + f * (a1 - a0));
   }
-  return fmax(t, 0);
+  for (int it = 0; it < 30; it++) {
+    double kt = K * t, h = (kt + ks) * t * t - kd, dh = (3 * kt + 2 * ks) * t, d2h = 6 * kt + 2 * ks;
+    double step = 2 * h * dh / (2 * dh * dh - h * d2h);
+    t -= step;
+    if (fabs(step) <= 2e-6 * t) break;
+  }
+  return max_num(t, 0);
 }
 
 typedef struct {          // what limits the step of a wheelset on its contacts
@@ -133,21 +169,33 @@ typedef struct {          // one zone in contact, before the creep law
   double *adh;            // semi-Hertzian: adhesion share per strip out (may be NULL)
 } Patch;
 
+/* sine and cosine of a contact angle: below 1/8 rad (the treads) their Taylor series to x^11 and
+   x^12 (the first term left out is below 1e-17 of the sum: within an ulp or two of sin and cos,
+   about a third of their cost), beyond it sin and cos themselves (the flanks and flanges) */
+static void angle_sincos(double x, double *s, double *c) {
+  if (!(fabs(x) < 0.125)) { *s = sin(x); *c = cos(x); return; }
+  double x2 = x * x;
+  *s = x + x * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800)))));
+  *c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
+}
+
 /* normal problem of one zone: Hertz in series with the serial stiffness */
 static int normal_problem(const feContact *c, const feZone *z, double yc, Patch *p) {
-  double sd = sin(z->delta), cd = cos(z->delta), dn = z->pen * cd;
+  double sd, cd;
+  angle_sincos(z->delta, &sd, &cd);
+  double dn = z->pen * cd;
   double A, B;
   if (!(dn > 0)) return 0;
   A = 0.5 * cd / z->r;                     // the wheel's rolling-direction curvature cos(delta)/r
   B = 0.5 * (z->k_wheel + z->k_rail);
-  B = fmax(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
+  B = max_num(B, FE_HERTZ_TAB_RMIN * A);      // conformal limit: a very slender ellipse
   double a1, b1, K1;                       // the Hertz solution at unit approach, scaled by sqrt(x)
   if (!fe_hertzUnitTab(&c->hertz, A, B, c->Estar, &a1, &b1, &K1)) {
     feHertz h1;
     if (fe_hertzApproachTab(&c->hertz, A, B, c->Estar, 1.0, &h1) != FE_HERTZ_OK) return 0;
     a1 = h1.a, b1 = h1.b, K1 = h1.N;
   }
-  double sx = series_root(K1, c->k_serial, dn), x = sx * sx;
+  double sx = series_root(c, K1, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   p->N = c->k_serial * (dn - x);
   p->a = a1 * sx;
@@ -211,7 +259,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   // on L1 instead of FASTSIM's L3 (doc/validation.md, A-2.2 at y = 0)
   if (p->sw && (c->law == FE_CREEP_FASTSIM || c->law == FE_CREEP_SHE))
     fe_stripsCreep(&p->sw->s, &p->sw->n, p->ip, &in, c->law == FE_CREEP_SHE, NULL, &cr, p->adh);
-  else if (fe_creep(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
+  else if (fe_creepForces(c->law, &in, &cr) != FE_CREEP_OK) memset(&cr, 0, sizeof(cr));
   if (c->no_spin_moment) cr.Mz = 0;
   double f[3] = { cr.Fx, cr.Fy * t[1] + N * n[1], cr.Fy * t[2] + N * n[2] };
   double rc[3] = { xc, p->yc, -p->r };
@@ -224,7 +272,7 @@ static void patch_forces(const feContact *c, const Patch *p, int side, const feW
   st->kn += p->kn;
   double vr = fe_creepageReferenceSpeed(k->V, c->vmin);
   if (!c->explicit_only &&
-      (fabs(k->V) < c->implicit_speed || c->G * p->a * p->b * kc.C11 / vr > k->c_limit)) {
+      (fabs(k->V) < c->implicit_speed || c->G * p->a * p->b * kc.C11 > k->c_limit * vr)) {   // vr > 0
     double ab = p->a * p->b, cc = sqrt(ab);
     double f11 = c->G * ab * kc.C11, f22 = c->G * ab * kc.C22, f23 = c->G * ab * cc * kc.C23;
     double f33 = c->G * ab * ab * kc.C33;
@@ -454,7 +502,7 @@ static int table_semi_axes(const feContact *c, const feTableZone *t, Patch *p) {
   feHertz h1;
   if (!(dn > 0) || fe_hertzApproachTab(&c->hertz, t->EA / c->Estar, t->EB / c->Estar, c->Estar, 1.0, &h1) != FE_HERTZ_OK)
     return 0;
-  double sx = series_root(h1.N, c->k_serial, dn), x = sx * sx;
+  double sx = series_root(c, h1.N, c->k_serial, dn), x = sx * sx;
   if (!(x > 0)) return 0;
   *p = (Patch){ .N = c->k_serial * (dn - x), .a = h1.a * sx, .b = h1.b * sx, .delta = t->zone.delta, .sd = sd,
                 .cd = cd, .yc = t->yc, .r = t->zone.r, .u_rail = t->zone.u_rail, .s_wheel = t->zone.s_wheel,
@@ -510,10 +558,21 @@ int fe_contactTableRange(const feModel *m, feData *d) {
 }
 
 /* one wheel of any model, outputs finished; what limits the step added to st */
+/* n doubles set to 0 by plain stores: gcc -O2 expands a memset of a few hundred bytes (the wheel's
+   outputs) into `rep stos`, whose start-up costs more than the stores themselves */
+static inline void clear_doubles(double *p, int n) {
+  for (int i = 0; i < n; i++) {
+    p[i] = 0;
+#if defined(__GNUC__)
+    __asm__("" : : "r"(p) : "memory");   // keeps it a loop of stores (no memset)
+#endif
+  }
+}
+
 static void wheel_contact(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                           Stiffness *st, feStripsWheel *sw) {
   memset(r->force, 0, sizeof(r->force));    // the patches are written as they come
-  memset(r->out, 0, sizeof(r->out));
+  clear_doubles(r->out, FE_WOUT);
   r->npatch = 0;
   if (c->kind == FE_CONTACT_CONE) cone_wheel(c, w, side, k, r, st);
   else if (c->kind == FE_CONTACT_TABLE) table_wheel(c, w, side, k, r, st);
@@ -546,11 +605,15 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
                              const double *rs, double force[6], double rf[6], Stiffness *st) {
   const feContact *c = d->run.contact;
   int b = m->wheelset_body[w];
-  feWheelsetKin k = { .q = q, .v = v, .V = d->speed, .r0 = m->body_r0[b],
-                      .s = d->run.s_start + d->dist + m->body_pos[3 * b],
-                      // creep damping of one zone that makes c dt / m exceed 0.5 on the wheelset's
-                      // translation: beyond it the step integrates the wheelset implicitly
-                      .c_limit = 0.5 * m->body_mass[b] / d->run.dt };
+  feWheelsetKin k;   // every field set one by one: an initialiser clears the struct with `rep stos` first
+  k.q = q, k.v = v, k.V = d->speed, k.r0 = m->body_r0[b];
+  k.s = d->run.s_start + d->dist + m->body_pos[3 * b];
+  // creep damping of one zone that makes c dt / m exceed 0.5 on the wheelset's translation: beyond
+  // it the step integrates the wheelset implicitly
+  k.c_limit = 0.5 * m->body_mass[b] / d->run.dt;
+  k.frame_roll = k.frame_yaw = 0;
+  k.rail_roll[0] = k.rail_roll[1] = 0;
+  k.has_cs = 0, k.cphi = 1, k.sphi = 0;
   if (d->run.track) {
     k.frame_roll = d->speed * d->body_frame[FE_NFRAME * b + FE_F_DPHI];
     k.frame_yaw = d->speed * d->body_frame[FE_NFRAME * b + FE_F_KAPPA];
@@ -568,8 +631,7 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
     }
   if (c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_MHSTRIPS) {   // the roll's cosine and sine, once for both wheels
     k.has_cs = 1;
-    k.cphi = cos(q[3]);
-    k.sphi = sin(q[3]);
+    angle_sincos(q[3], &k.sphi, &k.cphi);
   }
   memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
   st->kn_side[0] = st->kn_side[1] = 0;
@@ -643,12 +705,12 @@ void fe_contactForces(const feModel *m, feData *d) {
     if (rs) wdt = fmax(wdt, rail_omega(&d->run.contact->rail, &st) * dt);
     for (int side = 0; side < 2; side++) {
       int wi = 2 * w + side;
-      jump = fmax(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
+      jump = max_num(jump, fabs(d->wheel_out[FE_NWOUT * wi + FE_W_N] - d->wheel_N[wi]));
       d->wheel_Nnext[wi] = d->wheel_out[FE_NWOUT * wi + FE_W_N];   // wheel_N once fe_step commits
     }
     // sub-steps counted in double and bounded by max_substeps before the conversion (a tiny
     // jerk_tol or a diverging force would overflow an int)
-    double nd = ceil(fmax(wdt / 0.5, jump / d->run.contact->jerk_tol));
+    double nd = ceil(max_num(wdt / 0.5, jump / d->run.contact->jerk_tol));
     if (d->equilibrating || d->nstep == 0) nd = ceil(wdt / 0.5);
     int n = nd < d->run.contact->max_substeps ? (int)nd : d->run.contact->max_substeps;
     // a wheelset whose creep damping is stiff for the step (c dt / m > 0.1) is integrated linearly
