@@ -26,6 +26,8 @@ typedef struct {          // one zone on its strips
   double eps, B;          // reduction factor, lateral curvature of the ellipse
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
+  double wm[2];           // how far it merges with the neighbour towards -u, +u (0: not at all) [-]
+  double sl[2];           // rail slopes at the last strips either side [-]
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
   int iz;                 // its zone in the list given
@@ -136,12 +138,14 @@ static double side_curvature(const Zone *z, int q, double pen, double d) {
 /* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
    through them, the ellipse's lateral curvature from the mean half-width, its Hertz solution */
 static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double x, Zone *z, int n,
-                           int last) {
+                           int last, int refine) {
   double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
   Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
     for (int q = 0; q < 2; q++) {
+      if (refine && !(z[k].wm[q] > 0)) continue;
       double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
+      if (refine) h = fabs(z[k].ys[q]) + z[k].wm[q] * (h - fabs(z[k].ys[q]));   // from the last strip to the edge
       h = mx(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
       double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
@@ -154,6 +158,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     if (z[k].dead) continue;
     double d = z[k].P - x;
     for (int q = 0; q < 2; q++) {
+      if (refine && !(z[k].wm[q] > 0)) continue;
       int j = 2 * k + q;
       // its distance along the surface, the slope changing between the two strips (trapezoid on
       // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
@@ -163,6 +168,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
+      z[k].sl[q] = st[j].slope;
       double *v = z[k].v[2 * q];
       v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
@@ -246,6 +252,26 @@ static void merge(const Zone *z, int n, double x, double *ref) {
   }
 }
 
+/* where a lower zone merges into a higher neighbour (the weight w of merge()), the higher zone's patch
+   runs on towards their saddle and beyond: on its side facing the lower one, one strip's parabola is
+   no guide to the edge (the penetration flattens towards the saddle), and a second strip is laid, in
+   proportion to w times how far the higher peak stands above the lower one (0 at equal peaks, 1 once
+   the difference is half the higher zone's reduced depth eps d: nothing jumps when the two swap),
+   times the zones' table weights. Never on the lower zone's side: a strip there would reach into
+   the higher lobe, deeper than the lower zone's own peak */
+static void merge_sides(Zone *z, int n, double x) {
+  for (int k = 0; k < n; k++) z[k].wm[0] = z[k].wm[1] = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    Zone *L = &z[k], *R = &z[k + 1];
+    if (!(L->wn[1] > 0) || L->dead || R->dead || !(L->P - x > 0) || !(R->P - x > 0)) continue;
+    int lo = L->P < R->P;
+    Zone *zl = lo ? L : R, *zh = lo ? R : L;
+    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    double e = (zh->P - zl->P) / (0.5 * zh->eps * (zh->P - x));
+    zh->wm[lo ? 0 : 1] = w * mn(e, 1) * mn(mn(zh->w0, zl->w0), 1);
+  }
+}
+
 int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                   const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp) {
   Zone z[FE_MAXCONTACT];
@@ -291,9 +317,11 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   double x = 0;
   for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
     int last = pass == FE_MHS_PASSES - 1;
-    secondary_pass(&pose, t, Estar, x, z, n, last);
+    secondary_pass(&pose, t, Estar, x, z, n, last, 0);
     if (!last) x = serial_shift(z, n, ks);
   }
+  merge_sides(z, n, x);
+  secondary_pass(&pose, t, Estar, x, z, n, 1, 1);   // a second strip towards a merging neighbour
   double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
   for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
     Zone *q = &z[k];

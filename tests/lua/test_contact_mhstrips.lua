@@ -4,8 +4,9 @@
 -- Manchester contact benchmark A-2.2 (left wheel, every lateral position, CONTACT's inputs) and on
 -- flange contact of S1002 on 60E1 1:40 (lateral shifts 5 to 9 mm at 2 and 6 mrad of yaw, free
 -- rolling, both wheels balanced at 50 kN); where a semi-Hertzian force is below 10 % of mu N the
--- tolerance is 5 % of mu N (y = 0 of A-2.2, conformal: FX = 206 N of the semi-Hertzian model, from its
--- strips' own rolling radii across the patch, against CONTACT's 0 and 103 N here).
+-- tolerance is 5 % of mu N (y = 0 of A-2.2, conformal: FX = 53 N of the semi-Hertzian model against
+-- CONTACT's 0.3 N; 44 N of it is the spin on the strips' patch, which an ellipse under spin has not,
+-- and FX moves by 341 N per mm of the patch's position: see a22_conformal_force_centre).
 local T = {}
 
 local function geometry()
@@ -46,6 +47,30 @@ function T.a22_within_5_percent_of_semi_hertz(t)
                        speed = 2, mu = 0.3, creep = "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }.left
     end, string.format("A-2.2 y = %.1f mm: ", ref.y), 0.3)
   end
+end
+
+-- A-2.2 at y = 0 (conformal, one 16 mm wide patch through the saddle with a field-side lobe): the
+-- longitudinal creepage, hence FX, follows the patch's rolling radius and force centre. With the
+-- ellipse's f11 = G a b C11 = 4.2 MN and the spin 0.065 1/m, 5 % of mu N (150 N) is 36 um of radius
+-- (Omega dr / V) or 0.44 mm of lateral position (f11 phi dy); held here to 16 um and 0.2 mm of the
+-- semi-Hertzian patch's (before: 25 um and 0.52 mm, FX 220 N against 53 N, the field-side edge put at
+-- the saddle by one strip's parabola where the patch runs on through it)
+function T.a22_conformal_force_centre(t)
+  local a22 = dofile("scripts/validate_a22.lua")
+  a22.reference = t.data(a22.file)
+  local ref = a22.read()[1]
+  t.equal(ref.y, 0, "the first row is y = 0")
+  local g = geometry()
+  local function patch(model)
+    local w = g:solve { y = 0, yaw = -ref.yaw, roll = ref.roll, omega = -ref.vpitch, load = 10e3, speed = 2, mu = 0.3,
+                        creep = "fastsim", E = 2 * 82e9 * 1.28, nu = 0.28, model = model }.left
+    t.equal(#w, 1, model .. ": one patch")
+    return w[1]
+  end
+  local s, x = patch("semi-hertz"), patch("multi-hertz-strips")
+  t.near(x.r, s.r, 16e-6, "rolling radius at the force centre")
+  t.near(x.u_rail, s.u_rail, 0.2e-3, "force centre on the rail")
+  t.near(-x.Fx, -s.Fx, 0.05 * 0.3 * s.N, "FX within 5 % of mu N")
 end
 
 function T.flange_contact_within_5_percent_of_semi_hertz(t)
