@@ -27,7 +27,6 @@ typedef struct {          // one zone on its strips
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
   double wm[2];           // how far it merges with the neighbour towards -u, +u (0: not at all) [-]
-  double sl[2];           // rail slopes at the last strips either side [-]
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
   int iz;                 // its zone in the list given
@@ -138,14 +137,12 @@ static double side_curvature(const Zone *z, int q, double pen, double d) {
 /* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
    through them, the ellipse's lateral curvature from the mean half-width, its Hertz solution */
 static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double x, Zone *z, int n,
-                           int last, int refine) {
+                           int last) {
   double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
   Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
     for (int q = 0; q < 2; q++) {
-      if (refine && !(z[k].wm[q] > 0)) continue;
       double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
-      if (refine) h = fabs(z[k].ys[q]) + z[k].wm[q] * (h - fabs(z[k].ys[q]));   // from the last strip to the edge
       h = mx(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
       double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
@@ -158,7 +155,6 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     if (z[k].dead) continue;
     double d = z[k].P - x;
     for (int q = 0; q < 2; q++) {
-      if (refine && !(z[k].wm[q] > 0)) continue;
       int j = 2 * k + q;
       // its distance along the surface, the slope changing between the two strips (trapezoid on
       // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
@@ -168,7 +164,6 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
-      z[k].sl[q] = st[j].slope;
       double *v = z[k].v[2 * q];
       v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
@@ -177,6 +172,27 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     z[k].B = z[k].eps * d / (b * b);
     if (!unit_hertz(t, Estar, &z[k])) z[k].dead = 1;
   }
+}
+
+/* a second strip on side q of zone z (facing a merging neighbour), from its first strip towards the
+   edge that strip gave, as far as the merge weight wm: the secant through the two then places the
+   edge (side_curvature); its values replace the first strip's for the force centre */
+static void second_strip(const Pose *pose, double x, Zone *z, int q) {
+  double d = z->P - x;
+  if (z->dead || !(d > 0)) return;
+  double y0 = fabs(z->ys[q]), h = mx(y0 + z->wm[q] * (half_width(z, q, d) - y0), 1e-6);
+  double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
+  if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
+  Strip st;
+  strip(pose, uq, z->hint[q], &st);
+  double du = uq - z->u0, y = 0.5 * du * (1 / z->cd + st.ic);
+  z->ys[q] = y;
+  z->cu[q] = du / y;
+  z->Bs[q] = side_curvature(z, q, st.pen, d);
+  z->yp[q] = y;
+  z->pp[q] = st.pen;
+  double *v = z->v[2 * q];
+  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
 /* the force-weighted mean of a quantity across the patch from its values at the three strips: the
@@ -317,11 +333,13 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   double x = 0;
   for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
     int last = pass == FE_MHS_PASSES - 1;
-    secondary_pass(&pose, t, Estar, x, z, n, last, 0);
+    secondary_pass(&pose, t, Estar, x, z, n, last);
     if (!last) x = serial_shift(z, n, ks);
   }
   merge_sides(z, n, x);
-  secondary_pass(&pose, t, Estar, x, z, n, 1, 1);   // a second strip towards a merging neighbour
+  for (int k = 0; k < n; k++)
+    for (int q = 0; q < 2; q++)
+      if (z[k].wm[q] > 0) second_strip(&pose, x, &z[k], q);
   double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
   for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
     Zone *q = &z[k];
