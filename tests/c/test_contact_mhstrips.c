@@ -207,10 +207,12 @@ static void test_sweep_continuity(void) {
            1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
-    // every pose balances to 1e-5 Q0. NOT MET YET at about ten poses of 4001 (|y| = 6.30 to 6.53 mm, either
-    // way, where the flange zone takes over from the flange-root zone: the flange patch's ellipse is
-    // shaped by one strip either side, and the wheel load grows more slowly with the approach than
-    // on the strips, so the Newton stalls): a known failure (TAP TODO), not a skip
+    // every pose balances to 1e-5 Q0. NOT MET YET at 12 (yaw 0) and 18 (5 mrad) poses of 4001 (|y| = 6.29 to
+    // 6.53 mm, either way, where the flange zone takes over from the flange-root zone: the tables' zone is
+    // the vertical gap's minimum on the flange, but pressed in, the normal interpenetration peaks 3 mm
+    // away on the flange root; the strip towards it is deeper than the main strip, the half-width runs
+    // to its cap and the wheel load jumps by 30 kN within 10 um of approach, so the Newton stalls): a
+    // known failure (TAP TODO), not a skip
     char why[160];
     snprintf(why, sizeof why, "%d poses unbalanced, largest residual %.0f N: the flange zone taking over from the "
              "flange root stalls the Newton", unbalanced, worst_res);
