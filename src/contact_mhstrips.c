@@ -26,7 +26,7 @@ typedef struct {          // one zone on its strips
   double eps, B;          // reduction factor, lateral curvature of the ellipse
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
-  double wm[2];           // how far it merges with the neighbour towards -u, +u (0: not at all) [-]
+  double wm[2];           // weight of a second strip towards -u, +u (a merging neighbour; 0: none) [-]
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
   int iz;                 // its zone in the list given
