@@ -26,6 +26,7 @@ typedef struct {          // one zone on its strips
   double eps, B;          // reduction factor, lateral curvature of the ellipse
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
+  double wm[2];           // weight of a second strip towards -u, +u (a merging neighbour; 0: none) [-]
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
   int dead;
   int iz;                 // its zone in the list given
@@ -173,6 +174,27 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
   }
 }
 
+/* a second strip on side q of zone z (facing a merging neighbour), from its first strip towards the
+   edge that strip gave, as far as the merge weight wm: the secant through the two then places the
+   edge (side_curvature); its values replace the first strip's for the force centre */
+static void second_strip(const Pose *pose, double x, Zone *z, int q) {
+  double d = z->P - x;
+  if (z->dead || !(d > 0)) return;
+  double y0 = fabs(z->ys[q]), h = mx(y0 + z->wm[q] * (half_width(z, q, d) - y0), 1e-6);
+  double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
+  if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
+  Strip st;
+  strip(pose, uq, z->hint[q], &st);
+  double du = uq - z->u0, y = 0.5 * du * (1 / z->cd + st.ic);
+  z->ys[q] = y;
+  z->cu[q] = du / y;
+  z->Bs[q] = side_curvature(z, q, st.pen, d);
+  z->yp[q] = y;
+  z->pp[q] = st.pen;
+  double *v = z->v[2 * q];
+  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+}
+
 /* the force-weighted mean of a quantity across the patch from its values at the three strips: the
    parabola through them, averaged over [c - b, c + b] with the Hertz line load (1 - (y - c)^2/b^2) */
 static double weighted(const Zone *z, int i, double c, double b) {
@@ -246,6 +268,26 @@ static void merge(const Zone *z, int n, double x, double *ref) {
   }
 }
 
+/* where a lower zone merges into a higher neighbour (the weight w of merge()), the higher zone's patch
+   runs on towards their saddle and beyond: on its side facing the lower one, one strip's parabola is
+   no guide to the edge (the penetration flattens towards the saddle), and a second strip is laid, in
+   proportion to w times how far the higher peak stands above the lower one (0 at equal peaks, 1 once
+   the difference is half the higher zone's reduced depth eps d: nothing jumps when the two swap),
+   times the zones' table weights. Never on the lower zone's side: a strip there would reach into
+   the higher lobe, deeper than the lower zone's own peak */
+static void merge_sides(Zone *z, int n, double x) {
+  for (int k = 0; k < n; k++) z[k].wm[0] = z[k].wm[1] = 0;
+  for (int k = 0; k + 1 < n; k++) {
+    Zone *L = &z[k], *R = &z[k + 1];
+    if (!(L->wn[1] > 0) || L->dead || R->dead || !(L->P - x > 0) || !(R->P - x > 0)) continue;
+    int lo = L->P < R->P;
+    Zone *zl = lo ? L : R, *zh = lo ? R : L;
+    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    double e = (zh->P - zl->P) / (0.5 * zh->eps * (zh->P - x));
+    zh->wm[lo ? 0 : 1] = w * mn(e, 1) * mn(mn(zh->w0, zl->w0), 1);
+  }
+}
+
 int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                   const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp) {
   Zone z[FE_MAXCONTACT];
@@ -294,6 +336,10 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     secondary_pass(&pose, t, Estar, x, z, n, last);
     if (!last) x = serial_shift(z, n, ks);
   }
+  merge_sides(z, n, x);
+  for (int k = 0; k < n; k++)
+    for (int q = 0; q < 2; q++)
+      if (z[k].wm[q] > 0) second_strip(&pose, x, &z[k], q);
   double v[FE_MAXCONTACT][4], dR[FE_MAXCONTACT];
   for (int k = 0; k < n; k++) {   // each zone's own reduced patch and force-weighted positions
     Zone *q = &z[k];
