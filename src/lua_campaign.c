@@ -15,6 +15,7 @@
 #include "error.h"
 #include "interrupt.h"
 #include "lua_campaign.h"
+#include "lua_sim.h"
 #include "savefile.h"
 
 #define MAX_ARGS 64
@@ -45,15 +46,19 @@ static int l_pool_fork(lua_State *L) {
   char err[512];
   pid_t pid = fe_poolFork(luaL_checkstring(L, 1), err, sizeof(err));
   if (pid < 0) return luaL_error(L, "%s", err);
+  if (pid == 0) fe_luaSimsDisown();   // the worker finishes its own simulations, not the pool's
   lua_pushinteger(L, pid);
   return 1;
 }
 
-/* core.pool_exit(code): a forked worker ends as a worker program ends: the Lua state closed (its
-   objects finalised: files closed), the output flushed, without the pool's exit handlers */
+/* core.pool_exit(code): a forked worker ends without closing its Lua state: closing it would walk
+   the whole heap it shares copy-on-write with the pool and copy it page by page (about 4.5 ms a
+   case, twice the case's own start). What a program's end must not lose is done here: every open
+   simulation's recording finished, every C stream flushed; the memory and the descriptors go with
+   the process. The finalisers (__gc) of the case's own Lua objects do not run (--exec runs them). */
 static int l_pool_exit(lua_State *L) {
   int code = (int)luaL_checkinteger(L, 1);
-  lua_close(L);
+  fe_luaSimsFinish();
   fflush(NULL);
   _exit(code);
 }

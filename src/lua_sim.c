@@ -26,7 +26,7 @@
 
 #define SIM_MT "ferro.Sim"
 
-typedef struct {
+typedef struct SimHandle {
   void *model;            // the model's handle (kept alive as user value 1; fe_luaModeluse)
   const feModel *m;       // its model, shared, never changed
   feData d;               // the state, with the simulation's options in d.run
@@ -37,7 +37,32 @@ typedef struct {
   feSpeed ramp;           // a linear speed ramp of sim:ramp (x, v: ramp_x, ramp_v), d.run.speed while on
   double ramp_x[2], ramp_v[2];
   feDerail derail;        // the derailment criteria, d.run.derail when any is set
+  struct SimHandle *prev, *next;   // the open simulations (fe_luaSimsFinish)
 } SimHandle;
+
+static SimHandle *open_sims;      // the simulations not yet released, newest first
+
+static void link_open(SimHandle *h) {
+  h->prev = NULL;
+  h->next = open_sims;
+  if (open_sims) open_sims->prev = h;
+  open_sims = h;
+}
+
+static void unlink_open(SimHandle *h) {
+  if (h->prev) h->prev->next = h->next; else if (open_sims == h) open_sims = h->next;
+  if (h->next) h->next->prev = h->prev;
+  h->prev = h->next = NULL;
+}
+
+void fe_luaSimsDisown(void) { open_sims = NULL; }
+
+int fe_luaSimsFinish(void) {
+  int n = 0;
+  for (SimHandle *h = open_sims; h; h = h->next, n++) fe_recorderFinish(&h->rec, NULL, 0);
+  open_sims = NULL;
+  return n;
+}
 
 static SimHandle *check_sim(lua_State *L, int i) {
   SimHandle *h = luaL_checkudata(L, i, SIM_MT);
@@ -121,6 +146,7 @@ static int l_simulation(lua_State *L) {
   h->m = src;
   fe_luaModeluse(mh, 1);
   h->valid = 1;
+  link_open(h);
   return 1;
 }
 
@@ -129,6 +155,7 @@ static int l_simulation(lua_State *L) {
 static int sim_release(lua_State *L, SimHandle *h, char *err, size_t errlen) {
   int status = FE_OK;
   if (h->valid) {
+    unlink_open(h);
     status = fe_recorderFinish(&h->rec, err, errlen);
     fe_freeData(&h->d);
     fe_luaModeluse(h->model, -1);

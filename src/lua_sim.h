@@ -13,4 +13,10 @@ struct feData;
 struct feModel;
 struct feData *fe_luaSimState(lua_State *L, int i, const struct feModel **m);
 
+// a process about to end without closing its Lua state (a forked campaign worker): every open
+// simulation's recording finished (rows flushed, file closed); returns how many were open
+int fe_luaSimsFinish(void);
+// in a forked process: the simulations open so far are the parent's, not to be finished here
+void fe_luaSimsDisown(void);
+
 #endif

@@ -317,6 +317,7 @@ function C:run_local(pending, opts)
     local okv, v = pcall(require("ferro").load, self:model_file())
     self.preloaded = okv and v or nil
   end
+  if opts.fork then collectgarbage("collect") end
   local interrupted = false
   core.clear_interrupt()
   local ok, err = pcall(function()

@@ -369,6 +369,65 @@ function T.forked_workers_load_the_file_once(t)
   for i = 2, #e do t.equal(split(e[i])[4], split(r[i])[4], "--exec: case " .. (i - 1) .. " the same result") end
 end
 
+-- a forked worker ends without closing its Lua state, but what a case leaves open is not lost: its
+-- simulations' recordings are finished and its files flushed; a simulation the pool had open
+-- before forking is left to the pool
+function T.forked_worker_finalises_what_a_case_left_open(t)
+  local dir = fresh(t, "finalise")
+  local file = dir .. "/open.lua"
+  write(file, string.format([[
+local DIR = %q
+return ferro.campaign { name = "open", dir = DIR .. "/out", vary = { n = { 1, 2 } },
+  run = function(case)
+    local v = ferro.vehicle { name = "m", gravity = 0 }
+    local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+    v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 } })
+    local sim = ferro.simulation { vehicle = v, dt = 1e-4 }
+    sim:set { ["1.z"] = 0.01 }
+    sim:record { file = DIR .. "/rec" .. case.n .. ".csv", rate = 1000 }
+    sim:run { time = 0.5 }                                        -- never closed
+    local f = io.open(DIR .. "/text" .. case.n .. ".txt", "w")
+    f:write(string.rep("x", 100000))                               -- never closed either
+    return { n2 = case.n * case.n }
+  end }
+]], dir))
+  t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet"), 0, "both cases finished")
+  for n = 1, 2 do
+    local rec = rows(read_all(dir .. "/rec" .. n .. ".csv"))
+    t.check(#rec >= 501, string.format("case %d: the recording left open has all its rows (%d lines)", n, #rec))
+    t.equal(#(read_all(dir .. "/text" .. n .. ".txt") or ""), 100000, "case " .. n .. ": the file left open is whole")
+  end
+end
+
+function T.forked_workers_leave_the_pools_recording_alone(t)
+  local dir = fresh(t, "poolrec")
+  local file = dir .. "/pool.lua"
+  write(file, string.format([[
+local DIR = %q
+local v = ferro.vehicle { name = "m", gravity = 0 }
+local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 } })
+local sim = ferro.simulation { vehicle = v, dt = 1e-4 }
+sim:record { file = DIR .. "/pool.csv", rate = 1000 }
+sim:run { time = 0.2 }
+local c = ferro.campaign { name = "p", dir = DIR .. "/out", vary = { n = { 1, 2, 3 } },
+                           run = function(case) return { n2 = case.n * case.n } end }
+local s = c:run { fork = true, progress = false }
+assert(s.done == 3, "the three cases")
+sim:run { time = 0.2 }
+sim:close()
+]], dir))
+  t.equal(run(sh(FERRO) .. " " .. sh(file)), 0, "the script ran")
+  local rec = rows(read_all(dir .. "/pool.csv"))
+  local last, ok = -1, true
+  for i = 2, #rec do
+    local tt = tonumber(rec[i]:match("^[^,]+"))
+    if not tt or tt <= last then ok = false end
+    last = tt or last
+  end
+  t.check(ok and #rec >= 401 and #rec <= 403, string.format("the pool's recording is whole, once, in order (%d lines)", #rec))
+end
+
 function T.bad_input_is_named(t)
   local ok_run = function() return {} end
   t.check_error(function() ferro.campaign { name = "a b", vary = { x = { 1 } }, run = ok_run } end, "field 'name'")
