@@ -3,7 +3,8 @@
 -- against its power car alone (models/tgv_powercar.lua, 4 wheelsets), 1 km at 25 m/s (40 s) on a
 -- sinuous track with irregularities, dt = 2.5e-4 s, 50 Hz output, contact details of wheelset 1.1.1
 -- only; then the paper's figure 4: the time step raised until the train diverges in the first curve.
---   ./ferro scripts/table1.lua [time]      time: simulated seconds per run (default 40)
+--   ./ferro scripts/table1.lua [time] [rows]   time: simulated seconds per run (default 40);
+--   rows: the rows to run, e.g. 1 or 1,3 (default all)
 -- Rows need their contact model registered (require "ferro.contact".models): a row whose model or
 -- option this ferro lacks says so and is not run.
 local contact = require "ferro.contact"
@@ -100,9 +101,20 @@ print("ferro: processor seconds of each run on this machine (VOCO's figures besi
 print(string.format("%-22s %-22s %-22s %-22s %s", "< " .. T_RUN .. "\" real time:", "TGV Duplex, 10 cars", "TGV Duplex, power car",
                     "power car x 26/4", "train / (x 26/4)"))
 local track_plain, track_roll = sinuous(false), sinuous(true)
+local ONLY = nil
+if arg and arg[2] then
+  ONLY = {}
+  for w in arg[2]:gmatch("[^,%s]+") do
+    local n = math.tointeger(tonumber(w))
+    if not n or not ROWS[n] then error(string.format("table1.lua: rows must be numbers from 1 to %d, got '%s'", #ROWS, w), 0) end
+    ONLY[n] = true
+  end
+end
 for i, row in ipairs(ROWS) do
   local why
-  if not registered(row.model) then
+  if ONLY and not ONLY[i] then
+    why = "not asked for (rows " .. arg[2] .. ")"
+  elseif not registered(row.model) then
     why = string.format("contact model %q not registered in this ferro (models: %s)", row.model, table.concat(contact.models, ", "))
   end
   if why then
