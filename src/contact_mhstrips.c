@@ -24,6 +24,7 @@ typedef struct {          // one zone on its strips
   double S[2], D[2], wn[2];  // towards -u, +u: the saddle with a neighbour in overlap [m], the
                           // neighbour's distance along the surface [m], its table weight (0: none)
   double eps, B;          // reduction factor, lateral curvature of the ellipse
+  double Bmin;            // least secant lateral curvature of a side: FE_MHS_BFLOOR of the zone's own [1/m]
   double a1, b1, K1;      // its Hertz solution at unit approach
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
   double wm[2];           // weight of a second strip towards -u, +u (a merging neighbour; 0: none) [-]
@@ -120,7 +121,7 @@ static double half_width(const Zone *z, int q, double d) {
    T = P - eps d: from the vertex's parabola through the new strip (pen at ys), and once there is an
    earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
 static double side_curvature(const Zone *z, int q, double pen, double d) {
-  double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = 1e-3 * z->A;
+  double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = z->Bmin;
   Bv = mx(Bv, floor);
   if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
     double yp2 = z->yp[q] * z->yp[q], dy2 = y2 - yp2, f = (fabs(dy2) / y2 - 1e-3) / 9e-3;   // 1 % of y^2)
@@ -320,6 +321,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->A = 0.5 * q->cd / zk->r;
     q->v[1][0] = zk->delta, q->v[1][1] = zk->r, q->v[1][2] = zk->u_rail, q->v[1][3] = zk->s_wheel;
     q->B = mx(q->B, 1e-3 * q->A);
+    q->Bmin = mx(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
     q->Bs[0] = q->Bs[1] = q->B;
     q->cu[0] = q->cu[1] = q->cd;
     // where to put the secondary strips: the reduction factor of the zone's own curvatures by

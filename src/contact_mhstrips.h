@@ -9,6 +9,10 @@
 
 #define FE_MHS_PASSES 1    // passes of secondary strips (each: one strip either side of each zone)
 #define FE_MHS_HMAX 0.015  // largest half-width sampled either side of a main strip [m]
+#ifndef FE_MHS_BFLOOR      // least secant lateral curvature of a side, as a fraction of the zone's own
+#define FE_MHS_BFLOOR 0.05 // (k_wheel + k_rail at its main strip, the tables): a side strip as deep as
+#endif                     // the main one then widens the patch to 1 / sqrt(0.05) = 4.5 of its own Hertz
+                           // half-width, not to FE_MHS_HMAX
 
 typedef struct {          // one patch of the multi-Hertzian contact from strips
   double N;               // normal force [N] (its weight included)

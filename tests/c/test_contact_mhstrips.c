@@ -207,12 +207,17 @@ static void test_sweep_continuity(void) {
            1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
-    // every pose balances to 1e-5 Q0. NOT MET YET at 12 (yaw 0) and 18 (5 mrad) poses of 4001 (|y| = 6.29 to
-    // 6.53 mm, either way, where the flange zone takes over from the flange-root zone: the tables' zone is
+    // where the flange zone takes over from the flange-root zone (|y| = 6.2 to 6.6 mm) the tables' zone is
     // the vertical gap's minimum on the flange, but pressed in, the normal interpenetration peaks 3 mm
-    // away on the flange root; the strip towards it is deeper than the main strip, the half-width runs
-    // to its cap and the wheel load jumps by 30 kN within 10 um of approach, so the Newton stalls): a
-    // known failure (TAP TODO), not a skip
+    // away on the flange root: the strip towards it is as deep as the main strip. Its side's curvature
+    // is held to 5 % of the zone's own (FE_MHS_BFLOOR), the half-width to 4.5 times the zone's Hertzian
+    // one: a pose that does not balance stalls within 3 % of Q0 (before: the half-width ran to its 15 mm
+    // cap, the wheel load jumped by 30 kN within 10 um of approach, and 12 / 18 poses stalled 59 / 65 kN
+    // off, at |y| = 6.29 to 6.53 mm)
+    CHECK(worst_res <= 0.03 * Q0);
+    // every pose balances to 1e-5 Q0. NOT MET YET at 1 pose of 4001 at either yaw (y = -6.3 mm: the
+    // load still falls by a few hundred newtons per micrometre pressed where the flange-root zone is
+    // born, so the Newton stalls 0.4 / 1.4 kN off): a known failure (TAP TODO), not a skip
     char why[160];
     snprintf(why, sizeof why, "%d poses unbalanced, largest residual %.0f N: the flange zone taking over from the "
              "flange root stalls the Newton", unbalanced, worst_res);
