@@ -567,39 +567,69 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   return s->n;
 }
 
+/* -dN/dx of a solution with every penetration lowered by x, the lobes' references, reductions and
+   curvatures held: each strip's reduced penetration d falls by x, its half-length and peak pressure
+   go as sqrt(d), so that its load per unit width F(d) has dF/dd = (F + p dF/dp) / (2 d), p dF/dp the
+   integral of the pressure over the uncapped part of the strip (F / d, elastic). Exact for a
+   Hertzian gap (1.5 N / D: the sum of the strips' loads over their mean reduced penetration) */
+static double series_slope(const feStrips *s, const feStripsNormal *o) {
+  double S = 0, sigma = o->sigma;
+  for (int j = 0; j < s->n; j++) {
+    double d = o->d[j], p = o->p[j], a = o->a[j];
+    if (!(d > 0) || !(a > 0) || o->patch[j] < 0) continue;
+    double F = strip_load(p, a, sigma), pF = F;
+    if (sigma > 0 && p > sigma) {
+      double t = sqrt(1 - (sigma / p) * (sigma / p));
+      pF = 2 * a * p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
+    }
+    S += s->w[j] * (F + pF) / (2 * d);
+  }
+  return S;
+}
+
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). The
-  // first step from x = 0 by Newton on N(x) ~ N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest
-  // reduced penetration), then secant steps on ks x - N(x) through the last two full solutions,
-  // until ks x = N(x) to 1e-8 N: the result is the root, not the path to it (the unloaded solution
-  // at x = 0 may hold strips at a saddle that the loaded one does not, and a fixed number of
-  // passes would carry their birth into the result)
-  double x = 0, xp = 0, Np = 0;
+  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x), the
+  // root of the increasing f(x) = ks x - N(x), until ks x = N(x) to 1e-8 N: the result is the root,
+  // not the path to it (the unloaded solution at x = 0 may hold strips at a saddle that the loaded
+  // one does not, and a fixed number of passes would carry their birth into the result). Each step
+  // from the last full solution by Newton on N0 (1 - y / D)^m, a Hertz-like law with its own
+  // exponent: zero where the deepest strip (reduced penetration D) leaves, m = S D / N0 fitted to the
+  // slope S = -dN/dx with the lobes' reductions held (series_slope, exact for a Hertzian gap: m =
+  // 3/2), after the first solution scaled by the ratio of the last two solutions' secant to their
+  // held slopes (the reductions change with the level). Kept inside the bracket of the root the
+  // solutions found (a secant through its ends otherwise)
+  double x = 0, lo = 0, hi = HUGE_VAL, flo = 0, fhi = 0, xp = 0, Np = 0, Sp = 0;
   fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
   for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
-    double r = ks * x - N0, xn = x;
+    double r = ks * x - N0;
     if (pass && fabs(r) <= 1e-8 * N0) break;   // converged
-    if (pass > 1 && x != xp && N0 != Np) {     // secant: dN/dx from the last two solutions
-      double slope = (N0 - Np) / (x - xp);
-      xn = x - r / (ks - slope);
-    } else {                                   // Newton on Hertz's law from x
-      double y = 0;
-      for (int it = 0; it < 30; it++) {
-        double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
-        double dy = -f / df;
-        y += dy;
-        if (y > D) y = D;
-        if (fabs(dy) <= 1e-12 * D) break;
-      }
-      xn = x + y;
+    if (r < 0) { lo = x; flo = r; } else { hi = x; fhi = r; }
+    double S = series_slope(s, o), Se = S;
+    if (pass && x != xp && S + Sp > 0) {
+      double c = (Np - N0) / (x - xp) / (0.5 * (S + Sp));
+      if (c > 0.2 && c < 5) Se = c * S;
     }
+    double m = Se * D / N0;
+    if (!(m > 0.5 && m < 5)) m = 1.5;
+    double y = -r / (ks + m * N0 / D);   // from the linear step
+    if (!(y < D)) y = 0.5 * D;
     xp = x;
     Np = N0;
+    Sp = S;
+    for (int it = 0; it < 30; it++) {
+      double q = 1 - y / D, qm = pow(q, m - 1), f = ks * (x + y) - N0 * q * qm, df = ks + m * N0 * qm / D;
+      double dy = -f / df;
+      y += dy;
+      if (y > D) y = D;
+      if (fabs(dy) <= 1e-12 * D) break;
+    }
+    double xn = x + y;
+    if (!(xn > lo && xn < hi)) xn = hi < HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : x + y;
     x = xn;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   }
