@@ -146,6 +146,56 @@ static void test_plastic_limit(void) {
   CHECK(pl.patch_[0].area > 1.1 * el.patch_[0].area);
 }
 
+/* the serial spring: the solution is the root of ks x = N(x) (x the lowering of every penetration)
+   to 1e-8 of the load, whatever the path to it, on a Hertzian gap (against Hertz's law K (delta -
+   x)^1.5 with K from the unshifted strips), the same with a plastic limit, and on two lobes whose
+   reductions change with the level */
+static void series_root(const feStrips *s, const feHertzTable *t, double ks, double sigma, double *N, double *res) {
+  feStripsNormal o, q;
+  fe_stripsSolveSeries(s, ks, t, Es, sigma, &o);
+  *N = 0;
+  for (int k = 0; k < o.npatch; k++) *N += o.patch_[k].N;
+  double x = *N / ks, Nx = 0;   // ks x = N(x) at the solution's own x
+  fe_stripsSolve(s, x, t, Es, sigma, &q);
+  for (int k = 0; k < q.npatch; k++) Nx += q.patch_[k].N;
+  *res = fabs(ks * x - Nx) / *N;
+}
+
+static void test_series_root(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  double A = 1.087, B = 0.6, delta = 1e-4, N, res;
+  feStrips s;
+  feStripsNormal o;
+  hertz_strips(&s, 96, 1.02 * sqrt(delta / B), A, B, delta);
+  fe_stripsSolve(&s, 0, &t, Es, 0, &o);
+  double K = o.patch_[0].N / pow(delta, 1.5);
+  for (int i = 0; i < 3; i++) {
+    double ks = 1e8 * pow(10, i);   // soft to stiff against the contact's 1.5 N / delta
+    series_root(&s, &t, ks, 0, &N, &res);
+    double lo = 0, hi = delta;      // Hertz's law with the serial spring, by bisection
+    for (int it = 0; it < 80; it++) {
+      double mid = 0.5 * (lo + hi);
+      if (ks * mid < K * pow(delta - mid, 1.5)) lo = mid; else hi = mid;
+    }
+    printf("# serial %.0e N/m: N %.1f N, Hertz's law %.1f N, residual %.2e\n", ks, N, ks * lo, res);
+    CHECK(res < 3e-8);
+    NEAR_REL(N, ks * lo, 0.01);
+    series_root(&s, &t, ks, 400e6, &N, &res);
+    CHECK(res < 3e-8);
+  }
+  // two lobes of different depths and curvatures (a saddle between them)
+  feStrips g = s;
+  for (int j = 0; j < g.n; j++) {
+    double y = g.y[j], y1 = y + 4e-3, y2 = y - 5e-3;
+    g.pen[j] = fmax(6e-5 - 2.0 * y1 * y1, 4e-5 - 0.8 * y2 * y2);
+  }
+  series_root(&g, &t, 1e9, 0, &N, &res);
+  printf("# two lobes: N %.1f N, residual %.2e\n", N, res);
+  CHECK(N > 0);
+  CHECK(res < 3e-8);
+}
+
 /* tangential problem on the strips of a Hertzian patch: FASTSIM on the strips gives FASTSIM on
    the ellipse; small creepages give Kalker's linear theory, large ones full slip mu N */
 static void test_creep_on_strips(void) {
@@ -385,6 +435,7 @@ int main(void) {
   T_RUN(test_hertz_layout);
   T_RUN(test_merge_continuity);
   T_RUN(test_plastic_limit);
+  T_RUN(test_series_root);
   T_RUN(test_creep_on_strips);
   T_RUN(test_sweep_continuity);
   T_RUN(test_tread_birth_continuity);
