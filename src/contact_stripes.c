@@ -587,6 +587,29 @@ static double series_slope(const feStrips *s, const feStripsNormal *o) {
   return S;
 }
 
+/* a first lowering for the serial spring: Hertz's law K (P - x)^1.5 on the deepest strip's peak P,
+   its longitudinal curvature and the lateral one of the parabola through it and its neighbours, in
+   series with ks (0: no peak with neighbours, or no curvature) */
+static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar) {
+  int jp = -1;
+  for (int j = 0; j < s->n; j++)
+    if (jp < 0 || s->pen[j] > s->pen[jp]) jp = j;
+  if (jp < 1 || jp + 1 >= s->n || s->brk[jp] || s->brk[jp + 1] || !(s->pen[jp] > 0)) return 0;
+  double y0 = s->y[jp - 1], y1 = s->y[jp], y2 = s->y[jp + 1], P = s->pen[jp];
+  double s01 = (s->pen[jp] - s->pen[jp - 1]) / (y1 - y0), s12 = (s->pen[jp + 1] - s->pen[jp]) / (y2 - y1);
+  double B = -(s12 - s01) / (y2 - y0);   // pen ~ P - B (y - yc)^2
+  feHertz h;
+  if (!(B > 0) || fe_hertzApproachTab(t, s->A[jp], B, Estar, P, &h) != FE_HERTZ_OK || !(h.N > 0)) return 0;
+  double x = 0;
+  for (int it = 0; it < 30; it++) {
+    double q = 1 - x / P, f = ks * x - h.N * q * sqrt(q), df = ks + 1.5 * h.N * sqrt(q) / P, dx = -f / df;
+    x += dx;
+    if (x > P) x = P;
+    if (fabs(dx) <= 1e-12 * P) break;
+  }
+  return x > 0 && x < P ? x : 0;
+}
+
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
   // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x), the
@@ -598,16 +621,25 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   // slope S = -dN/dx with the lobes' reductions held (series_slope, exact for a Hertzian gap: m =
   // 3/2), after the first solution scaled by the ratio of the last two solutions' secant to their
   // held slopes (the reductions change with the level). Kept inside the bracket of the root the
-  // solutions found (a secant through its ends otherwise)
-  double x = 0, lo = 0, hi = HUGE_VAL, flo = 0, fhi = 0, xp = 0, Np = 0, Sp = 0;
-  fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
+  // solutions found (a secant through its ends otherwise). The first solution at Hertz's serial
+  // root on the deepest strip (series_start), from x = 0 where that leaves no contact
+  double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
+  fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
+    if ((!(N0 > 0) || !(D > 0)) && x > 0) {   // the start beyond the overlap: from x = 0
+      hi = x;
+      fhi = ks * x;
+      x = 0;
+      pass--;
+      fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
+      continue;
+    }
     if (!(N0 > 0) || !(D > 0)) return o->npatch;
     double r = ks * x - N0;
-    if (pass && fabs(r) <= 1e-8 * N0) break;   // converged
+    if ((pass || x > 0) && fabs(r) <= 1e-8 * N0) break;   // converged
     if (r < 0) { lo = x; flo = r; } else { hi = x; fhi = r; }
     double S = series_slope(s, o), Se = S;
     if (pass && x != xp && S + Sp > 0) {
@@ -629,7 +661,8 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
       if (fabs(dy) <= 1e-12 * D) break;
     }
     double xn = x + y;
-    if (!(xn > lo && xn < hi)) xn = hi < HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : x + y;
+    if (!(xn > lo && xn < hi))
+      xn = hi == HUGE_VAL ? x + y : flo > -HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
     x = xn;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   }
