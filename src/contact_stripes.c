@@ -567,39 +567,102 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   return s->n;
 }
 
+/* -dN/dx of a solution with every penetration lowered by x, the lobes' references, reductions and
+   curvatures held: each strip's reduced penetration d falls by x, its half-length and peak pressure
+   go as sqrt(d), so that its load per unit width F(d) has dF/dd = (F + p dF/dp) / (2 d), p dF/dp the
+   integral of the pressure over the uncapped part of the strip (F / d, elastic). Exact for a
+   Hertzian gap (1.5 N / D: the sum of the strips' loads over their mean reduced penetration) */
+static double series_slope(const feStrips *s, const feStripsNormal *o) {
+  double S = 0, sigma = o->sigma;
+  for (int j = 0; j < s->n; j++) {
+    double d = o->d[j], p = o->p[j], a = o->a[j];
+    if (!(d > 0) || !(a > 0) || o->patch[j] < 0) continue;
+    double F = strip_load(p, a, sigma), pF = F;
+    if (sigma > 0 && p > sigma) {
+      double t = sqrt(1 - (sigma / p) * (sigma / p));
+      pF = 2 * a * p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
+    }
+    S += s->w[j] * (F + pF) / (2 * d);
+  }
+  return S;
+}
+
+/* a first lowering for the serial spring: Hertz's law K (P - x)^1.5 on the deepest strip's peak P,
+   its longitudinal curvature and the lateral one of the parabola through it and its neighbours, in
+   series with ks (0: no peak with neighbours, or no curvature) */
+static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar) {
+  int jp = -1;
+  for (int j = 0; j < s->n; j++)
+    if (jp < 0 || s->pen[j] > s->pen[jp]) jp = j;
+  if (jp < 1 || jp + 1 >= s->n || s->brk[jp] || s->brk[jp + 1] || !(s->pen[jp] > 0)) return 0;
+  double y0 = s->y[jp - 1], y1 = s->y[jp], y2 = s->y[jp + 1], P = s->pen[jp];
+  double s01 = (s->pen[jp] - s->pen[jp - 1]) / (y1 - y0), s12 = (s->pen[jp + 1] - s->pen[jp]) / (y2 - y1);
+  double B = -(s12 - s01) / (y2 - y0);   // pen ~ P - B (y - yc)^2
+  feHertz h;
+  if (!(B > 0) || fe_hertzApproachTab(t, s->A[jp], B, Estar, P, &h) != FE_HERTZ_OK || !(h.N > 0)) return 0;
+  double x = 0;
+  for (int it = 0; it < 30; it++) {
+    double q = 1 - x / P, f = ks * x - h.N * q * sqrt(q), df = ks + 1.5 * h.N * sqrt(q) / P, dx = -f / df;
+    x += dx;
+    if (x > P) x = P;
+    if (fabs(dx) <= 1e-12 * P) break;
+  }
+  return x > 0 && x < P ? x : 0;
+}
+
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
-  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x). The
-  // first step from x = 0 by Newton on N(x) ~ N0 (1 - x / D)^(3/2) (Hertz's law, D the deepest
-  // reduced penetration), then secant steps on ks x - N(x) through the last two full solutions,
-  // until ks x = N(x) to 1e-8 N: the result is the root, not the path to it (the unloaded solution
-  // at x = 0 may hold strips at a saddle that the loaded one does not, and a fixed number of
-  // passes would carry their birth into the result)
-  double x = 0, xp = 0, Np = 0;
-  fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
+  // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x), the
+  // root of the increasing f(x) = ks x - N(x), until ks x = N(x) to 1e-8 N: the result is the root,
+  // not the path to it (the unloaded solution at x = 0 may hold strips at a saddle that the loaded
+  // one does not, and a fixed number of passes would carry their birth into the result). Each step
+  // from the last full solution by Newton on N0 (1 - y / D)^m, a Hertz-like law with its own
+  // exponent: zero where the deepest strip (reduced penetration D) leaves, m = S D / N0 fitted to the
+  // slope S = -dN/dx with the lobes' reductions held (series_slope, exact for a Hertzian gap: m =
+  // 3/2), after the first solution scaled by the ratio of the last two solutions' secant to their
+  // held slopes (the reductions change with the level). Kept inside the bracket of the root the
+  // solutions found (a secant through its ends otherwise). The first solution at Hertz's serial
+  // root on the deepest strip (series_start), from x = 0 where that leaves no contact
+  double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
+  fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   for (int pass = 0; pass < 12; pass++) {
     double N0 = 0, D = 0;
     for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
     for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
-    if (!(N0 > 0) || !(D > 0)) return o->npatch;
-    double r = ks * x - N0, xn = x;
-    if (pass && fabs(r) <= 1e-8 * N0) break;   // converged
-    if (pass > 1 && x != xp && N0 != Np) {     // secant: dN/dx from the last two solutions
-      double slope = (N0 - Np) / (x - xp);
-      xn = x - r / (ks - slope);
-    } else {                                   // Newton on Hertz's law from x
-      double y = 0;
-      for (int it = 0; it < 30; it++) {
-        double q = 1 - y / D, f = ks * (x + y) - N0 * q * sqrt(q), df = ks + 1.5 * N0 * sqrt(q) / D;
-        double dy = -f / df;
-        y += dy;
-        if (y > D) y = D;
-        if (fabs(dy) <= 1e-12 * D) break;
-      }
-      xn = x + y;
+    if ((!(N0 > 0) || !(D > 0)) && x > 0) {   // the start beyond the overlap: from x = 0
+      hi = x;
+      fhi = ks * x;
+      x = 0;
+      pass--;
+      fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
+      continue;
     }
+    if (!(N0 > 0) || !(D > 0)) return o->npatch;
+    double r = ks * x - N0;
+    if ((pass || x > 0) && fabs(r) <= 1e-8 * N0) break;   // converged
+    if (r < 0) { lo = x; flo = r; } else { hi = x; fhi = r; }
+    double S = series_slope(s, o), Se = S;
+    if (pass && x != xp && S + Sp > 0) {
+      double c = (Np - N0) / (x - xp) / (0.5 * (S + Sp));
+      if (c > 0.2 && c < 5) Se = c * S;
+    }
+    double m = Se * D / N0;
+    if (!(m > 0.5 && m < 5)) m = 1.5;
+    double y = -r / (ks + m * N0 / D);   // from the linear step
+    if (!(y < D)) y = 0.5 * D;
     xp = x;
     Np = N0;
+    Sp = S;
+    for (int it = 0; it < 30; it++) {
+      double q = 1 - y / D, qm = pow(q, m - 1), f = ks * (x + y) - N0 * q * qm, df = ks + m * N0 * qm / D;
+      double dy = -f / df;
+      y += dy;
+      if (y > D) y = D;
+      if (fabs(dy) <= 1e-12 * D) break;
+    }
+    double xn = x + y;
+    if (!(xn > lo && xn < hi))
+      xn = hi == HUGE_VAL ? x + y : flo > -HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
     x = xn;
     fe_stripsSolve(s, x, t, Estar, sigma_max, o);
   }
