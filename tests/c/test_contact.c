@@ -8,86 +8,8 @@
 #include "contact.h"
 #include "error.h"
 #include "t.h"
+#include "wheelset_sweep.h"
 
-static char err[FE_ERRLEN];
-static const double Q0 = 54.6e3;      /* static wheel load of the Manchester vehicle 1 [N] */
-
-typedef struct {
-  feProfile wheel, rail;
-  feWheelRail geo;
-  const feWheelRail *geop;
-  feContact c;
-} Pair;
-
-static int pair_build(Pair *p) {
-  memset(p, 0, sizeof(*p));
-  if (fe_profileS1002(&p->wheel, err, sizeof err) || fe_profileUic60(&p->rail, 1.0 / 40, err, sizeof err)) return -1;
-  feWheelRailSpec s = { .wheel = { &p->wheel, &p->wheel }, .rail = { &p->rail, &p->rail }, .dy_max = 0.020 };
-  if (fe_wheelrailBuild(&p->geo, &s, err, sizeof err)) return -1;
-  p->geop = &p->geo;
-  fe_contactDefaults(&p->c);
-  p->c.nwheelset = 1;
-  p->c.geo = &p->geop;
-  fe_contactPrepare(&p->c);
-  return 0;
-}
-
-static void pair_free(Pair *p) {
-  fe_wheelrailFree(&p->geo);
-  fe_profileFree(&p->wheel);
-  fe_profileFree(&p->rail);
-}
-
-static void wheels(const Pair *p, const double q[6], feWheelResult r[2]) {
-  static const double v[6] = { 0 };
-  feWheelsetKin k = { .q = q, .v = v, .V = 30, .r0 = 0.46, .c_limit = 1e30 };
-  fe_contactWheel(&p->c, 0, FE_LEFT, &k, &r[0]);
-  fe_contactWheel(&p->c, 0, FE_RIGHT, &k, &r[1]);
-}
-
-static double residual(const feWheelResult r[2]) {
-  return fmax(fabs(r[0].out[FE_W_Q] - Q0), fabs(r[1].out[FE_W_Q] - Q0));
-}
-
-/* both wheel loads Q0 at lateral position q[1] and yaw q[5]: Newton on (z, phi) from the previous
-   pose, with a finite-difference Jacobian, bounded steps and step halving where the residual grows
-   (the Jacobian has kinks where zones come and go) */
-static int balance(const Pair *p, double q[6], feWheelResult r[2]) {
-  wheels(p, q, r);
-  for (int it = 0; it < 60; it++) {
-    double f0 = r[0].out[FE_W_Q] - Q0, f1 = r[1].out[FE_W_Q] - Q0;
-    if (fabs(f0) < 1e-5 * Q0 && fabs(f1) < 1e-5 * Q0) return it;   /* 0.5 N */
-    if (r[0].out[FE_W_Q] <= 0 || r[1].out[FE_W_Q] <= 0) {     /* a wheel in the air: come down */
-      q[2] -= 1e-5;
-      q[3] += (r[0].out[FE_W_Q] <= 0 ? 1 : -1) * 1e-5;
-      wheels(p, q, r);
-      continue;
-    }
-    double h = 1e-8, J[2][2];
-    feWheelResult d[2];
-    q[2] += h; wheels(p, q, d); q[2] -= h;
-    J[0][0] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
-    J[1][0] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
-    q[3] += h; wheels(p, q, d); q[3] -= h;
-    J[0][1] = (d[0].out[FE_W_Q] - Q0 - f0) / h;
-    J[1][1] = (d[1].out[FE_W_Q] - Q0 - f1) / h;
-    double det = J[0][0] * J[1][1] - J[0][1] * J[1][0];
-    if (!(fabs(det) > 0)) return -1;
-    double dz = -(J[1][1] * f0 - J[0][1] * f1) / det, dp = -(-J[1][0] * f0 + J[0][0] * f1) / det;
-    double scale = fmax(1, fmax(fabs(dz), fabs(dp)) / 2e-5), res = residual(r);
-    for (int half = 0; half < 12; half++, scale *= 2) {
-      double z = q[2], ph = q[3];
-      q[2] += dz / scale;
-      q[3] += dp / scale;
-      wheels(p, q, d);
-      if (residual(d) < res || half == 11) break;
-      q[2] = z;
-      q[3] = ph;
-    }
-    memcpy(r, d, 2 * sizeof(feWheelResult));
-  }
-  return -1;
-}
 
 /* the largest change of one zone's normal force between two neighbouring poses: zones paired by
    their rail position (nearest within 1 mm), a zone without a partner counted with all its force */
@@ -141,7 +63,7 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
    0.5 % of the static load: no force may jump by more than that */
 static void sweep_under_load_is_continuous(void) {
   Pair p;
-  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  if (!CHECK(pair_build(&p, -1, -1, 0) == 0)) { printf("# %s\n", err); return; }
   const double tol = 0.005 * Q0;
   for (int k = 0; k < 2; k++) {
     double yaw = k ? 5e-3 : 0, worst = 0, worst_jump = 0, at = 0, at_jump = 0;
@@ -182,7 +104,7 @@ static void sweep_under_load_is_continuous(void) {
    away fast it carries nothing, never a pull */
 static void normal_damping_is_bounded_by_the_elastic_force(void) {
   Pair p;
-  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  if (!CHECK(pair_build(&p, -1, -1, 0) == 0)) { printf("# %s\n", err); return; }
   feRigid rg;
   fe_wheelrailRigidSolve(&p.geo, 0, &rg);
   double q[6] = { 0, 0, rg.z - 2e-6, rg.phi, 0, 0 };
@@ -222,7 +144,7 @@ static double series_bisect(double K, double ks, double dn) {
    paths beyond it) against a bisection of the same equation */
 static void serial_spring_split_to_round_off(void) {
   Pair p;
-  if (!CHECK(pair_build(&p) == 0)) { printf("# %s\n", err); return; }
+  if (!CHECK(pair_build(&p, -1, -1, 0) == 0)) { printf("# %s\n", err); return; }
   static const double still[6] = { 0 };
   double worst = 0;
   int patches = 0;
