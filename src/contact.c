@@ -321,21 +321,35 @@ static void finish_outputs(int side, feWheelResult *r) {
   r->out[FE_W_YQ] = r->force[2] > 0 ? r->out[FE_W_Y] / r->force[2] : 0;
 }
 
+/* the geometry of wheelset w in place at abscissa s (the rail profiles changed so far) and, inside a
+   rail change, the next one with its weight t in (0, 1) (*next NULL outside the changes) */
+static const feWheelRail *rail_change_at(const feContact *c, int w, double s, const feWheelRail **next, double *t) {
+  const feWheelRail *g = c->geo[w];
+  *next = NULL;
+  *t = 0;
+  for (int i = 0; i < c->nchange; i++) {
+    const feWheelRail *gi = c->change_geo[i * c->nwheelset + w];
+    if (s >= c->change_s1[i]) { g = gi; continue; }
+    if (s > c->change_s0[i]) { *next = gi; *t = (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]); }
+    break;
+  }
+  return g;
+}
+
 /* the zones of wheel `side` of wheelset w at abscissa s: from the geometry of the rail profile in
    place there, or blended between the two profiles of a rail change (the tables' own rule: zones
    paired by their position on the rail and interpolated, a zone of one profile only faded with that
    profile's weight, so forces change gradually) */
 static int wheel_zones(const feContact *c, int w, int side, double s, double dy, double dphi, double dz,
                        feZone *zone) {
-  const feWheelRail *g = c->geo[w];
-  for (int i = 0; i < c->nchange; i++) {
-    const feWheelRail *next = c->change_geo[i * c->nwheelset + w];
-    if (s >= c->change_s1[i]) { g = next; continue; }
-    if (s <= c->change_s0[i]) break;
+  const feWheelRail *next;
+  double t;
+  const feWheelRail *g = rail_change_at(c, w, s, &next, &t);
+  if (next) {
     feZone a[FE_MAXBLEND], b[FE_MAXBLEND], all[FE_MAXBLEND];
     int na = fe_wheelrailZonesAll(g, side, dy, dphi, a);
     int nb = fe_wheelrailZonesAll(next, side, dy, dphi, b);
-    int n = fe_wheelrailBlend(a, na, b, nb, (s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]), all);
+    int n = fe_wheelrailBlend(a, na, b, nb, t, all);
     return fe_wheelrailInContact(all, n, dz, zone, FE_MAXCONTACT);
   }
   return fe_wheelrailZones(g, side, dy, dphi, dz, zone, FE_MAXCONTACT);
@@ -369,10 +383,10 @@ static void multihertz_wheel(const feContact *c, int w, int side, const feWheels
 /* the geometry of wheelset w at abscissa s: the rail profile in place, the next one from the middle
    of a rail change on (the strips read the profiles directly, without tables) */
 static const feWheelRail *geometry_at(const feContact *c, int w, double s) {
-  const feWheelRail *g = c->geo[w];
-  for (int i = 0; i < c->nchange; i++)
-    if (s >= 0.5 * (c->change_s0[i] + c->change_s1[i])) g = c->change_geo[i * c->nwheelset + w];
-  return g;
+  const feWheelRail *next;
+  double t;
+  const feWheelRail *g = rail_change_at(c, w, s, &next, &t);
+  return next && t >= 0.5 ? next : g;
 }
 
 /* semi-Hertzian: strips across the interpenetration (contact_stripes.c), one patch per run of
@@ -433,14 +447,9 @@ static int mhstrips_patches(const feContact *c, const feWheelRail *g, int side, 
 static void mhstrips_wheel(const feContact *c, int w, int side, const feWheelsetKin *k, feWheelResult *r,
                            Stiffness *st) {
   feMhsPatch mp[FE_MAXCONTACT];
-  const feWheelRail *g = c->geo[w], *next = NULL;
-  double t = 0;
-  for (int i = 0; i < c->nchange; i++) {
-    const feWheelRail *gi = c->change_geo[i * c->nwheelset + w];
-    if (k->s >= c->change_s1[i]) { g = gi; continue; }
-    if (k->s > c->change_s0[i]) { next = gi; t = (k->s - c->change_s0[i]) / (c->change_s1[i] - c->change_s0[i]); }
-    break;
-  }
+  const feWheelRail *next;
+  double t;
+  const feWheelRail *g = rail_change_at(c, w, k->s, &next, &t);
   int np = mhstrips_patches(c, g, side, k, 1 - t, mp, 0);
   if (next) np = mhstrips_patches(c, next, side, k, t, mp, np);
   double sg = side ? -1 : 1;
