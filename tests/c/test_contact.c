@@ -40,21 +40,6 @@ static double step_change(const feWheelResult r[2], const feWheelResult prev[2])
   return worst;
 }
 
-/* the largest jump of the forces on the straight path from pose qa (forces ra) to pose qb (rb): the
-   path is halved wherever a force changes by more than tol, down to 2^-depth of it; a continuous
-   force function shrinks with the path (0 returned), a jump stays whole (its size returned) */
-static double path_jump(const Pair *p, const double qa[6], const feWheelResult ra[2], const double qb[6],
-                        const feWheelResult rb[2], double tol, int depth) {
-  double d = step_change(ra, rb);
-  if (d <= tol) return 0;
-  if (depth == 0) return d;
-  double qm[6];
-  feWheelResult rm[2];
-  for (int j = 0; j < 6; j++) qm[j] = 0.5 * (qa[j] + qb[j]);
-  wheels(p, qm, rm);
-  return fmax(path_jump(p, qa, ra, qm, rm, tol, depth - 1), path_jump(p, qm, rm, qb, rb, tol, depth - 1));
-}
-
 /* y = -10..10 mm in 1 um steps at yaw 0 and 5 mrad, the wheelset held at each y with both wheels at
    Q0: the poses a vehicle goes through. Where a zone comes into or leaves the contact the load moves
    between zones at several hundred newtons per micrometre (a flange zone gains load tan(delta)

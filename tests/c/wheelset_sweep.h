@@ -1,7 +1,7 @@
 /* The quasi-static sweep of the contact tests (test_contact.c, test_contact_stripes.c,
    test_contact_mhstrips.c): a wheelset of S1002 wheels on 60E1 1:40 rails held at the wheel load Q0
-   by a Newton on (z, phi); with SWEEP_FORCE_JUMPS defined, the largest jump of the forces between
-   two poses, followed down. */
+   by a Newton on (z, phi), and the largest jump of the forces between two poses, followed down (the
+   change measured by step_change: with SWEEP_FORCE_JUMPS defined, that of the wheels' forces). */
 #ifndef FERRO_TEST_WHEELSET_SWEEP_H
 #define FERRO_TEST_WHEELSET_SWEEP_H
 
@@ -107,6 +107,12 @@ static double step_change(const feWheelResult r[2], const feWheelResult prev[2])
   return worst;
 }
 
+#endif   /* SWEEP_FORCE_JUMPS */
+
+/* the change of the forces between two results that path_jump follows: the one above, or the
+   includer's own (test_contact.c: a wheel's N or one zone's) */
+static double step_change(const feWheelResult r[2], const feWheelResult prev[2]);
+
 /* the largest jump of the forces on the straight path from qa to qb, halved where they change by
    more than tol: 0 for continuous forces, the jump's size otherwise */
 static double path_jump(const Pair *p, const double qa[6], const feWheelResult ra[2], const double qb[6],
@@ -121,6 +127,5 @@ static double path_jump(const Pair *p, const double qa[6], const feWheelResult r
   return fmax(path_jump(p, qa, ra, qm, rm, tol, depth - 1), path_jump(p, qm, rm, qb, rb, tol, depth - 1));
 }
 
-#endif   /* SWEEP_FORCE_JUMPS */
 
 #endif
