@@ -5,6 +5,7 @@
    index, a bad argument to a library function, a C-stack or memory error) aborts like a crash.
    libFuzzer sees the C code's coverage only; a line hook adds the Lua code's as extra counters
    (pairs of consecutive lines, hashed, as AFL counts edges). */
+#define _GNU_SOURCE /* memmem */
 #include <lauxlib.h>
 #include <lua.h>
 #include <lualib.h>
@@ -56,12 +57,13 @@ int LLVMFuzzerInitialize(int *argc, char ***argv) {
   return 0;
 }
 
-/* a refusal must come from ferro's own checks, with the file named; these are Lua's own errors */
-static int bare_lua_error(const char *msg) {
+/* a refusal must come from ferro's own checks, with the file named; these are Lua's own errors. A
+   marker the input itself holds proves nothing: ferro's messages quote the file's names and values. */
+static int bare_lua_error(const char *msg, const uint8_t *data, size_t size) {
   static const char *const bare[] = { "attempt to ", "bad argument", "table index is", "stack overflow",
                                       "not enough memory", "C stack", "number has no integer", NULL };
   for (int i = 0; bare[i]; i++)
-    if (strstr(msg, bare[i])) return 1;
+    if (strstr(msg, bare[i]) && !memmem(data, size, bare[i], strlen(bare[i]))) return 1;
   return 0;
 }
 
@@ -79,7 +81,7 @@ int LLVMFuzzerTestOneInput(const uint8_t *data, size_t size) {
     abort();
   }
   const char *what = lua_tostring(L, -2), *msg = lua_tostring(L, -1);
-  if (strcmp(what, "loaded") != 0 && (bare_lua_error(msg) || !strstr(msg, path))) {
+  if (strcmp(what, "loaded") != 0 && (bare_lua_error(msg, data, size) || !strstr(msg, path))) {
     fprintf(stderr, "%s with an unchecked error: %s\n", what, msg);
     abort();
   }
