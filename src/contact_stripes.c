@@ -370,6 +370,10 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
   return o->npatch;
 }
 
+#ifndef FE_STRIPS_HELD_TOL
+#define FE_STRIPS_HELD_TOL 1e-5   // residual of the serial spring below which the last step is held
+#endif
+
 /* ---------------------------------------------------------------- strips from the profiles */
 
 typedef struct {              // the pose of a wheel over its rail, for the gaps across the strips
@@ -610,6 +614,51 @@ static double series_start(const feStrips *s, const feHertzTable *t, double ks, 
   return x > 0 && x < P ? x : 0;
 }
 
+/* the load of the solution o with every reduced penetration lowered by y, the lobes' references,
+   reductions and curvatures held (each strip's half-length and peak pressure as sqrt(d)); *dN its
+   derivative in y; with `apply`, o becomes that solution (its patches' sums again) */
+static double held_load(const feStrips *s, feStripsNormal *o, double y, double *dN, int apply) {
+  double N = 0, S = 0, sigma = o->sigma;
+  for (int j = 0; j < s->n; j++) {
+    double d = o->d[j], a = o->a[j], p = o->p[j];
+    if (!(d > 0) || !(a > 0) || o->patch[j] < 0) continue;
+    double q = (d - y) / d, sq = q > 0 ? sqrt(q) : 0, F = strip_load(p * sq, a * sq, sigma);
+    N += s->w[j] * F;
+    if (q > 0) {
+      double pF = F;
+      if (sigma > 0 && p * sq > sigma) {
+        double u = sigma / (p * sq), t = sqrt(1 - u * u);
+        pF = 2 * a * sq * p * sq * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
+      }
+      S += s->w[j] * (F + pF) / (2 * (d - y));
+    }
+    if (apply) {
+      o->d[j] = d - y;
+      o->a[j] = a * sq;
+      o->p[j] = p * sq;
+    }
+  }
+  if (apply)
+    for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], sigma);
+  *dN = S;
+  return N;
+}
+
+/* the last step of the serial spring without a new solution: the load N_t = ks (x + y) on the
+   linear model N0 - Se y (Se the held slope S scaled by the secant's ratio), reached by lowering the
+   strips of the solution held by (N0 - N_t) / S (exact for elastic strips, whose held load is
+   linear in the lowering while none leaves); 0 (nothing changed) where a strip would leave its
+   patch, whose sums would then need the full solution */
+static int held_step(const feStrips *s, double ks, double x, double N0, double S, double Se, feStripsNormal *o) {
+  if (!(S > 0)) return 0;
+  double y = (N0 - ks * x) / (ks + Se), yh = (N0 - ks * (x + y)) / S;
+  for (int j = 0; j < s->n; j++)
+    if (o->d[j] > 0 && o->a[j] > 0 && o->patch[j] >= 0 && !(o->d[j] - yh > 0)) return 0;
+  double dN;
+  held_load(s, o, yh, &dN, 1);
+  return 1;
+}
+
 int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, double Estar, double sigma_max,
                          feStripsNormal *o) {
   // one serial spring for the wheel's strips: every penetration lowered by x with ks x = N(x), the
@@ -646,6 +695,9 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
       double c = (Np - N0) / (x - xp) / (0.5 * (S + Sp));
       if (c > 0.2 && c < 5) Se = c * S;
     }
+    // close to the root the last step is taken on the held solution: its error is the secant's
+    // (the second order of a step below 1e-5 of the load), far below the 1e-8 asked
+    if (pass && fabs(r) <= FE_STRIPS_HELD_TOL * N0 && held_step(s, ks, x, N0, S, Se, o)) break;
     double m = Se * D / N0;
     if (!(m > 0.5 && m < 5)) m = 1.5;
     double y = -r / (ks + m * N0 / D);   // from the linear step
