@@ -312,21 +312,36 @@ static void strip_normal(const feStrips *s, const double *pen, const Lobe *l, co
   o->p[j] = C * sqrt((s->A[j] + B) * d);
 }
 
-int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
-                   feStripsNormal *o) {
-  double sh[FE_STRIPS_MAX];
-  for (int j = 0; j < s->n; j++) sh[j] = shift;
-  return fe_stripsSolveShift(s, sh, t, Estar, sigma_max, o);
+/* what a solution's loaded strips sum to without the patches' other sums (the serial spring's
+   intermediate solutions): the load N, the held slope -dN/dx (strip_slope's) and the deepest reduced
+   penetration D */
+typedef struct { double N, S, D; } LoadSums;
+
+/* a strip's share of -dN/dx of a solution with every penetration lowered by x, the lobes'
+   references, reductions and curvatures held (summed over the loaded strips: the held slope S of
+   the serial spring): each strip's reduced penetration d falls by x, its half-length and peak
+   pressure go as sqrt(d), so that its load per unit width F(d) has dF/dd = (F + p dF/dp) / (2 d),
+   p dF/dp the integral of the pressure over the uncapped part of the strip (F / d, elastic). Exact
+   for a Hertzian gap (1.5 N / D: the sum of the strips' loads over their mean reduced penetration) */
+static double strip_slope(double p, double a, double d, double sigma, double F) {
+  double pF = F;
+  if (sigma > 0 && p > sigma) {
+    double t = sqrt(1 - (sigma / p) * (sigma / p));
+    pF = 2 * a * p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
+  }
+  return (F + pF) / (2 * d);
 }
 
-int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTable *t, double Estar,
-                        double sigma_max, feStripsNormal *o) {
+/* the normal problem with every penetration lowered by shift + (shift_j or 0); full: every patch's
+   sums (patch_sums), else only their loads and *ls */
+static int solve_shift(const feStrips *s, double shift, const double *shift_j, const feHertzTable *t, double Estar,
+                       double sigma_max, feStripsNormal *o, int full, LoadSums *ls) {
   double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
   Lobe lb[FE_STRIPS_NLOBE];
   o->npatch = 0;
   o->sigma = sigma_max > 0 ? sigma_max : 0;
   for (int j = 0; j < s->n; j++) {
-    pen[j] = s->pen[j] - shift[j];
+    pen[j] = s->pen[j] - shift - (shift_j ? shift_j[j] : 0);
     o->d[j] = o->a[j] = o->p[j] = 0;
     o->patch[j] = -1;
   }
@@ -359,7 +374,15 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     if (o->npatch < FE_STRIPS_NPATCH) {
       feStripPatch *p = &o->patch_[o->npatch++];
       *p = (feStripPatch){ .j0 = j, .j1 = j1 };
-      patch_sums(s, o, p, sigma_max);
+      if (full) patch_sums(s, o, p, sigma_max);
+      else
+        for (int q = j; q < j1; q++) {
+          double F = strip_load(o->p[q], o->a[q], o->sigma);
+          o->patch[q] = (int)(p - o->patch_);
+          p->N += F * s->w[q];
+          ls->S += s->w[q] * strip_slope(o->p[q], o->a[q], o->d[q], o->sigma, F);
+          ls->D = o->d[q] > ls->D ? o->d[q] : ls->D;
+        }
       double e = 0;
       for (int l = 0; l < nl; l++)
         if (lb[l].j >= j && lb[l].j < j1 && lb[l].eps > e) e = lb[l].eps;
@@ -367,7 +390,19 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
     }
     j = j1;
   }
+  if (!full)
+    for (int k = 0; k < o->npatch; k++) ls->N += o->patch_[k].N;
   return o->npatch;
+}
+
+int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
+                   feStripsNormal *o) {
+  return solve_shift(s, shift, NULL, t, Estar, sigma_max, o, 1, NULL);
+}
+
+int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTable *t, double Estar,
+                        double sigma_max, feStripsNormal *o) {
+  return solve_shift(s, 0, shift, t, Estar, sigma_max, o, 1, NULL);
 }
 
 #ifndef FE_STRIPS_HELD_TOL
@@ -571,26 +606,6 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   return s->n;
 }
 
-/* -dN/dx of a solution with every penetration lowered by x, the lobes' references, reductions and
-   curvatures held: each strip's reduced penetration d falls by x, its half-length and peak pressure
-   go as sqrt(d), so that its load per unit width F(d) has dF/dd = (F + p dF/dp) / (2 d), p dF/dp the
-   integral of the pressure over the uncapped part of the strip (F / d, elastic). Exact for a
-   Hertzian gap (1.5 N / D: the sum of the strips' loads over their mean reduced penetration) */
-static double series_slope(const feStrips *s, const feStripsNormal *o) {
-  double S = 0, sigma = o->sigma;
-  for (int j = 0; j < s->n; j++) {
-    double d = o->d[j], p = o->p[j], a = o->a[j];
-    if (!(d > 0) || !(a > 0) || o->patch[j] < 0) continue;
-    double F = strip_load(p, a, sigma), pF = F;
-    if (sigma > 0 && p > sigma) {
-      double t = sqrt(1 - (sigma / p) * (sigma / p));
-      pF = 2 * a * p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
-    }
-    S += s->w[j] * (F + pF) / (2 * d);
-  }
-  return S;
-}
-
 /* a first lowering for the serial spring: Hertz's law K (P - x)^1.5 on the deepest strip's peak P,
    its longitudinal curvature and the lateral one of the parabola through it and its neighbours, in
    series with ks (0: no peak with neighbours, or no curvature) */
@@ -667,37 +682,37 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   // one does not, and a fixed number of passes would carry their birth into the result). Each step
   // from the last full solution by Newton on N0 (1 - y / D)^m, a Hertz-like law with its own
   // exponent: zero where the deepest strip (reduced penetration D) leaves, m = S D / N0 fitted to the
-  // slope S = -dN/dx with the lobes' reductions held (series_slope, exact for a Hertzian gap: m =
+  // slope S = -dN/dx with the lobes' reductions held (strip_slope, exact for a Hertzian gap: m =
   // 3/2), after the first solution scaled by the ratio of the last two solutions' secant to their
   // held slopes (the reductions change with the level). Kept inside the bracket of the root the
   // solutions found (a secant through its ends otherwise). The first solution at Hertz's serial
   // root on the deepest strip (series_start), from x = 0 where that leaves no contact
   double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
-  fe_stripsSolve(s, x, t, Estar, sigma_max, o);
+  LoadSums ls = { 0, 0, 0 };
+  solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls);
   for (int pass = 0; pass < 12; pass++) {
-    double N0 = 0, D = 0;
-    for (int k = 0; k < o->npatch; k++) N0 += o->patch_[k].N;
-    for (int j = 0; j < s->n; j++) D = o->d[j] > D ? o->d[j] : D;
+    double N0 = ls.N, D = ls.D;
     if ((!(N0 > 0) || !(D > 0)) && x > 0) {   // the start beyond the overlap: from x = 0
       hi = x;
       fhi = ks * x;
       x = 0;
       pass--;
-      fe_stripsSolve(s, 0, t, Estar, sigma_max, o);
+      ls = (LoadSums){ 0, 0, 0 };
+      solve_shift(s, 0, NULL, t, Estar, sigma_max, o, 0, &ls);
       continue;
     }
-    if (!(N0 > 0) || !(D > 0)) return o->npatch;
+    if (!(N0 > 0) || !(D > 0)) break;
     double r = ks * x - N0;
     if ((pass || x > 0) && fabs(r) <= 1e-8 * N0) break;   // converged
     if (r < 0) { lo = x; flo = r; } else { hi = x; fhi = r; }
-    double S = series_slope(s, o), Se = S;
+    double S = ls.S, Se = S;
     if (pass && x != xp && S + Sp > 0) {
       double c = (Np - N0) / (x - xp) / (0.5 * (S + Sp));
       if (c > 0.2 && c < 5) Se = c * S;
     }
     // close to the root the last step is taken on the held solution: its error is the secant's
     // (the second order of a step below 1e-5 of the load), far below the 1e-8 asked
-    if (pass && fabs(r) <= FE_STRIPS_HELD_TOL * N0 && held_step(s, ks, x, N0, S, Se, o)) break;
+    if (pass && fabs(r) <= FE_STRIPS_HELD_TOL * N0 && held_step(s, ks, x, N0, S, Se, o)) return o->npatch;
     double m = Se * D / N0;
     if (!(m > 0.5 && m < 5)) m = 1.5;
     double y = -r / (ks + m * N0 / D);   // from the linear step
@@ -716,8 +731,10 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
     if (!(xn > lo && xn < hi))
       xn = hi == HUGE_VAL ? x + y : flo > -HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
     x = xn;
-    fe_stripsSolve(s, x, t, Estar, sigma_max, o);
+    ls = (LoadSums){ 0, 0, 0 };
+    solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls);
   }
+  for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], o->sigma);   // the last solution's sums
   return o->npatch;
 }
 
