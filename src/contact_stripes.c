@@ -30,13 +30,16 @@ typedef struct {              // a local maximum of the interpenetration
   double C;                   // Hertz's p0 / sqrt((A + B) d) of the lobe [Pa/m]
 } Lobe;
 
-static int linked(const feStrips *s, int j) { return j > 0 && j < s->n && !s->brk[j]; }   // j-1 -- j
+/* lk[j] = 1 where strips j - 1 and j are neighbours, for j = 0 .. n (0 at both ends) */
+static void link_strips(const feStrips *s, unsigned char *lk) {
+  for (int j = 0; j <= s->n; j++) lk[j] = j > 0 && j < s->n && !s->brk[j];
+}
 
 /* the parabola through strips j-1, j, j+1 at its vertex, the offset t of the vertex in strips
    (|t| <= 1/2); the strip's own value, t = 0, at an edge or where the three are not concave */
-static double vertex(const feStrips *s, const double *pen, int j, double *t) {
+static double vertex(const feStrips *s, const unsigned char *lk, const double *pen, int j, double *t) {
   *t = 0;
-  if (j < 0 || j >= s->n || !linked(s, j) || !linked(s, j + 1)) return j >= 0 && j < s->n ? pen[j] : 0;
+  if (j < 0 || j >= s->n || !lk[j] || !lk[j + 1]) return j >= 0 && j < s->n ? pen[j] : 0;
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
   if (!(den < 0)) return b;
   double x = 0.5 * (a - c) / den;
@@ -49,24 +52,24 @@ static double vertex(const feStrips *s, const double *pen, int j, double *t) {
    through j-1, j, j+1 blended with the one centred on the neighbour it leans to, in proportion |t|
    (so that the peak value is continuous when two strips of a flat top swap as the deepest), and
    the longitudinal curvature interpolated to the vertex */
-static double peak_value(const feStrips *s, const double *pen, int j, double *A) {
-  double t, tk, P = vertex(s, pen, j, &t);
+static double peak_value(const feStrips *s, const unsigned char *lk, const double *pen, int j, double *A) {
+  double t, tk, P = vertex(s, lk, pen, j, &t);
   *A = s->A[j] + (t > 0 ? t * (s->A[j + 1] - s->A[j]) : -t * (s->A[j - 1] - s->A[j]));
   if (t == 0) return P;
-  double Pk = vertex(s, pen, t > 0 ? j + 1 : j - 1, &tk);
+  double Pk = vertex(s, lk, pen, t > 0 ? j + 1 : j - 1, &tk);
   return (1 - fabs(t)) * P + fabs(t) * Pk;
 }
 
 /* the lobes: local maxima with pen > 0, split at the lowest strip between neighbours */
-static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *saddle) {
+static int find_lobes(const feStrips *s, const unsigned char *lk, const double *pen, Lobe *lb, double *saddle) {
   int nl = 0;
   for (int j = 0; j < s->n && nl < FE_STRIPS_NLOBE; j++) {
     if (!(pen[j] > 0)) continue;
-    int up_l = !linked(s, j) || pen[j] >= pen[j - 1];
-    int up_r = !linked(s, j + 1) || pen[j] > pen[j + 1];
+    int up_l = !lk[j] || pen[j] >= pen[j - 1];
+    int up_r = !lk[j + 1] || pen[j] > pen[j + 1];
     if (up_l && up_r) {
       lb[nl] = (Lobe){ .j = j };
-      lb[nl].P = peak_value(s, pen, j, &lb[nl].A);
+      lb[nl].P = peak_value(s, lk, pen, j, &lb[nl].A);
       nl++;
     }
   }
@@ -86,7 +89,7 @@ static int find_lobes(const feStrips *s, const double *pen, Lobe *lb, double *sa
       // where the saddle lies: the vertex of the parabola through m - 1, m, m + 1, which moves
       // continuously when two strips of a flat saddle swap as the lowest
       double ys = s->y[m];
-      if (!cut && linked(s, m) && linked(s, m + 1)) {
+      if (!cut && lk[m] && lk[m + 1]) {
         double a = pen[m - 1], b = pen[m], c = pen[m + 1], den = a - 2 * b + c;
         if (den > 0) {
           double t = 0.5 * (a - c) / den;
@@ -158,12 +161,12 @@ typedef struct {
   double rm[FE_STRIPS_MAX];
 } Walk;
 
-static void walk_init(const feStrips *s, const double *pen, int j0, int dir, Walk *w) {
+static void walk_init(const unsigned char *lk, const double *pen, int j0, int dir, Walk *w) {
   w->j0 = j0;
   w->dir = dir;
   w->L = 0;
   double m = HUGE_VAL;
-  for (int j = j0; dir > 0 ? linked(s, j + 1) : linked(s, j); j += dir) {
+  for (int j = j0; dir > 0 ? lk[j + 1] : lk[j]; j += dir) {
     double p = pen[j + dir];
     if (p < m) m = p;          // a NaN never counts as at or below the level, as in the walk
     w->rm[w->L++] = m;
@@ -226,12 +229,12 @@ static double eps_residual(const feStrips *s, const double *pen, const feHertzTa
    level). Not iterated to a root: where the width runs on through a saddle as the level sinks, the
    map's slope exceeds 1 and it has several roots, between which a converged eps would jump as the
    pose changes; two steps are a continuous function of the pose. */
-static void lobe_eps(const feStrips *s, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
+static void lobe_eps(const feStrips *s, const unsigned char *lk, const double *pen, const feHertzTable *t, Lobe *l, const double *sl,
                      const double *sr, double pl, double pr) {
   double B, e = 0.55;
   Walk right, left;
-  walk_init(s, pen, l->j, 1, &right);
-  walk_init(s, pen, l->j, -1, &left);
+  walk_init(lk, pen, l->j, 1, &right);
+  walk_init(lk, pen, l->j, -1, &left);
   for (int it = 0; it < 2; it++) e += eps_residual(s, pen, t, l, &right, &left, e, sl, sr, pl, pr, &B);
   l->eps = e;
   l->B = B;
@@ -245,9 +248,9 @@ static double strip_load(double p, double a, double sigma) {
 }
 
 /* the edge of a patch between strip j (inside) and its neighbour in direction dir */
-static double edge(const feStrips *s, const double *d, int j, int dir) {
+static double edge(const feStrips *s, const unsigned char *lk, const double *d, int j, int dir) {
   int k = j + dir;
-  if (!(dir > 0 ? linked(s, k) : linked(s, j))) return s->y[j] + dir * 0.5 * s->w[j];
+  if (!(dir > 0 ? lk[k] : lk[j])) return s->y[j] + dir * 0.5 * s->w[j];
   return s->y[j] + (s->y[k] - s->y[j]) * d[j] / (d[j] - d[k]);
 }
 
@@ -272,7 +275,7 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
   p->area = area;
   p->pmax = pm;
   p->a = am;
-  p->b = 0.5 * (edge(s, o->d, p->j1 - 1, 1) - edge(s, o->d, p->j0, -1));
+  p->b = 0.5 * (edge(s, o->lk, o->d, p->j1 - 1, 1) - edge(s, o->lk, o->d, p->j0, -1));
   double iN = N > 0 ? 1 / N : 0;
   p->yc = yc * iN;
   p->u_rail = u * iN;
@@ -345,10 +348,12 @@ static int solve_shift(const feStrips *s, double shift, const double *shift_j, c
     o->d[j] = o->a[j] = o->p[j] = 0;
     o->patch[j] = -1;
   }
-  int nl = find_lobes(s, pen, lb, saddle);
+  link_strips(s, o->lk);
+  const unsigned char *lk = o->lk;
+  int nl = find_lobes(s, lk, pen, lb, saddle);
   for (int l = 0; l < nl; l++) {   // each lobe on its own peak, then on its blended reference
     lb[l].R = lb[l].P;
-    lobe_eps(s, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
+    lobe_eps(s, lk, pen, t, &lb[l], l > 0 ? &saddle[l - 1] : NULL, l + 1 < nl ? &saddle[l] : NULL,
              l > 0 ? lb[l - 1].P : 0, l + 1 < nl ? lb[l + 1].P : 0);
   }
   blend_references(lb, nl, saddle);
@@ -370,7 +375,7 @@ static int solve_shift(const feStrips *s, double shift, const double *shift_j, c
   for (int j = 0; j < s->n;) {   // patches: runs of neighbouring strips in contact
     if (!(o->a[j] > 0)) { j++; continue; }
     int j1 = j + 1;
-    while (j1 < s->n && linked(s, j1) && o->a[j1] > 0) j1++;
+    while (j1 < s->n && lk[j1] && o->a[j1] > 0) j1++;
     if (o->npatch < FE_STRIPS_NPATCH) {
       feStripPatch *p = &o->patch_[o->npatch++];
       *p = (feStripPatch){ .j0 = j, .j1 = j1 };

@@ -46,6 +46,7 @@ typedef struct {              // the normal solution on the strips
   double a[FE_STRIPS_MAX];    // half-length in the rolling direction [m] (0: outside)
   double p[FE_STRIPS_MAX];    // peak pressure of the strip (semi-elliptic in x) [Pa]
   int patch[FE_STRIPS_MAX];   // patch of the strip, -1 outside
+  unsigned char lk[FE_STRIPS_MAX + 1];   // 1: strips j - 1 and j are neighbours (0 < j < n, same window)
   double sigma;               // plastic limit of the pressure [Pa] (0: elastic)
   int npatch;
   feStripPatch patch_[FE_STRIPS_NPATCH];
