@@ -61,6 +61,10 @@ local ROWS = {
     paper = { "168", "26", "169" } },
   { label = "  same, dt = 1e-3", model = "semi-hertz", roll = true, options = { sigma_max = 400e6 }, dt = 1e-3,
     paper = { "56", "-", "-" } },
+  -- beyond the paper's rows: the multi-Hertzian contact from strips (the paper's section 5.3, one main
+  -- and a few secondary strips per zone instead of the full strips), with and without rail roll
+  { label = "Multi-Hz from strips", model = "multi-hertz-strips", paper = { "-", "-", "-" } },
+  { label = "  same + rail roll", model = "multi-hertz-strips", roll = true, paper = { "-", "-", "-" } },
 }
 
 local models = {}   -- equilibrated vehicles by model name, contact model and rail roll
