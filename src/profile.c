@@ -32,6 +32,17 @@ static void spline_moments(int n, const double *x, const double *f, double *m, d
   for (int i = n - 2; i >= 1; i--) m[i] -= c[i] * m[i + 1];
 }
 
+/* the spline on each interval as a cubic in the distance from its left knot (three coefficients a
+   knot interval; the constant is the knot's height): one Horner sum per evaluation */
+static void power_form(int n, const double *x, const double *f, const double *m, double *c) {
+  for (int i = 0; i + 1 < n; i++) {
+    double h = x[i + 1] - x[i];
+    c[3 * i] = (f[i + 1] - f[i]) / h - h * (2 * m[i] + m[i + 1]) / 6;
+    c[3 * i + 1] = 0.5 * m[i];
+    c[3 * i + 2] = (m[i + 1] - m[i]) / (6 * h);
+  }
+}
+
 /* Reinsch smoothing spline: minimises sum (z_i - g_i)^2 + alpha int g''^2. Solves the symmetric
    pentadiagonal (R + alpha Q'Q) gamma = Q'z by banded LDL', then g = z - alpha Q gamma (in place). */
 static int smooth_values(int n, const double *x, double *f, double alpha) {
@@ -95,7 +106,7 @@ int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *
     if (fabs(y[i]) > FE_PROFILE_COORD_MAX || fabs(z[i]) > FE_PROFILE_COORD_MAX)
       return fail(err, errlen, "%s: point %d (y = %g m, z = %g m) is more than %g m from the origin "
                   "(coordinates in mm read as metres?)", name, i + 1, y[i], z[i], FE_PROFILE_COORD_MAX);
-  double *buf = malloc(sizeof(double) * 4 * (size_t)n);
+  double *buf = malloc(sizeof(double) * 7 * (size_t)n);
   if (!buf) return fail(err, errlen, "%s: out of memory", name);
   p->y = buf;
   p->z = buf + n;
@@ -103,6 +114,8 @@ int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *
   memcpy(p->y, y, sizeof(double) * (size_t)n);
   memcpy(p->z, z, sizeof(double) * (size_t)n);
   spline_moments(n, p->y, p->z, p->m, buf + 3 * n);
+  p->c = buf + 4 * n;
+  power_form(n, p->y, p->z, p->m, p->c);
   p->n = n;
   p->kind = kind;
   p->y_back = kind == FE_WHEEL ? -0.070 : 0;
@@ -132,6 +145,15 @@ static int find_interval(const double *x, int n, double t) {
   return lo;
 }
 
+/* the spline on knot interval i at t, its slope and curvature */
+static inline double eval_in(const feProfile *p, int i, double t, double *dz, double *d2z) {
+  const double *c = p->c + 3 * i;
+  double u = t - p->y[i];
+  if (dz) *dz = c[0] + u * (2 * c[1] + 3 * c[2] * u);
+  if (d2z) *d2z = 2 * (c[1] + 3 * c[2] * u);
+  return p->z[i] + u * (c[0] + u * (c[1] + u * c[2]));
+}
+
 double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   const double *x = p->y, *f = p->z, *m = p->m;
   int n = p->n;
@@ -144,11 +166,7 @@ double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
     if (d2z) *d2z = 0;
     return f[e] + s * (t - x[e]);
   }
-  int i = find_interval(x, n, t);
-  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
-  if (dz) *dz = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
-  if (d2z) *d2z = a * m[i] + b * m[i + 1];
-  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+  return eval_in(p, find_interval(x, n, t), t, dz, d2z);
 }
 
 /* the interval find_interval gives (x[0] <= t <= x[n-1]), searched from interval i: a step in
@@ -184,11 +202,7 @@ double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, d
   if (t < x[0] || t > x[n - 1]) return fe_profileEval(p, t, dz, d2z);
   i = i >= 0 && i <= n - 2 ? find_from(x, n, t, i) : find_interval(x, n, t);
   *hint = i;
-  const double *f = p->z, *m = p->m;
-  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
-  if (dz) *dz = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
-  if (d2z) *d2z = a * m[i] + b * m[i + 1];
-  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+  return eval_in(p, i, t, dz, d2z);
 }
 
 /* ---------------------------------------------------------------- S1002 */

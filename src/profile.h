@@ -24,6 +24,8 @@ typedef struct {
   double *y;             /* knot lateral coordinates, strictly increasing [m] (n) */
   double *z;             /* knot heights [m] (n) */
   double *m;             /* spline second derivatives d2z/dy2 at the knots [1/m] (n) */
+  double *c;             /* per interval i the spline as z[i] + c1 t + c2 t^2 + c3 t^3 in t = y - y[i]:
+                            c[3i], c[3i+1], c[3i+2] (n - 1 intervals; from z and m) */
   double y_back;         /* wheel: lateral coordinate of the flange back face [m]; rail: 0 */
   double r0;             /* wheel: nominal (tape circle) radius [m], 0 if unknown; rail: 0 */
   double z_top;          /* rail: height of the top of rail, the gauge is measured 14 mm below it [m]
