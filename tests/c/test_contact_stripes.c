@@ -198,6 +198,45 @@ static void test_series_root(void) {
 
 /* tangential problem on the strips of a Hertzian patch: FASTSIM on the strips gives FASTSIM on
    the ellipse; small creepages give Kalker's linear theory, large ones full slip mu N */
+/* the serial spring's root on strips laid on the real profiles (S1002 on 60E1 at 1:40: conformal
+   tread patches, two patches, the flange root and the flange), where the lobes' reductions change with
+   the level and the last step is taken on the held solution: at every pose of a sweep in y, pressed
+   0.1 mm into the rigid contact, |ks x - N(x)| / N <= 3e-8 at the solution's own x, elastic and with
+   a plastic limit of 400 MPa */
+static void test_series_root_profiles(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p, FE_CONTACT_SEMIHERTZ, FE_CREEP_FASTSIM, 0) == 0)) { printf("# %s\n", err); return; }
+  static feStrips s;
+  double worst[2] = { 0, 0 }, at[2] = { 0, 0 };
+  int poses = 0, two = 0;
+  for (int i = 0; i <= 80; i++) {
+    double y = -0.010 + 2.5e-4 * i, dy, dz, dphi, N, res;
+    feRigid rg;
+    fe_wheelrailRigidSolve(&p.geo, y, &rg);
+    for (int side = 0; side < 2; side++) {
+      feZone all[FE_MAXBLEND];
+      fe_wheelrailPose(&p.geo, side, y, rg.z - 1e-4, rg.phi, &dy, &dz, &dphi);
+      int na = fe_wheelrailZonesAll(&p.geo, side, dy, dphi, all);
+      if (!fe_stripsLay(&p.geo, side, dy, dphi, dz, all, na, &p.c.hertz, &s)) continue;
+      poses++;
+      for (int pl = 0; pl < 2; pl++) {
+        series_root(&s, &p.c.hertz, p.c.k_serial, pl ? 400e6 : 0, &N, &res);
+        if (!(res <= worst[pl])) { worst[pl] = res; at[pl] = y; }
+        if (!pl) {
+          feStripsNormal o;
+          two += fe_stripsSolveSeries(&s, p.c.k_serial, &p.c.hertz, Es, 0, &o) > 1;
+        }
+      }
+    }
+  }
+  printf("# %d wheels laid (%d with two patches): largest residual %.2e (y = %.2f mm) elastic, %.2e (y = %.2f mm) "
+         "at 400 MPa\n", poses, two, worst[0], 1e3 * at[0], worst[1], 1e3 * at[1]);
+  CHECK(poses > 150);
+  CHECK(worst[0] <= 3e-8);
+  CHECK(worst[1] <= 3e-8);
+  pair_free(&p);
+}
+
 static void test_creep_on_strips(void) {
   feHertzTable t;
   fe_hertzTableInit(&t);
@@ -333,6 +372,7 @@ int main(void) {
   T_RUN(test_merge_continuity);
   T_RUN(test_plastic_limit);
   T_RUN(test_series_root);
+  T_RUN(test_series_root_profiles);
   T_RUN(test_creep_on_strips);
   T_RUN(test_sweep_continuity);
   T_RUN(test_tread_birth_continuity);
