@@ -86,6 +86,19 @@ function T.flange_contact_within_5_percent_of_semi_hertz(t)
   end
 end
 
+-- y = 6.25 mm, where the flange zone takes over from the flange-root zone: the tables blend two zones
+-- (flange root 0.77, flange 0.23 at 2 mrad) whose interpolated vertical gaps are not the profiles'
+-- penetrations, and the semi-Hertzian strips find one lobe on the flange root (before the main strips
+-- went to the maximum of the normal interpenetration: N +12 %, FS +18 % at 2 mrad, +12 % and +9 % at 6)
+function T.flange_takeover_within_5_percent_of_semi_hertz(t)
+  local g = geometry()
+  for _, yaw in ipairs { 0.002, 0.006 } do
+    compare(t, function(model)
+      return g:solve { y = 6.25e-3, yaw = yaw, load = 50e3, speed = 30, mu = 0.3, creep = "fastsim", model = model }.left
+    end, string.format("yaw %g mrad, y = 6.25 mm: ", 1e3 * yaw), 0.3)
+  end
+end
+
 -- the model's name comes from the engine and every place that takes a contact model takes it
 function T.selectable_everywhere(t)
   local contact = require("ferro.contact")
