@@ -124,8 +124,44 @@ static void test_sweep_continuity(void) {
   pair_free(&p);
 }
 
+/* where the flange-root zone is born and the flange zone takes over (|y| = 6.1 to 6.6 mm, yaw 0 and
+   5 mrad), each wheel pressed in at fixed roll from 10 um above its rigid contact to 250 um into it in
+   0.25 um steps: the wheel load never decreases (before the main strips stood at the maxima of the
+   normal interpenetration: it fell by up to 0.8 kN per 0.25 um at y = -6.26 mm) */
+static void test_load_grows_pressed_in(void) {
+  Pair p;
+  if (!CHECK(pair_build(&p, FE_CONTACT_MHSTRIPS, -1, 0.01) == 0)) { printf("# %s\n", err); return; }
+  double worst = 0, at_y = 0, at_dz = 0;
+  int falls = 0;
+  for (int k = 0; k < 2; k++)
+    for (int sy = -1; sy <= 1; sy += 2)
+      for (int i = 0; i <= 100; i++) {
+        double q[6] = { 0, sy * (6.1e-3 + 5e-6 * i), 0, 0, 0, k ? 5e-3 : 0 };
+        feRigid rg;
+        fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
+        q[3] = rg.phi;
+        double prev[2] = { 0, 0 };
+        for (int j = 0; j <= 1040; j++) {
+          feWheelResult r[2];
+          q[2] = rg.z + 1e-5 - 2.5e-7 * j;
+          wheels(&p, q, r);
+          for (int side = 0; side < 2; side++) {
+            double Q = r[side].out[FE_W_Q], fall = prev[side] - Q;
+            if (j > 0 && fall > 1e-9 * Q0) falls++;
+            if (j > 0 && fall > worst) { worst = fall; at_y = q[1]; at_dz = q[2] - rg.z; }
+            prev[side] = Q;
+          }
+        }
+      }
+  printf("# %d falls of the wheel load pressed in, the largest %.1f N (y = %.4f mm, %.2f um below the rigid "
+         "contact)\n", falls, worst, 1e3 * at_y, -1e6 * at_dz);
+  CHECK(falls == 0);
+  pair_free(&p);
+}
+
 int main(void) {
   T_RUN(test_hertz_ratios);
   T_RUN(test_sweep_continuity);
+  T_RUN(test_load_grows_pressed_in);
   return t_done();
 }
