@@ -7,6 +7,17 @@
 #include <math.h>
 
 #include "profile.h"
+#include <stdio.h>
+int mhs_dbg;
+#ifndef MOVE
+#define MOVE 1
+#endif
+#ifndef HZF
+#define HZF 1.0
+#endif
+#ifndef KAPF
+#define KAPF 2.0
+#endif
 
 static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
 static inline double mn(double a, double b) { return a < b ? a : b; }   // (operands never NaN here)
@@ -69,6 +80,27 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
   double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
+}
+
+/* the main strip of a zone: the strip at the zone's rail position u (seeding the knot hints of both its
+   sides) and the first and second derivatives in u of its normal penetration, from the profiles'
+   slopes and curvatures (the rail's third derivative left out) */
+static void main_strip(const Pose *p, double u, int hint[2][2], Strip *o, double *dpen, double *d2pen,
+                       double *d2zr) {
+  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalHint(p->wheel, s, &hint[0][0], &dzw, &d2zw);
+  double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
+  s += ds;
+  zw += ds * (dzw + 0.5 * ds * d2zw);
+  dzw += ds * d2zw;
+  double dr, d2r, zr = fe_profileEvalHint(p->rail, u, &hint[0][1], &dr, &d2r), ic = sqrt(1 + dr * dr), cr = 1 / ic;
+  hint[1][0] = hint[0][0], hint[1][1] = hint[0][1];
+  double s1 = 1 / (p->c - dzw * p->sn), s2 = d2zw * p->sn * s1 * s1 * s1, tw = p->sn + dzw * p->c;
+  double V = zr - s * p->sn - zw * p->c - p->dz, V1 = dr - tw * s1, V2 = d2r - d2zw * p->c * s1 * s1 - tw * s2;
+  double c3 = cr * cr * cr, c1 = -dr * d2r * c3, c2 = d2r * d2r * c3 * (3 * dr * dr * cr * cr - 1);
+  *o = (Strip){ V * cr, ic, dr, p->r0 - zw, u, s };
+  *dpen = V1 * cr + V * c1;
+  *d2pen = V2 * cr + 2 * V1 * c1 + V * c2;
+  *d2zr = d2r;
 }
 
 /* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
@@ -296,32 +328,64 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   double u[FE_MAXCONTACT];
   int n = 0;
   int idx[FE_MAXCONTACT];
-  for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones in overlap, by rail position
-    if (!(-(all[i].gap + dz) > 0) || !(all[i].weight > 0)) continue;
+  double fade[FE_MAXCONTACT];
+  for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones near overlap, by rail position
+    double tp = -(all[i].gap + dz);   // the tables' vertical penetration: the profiles' may differ
+    if (!(tp > -FE_MHS_NEAR) || !(all[i].weight > 0)) continue;
     int k = n++;
-    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; }
+    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; fade[k] = fade[k - 1]; }
     u[k] = all[i].u_rail;
     idx[k] = i;
+    double f = (tp + FE_MHS_NEAR) / (0.5 * FE_MHS_NEAR);
+    fade[k] = f < 1 ? f : 1;
   }
   if (!n) return 0;
-  for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
+  double du[FE_MAXCONTACT], ddel[FE_MAXCONTACT];
+  for (int k = 0; k < n; k++) {   // the strips at the tables' zones, and the steps to the maxima
     Zone *q = &z[k];
     const feZone *zk = &all[idx[k]];
-    q->w = zk->weight * weight;
-    q->w0 = zk->weight;
-    q->B = 0.5 * (zk->k_wheel + zk->k_rail);
+    q->w = zk->weight * fade[k] * weight;
+    q->w0 = zk->weight * fade[k];
     q->dep[0] = zk->depth;
     q->dep[1] = zk->depth2;
     q->iz = idx[k];
     q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
-    q->hint[0][0] = q->hint[0][1] = q->hint[1][0] = q->hint[1][1] = -1;
-    q->u0 = u[k];
-    q->cd = cos(zk->delta);
-    q->P = q->P0 = -(zk->gap + dz) * q->cd;
-    q->A = 0.5 * q->cd / zk->r;
-    q->v[1][0] = zk->delta, q->v[1][1] = zk->r, q->v[1][2] = zk->u_rail, q->v[1][3] = zk->s_wheel;
+    q->hint[0][0] = q->hint[0][1] = -1;
+    Strip m;
+    double p1, p2, d2r;
+    main_strip(&pose, u[k], q->hint, &m, &p1, &p2, &d2r);
+    q->B = mx(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / m.r);
+    // one Newton step from the tables' vertical-gap minimum towards the maximum of the normal
+    // interpenetration, its curvature at least the zone's own from the tables (a plateau), the step
+    // held within the zone's own Hertzian half-width at that penetration (softly: continuous in the
+    // pose)
+    double cd0 = 1 / m.ic, kap = mx(-p2, KAPF * q->B / (cd0 * cd0)), d = p1 / kap;
+    double hz = HZF * sqrt(0.5 * mx(m.pen, 1e-9) / q->B) + 1e-5;
+    du[k] = MOVE * d / sqrt(1 + d * d / (hz * hz));
+    ddel[k] = d2r * cd0 * cd0;   // the contact angle per rail position
+  }
+  // towards a neighbouring zone a step goes at most a quarter of the way (a zone whose interpenetration
+  // rises into its neighbour's is that one's flank, not a maximum of its own), in proportion to the
+  // neighbour's weight
+  for (int k = 0; k < n; k++) {
+    double lim, e;
+    if (k + 1 < n && (e = du[k] - (lim = 0.25 * (u[k + 1] - u[k]))) > 0) du[k] -= mn(z[k + 1].w0, 1) * e;
+    if (k > 0 && (e = -du[k] - (lim = 0.25 * (u[k] - u[k - 1]))) > 0) du[k] += mn(z[k - 1].w0, 1) * e;
+  }
+  for (int k = 0; k < n; k++) {   // the main strips there
+    Zone *q = &z[k];
+    const feZone *zk = &all[idx[k]];
+    Strip m;
+    q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
+    strip(&pose, q->u0, q->hint[0], &m);
+    q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
+    double cd = 1 / m.ic;
+    q->A = 0.5 * cd / m.r;
     q->B = mx(q->B, 1e-3 * q->A);
     q->Bmin = mx(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
+    q->P = q->P0 = m.pen;
+    q->cd = cd;
+    q->v[1][0] = zk->delta + (q->u0 - u[k]) * ddel[k], q->v[1][1] = m.r, q->v[1][2] = q->u0, q->v[1][3] = m.s;
     q->Bs[0] = q->Bs[1] = q->B;
     q->cu[0] = q->cu[1] = q->cd;
     // where to put the secondary strips: the reduction factor of the zone's own curvatures by
@@ -362,6 +426,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
   }
   x = serial_shift(z, n, ks);
+  { extern int mhs_dbg; if (mhs_dbg) for (int k = 0; k < n; k++) fprintf(stderr, "  side %d zone %d u0t %.3f u0 %.3f P %.2f P0 %.2f w %.3f w0 %.3f dead %d h %.3f %.3f B %.2f Bs %.3f %.3f Bmin %.3f pp %.2f %.2f ys %.3f %.3f wn %.2f %.2f S %.2f %.2f dR %.2f x %.2f\n", side, k, 1e3*all[idx[k]].u_rail, 1e3*z[k].u0, 1e6*z[k].P, 1e6*z[k].P0, z[k].w, z[k].w0, z[k].dead, 1e3*z[k].h[0], 1e3*z[k].h[1], z[k].B, z[k].Bs[0], z[k].Bs[1], z[k].Bmin, 1e6*z[k].pp[0], 1e6*z[k].pp[1], 1e3*z[k].ys[0], 1e3*z[k].ys[1], z[k].wn[0], z[k].wn[1], 1e6*z[k].S[0], 1e6*z[k].S[1], 1e6*dR[k], 1e6*x); }
   int np = 0;
   for (int k = 0; k < n && np < maxp; k++) {
     const Zone *q = &z[k];

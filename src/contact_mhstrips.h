@@ -14,6 +14,10 @@
 #endif                     // the main one then widens the patch to 1 / sqrt(0.05) = 4.5 of its own Hertz
                            // half-width, not to FE_MHS_HMAX
 
+#define FE_MHS_NEAR 5e-5   // zones the tables put within this of overlap [m] get their main strip on the
+                           // profiles, fading in over its first half (the tables' gaps are not the
+                           // profiles' penetrations)
+
 typedef struct {          // one patch of the multi-Hertzian contact from strips
   double N;               // normal force [N] (its weight included)
   double a, b, p0;        // semi-axes of its Hertz ellipse [m], peak pressure [Pa]
