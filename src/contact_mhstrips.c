@@ -7,23 +7,13 @@
 #include <math.h>
 
 #include "profile.h"
-#include <stdio.h>
-int mhs_dbg;
-#ifndef MOVE
-#define MOVE 1
-#endif
-#ifndef HZF
-#define HZF 1.0
-#endif
-#ifndef KAPF
-#define KAPF 2.0
-#endif
 
 static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
 static inline double mn(double a, double b) { return a < b ? a : b; }   // (operands never NaN here)
 
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
+  double zr0;             // the rail's height there [m]
   double P, A;            // its rigid penetration [m] and longitudinal curvature [1/m]
   double P0;              // the penetration before a merge lowers it [m]
   double Bs[2];           // secant lateral curvatures towards -u, +u [1/m]
@@ -67,7 +57,7 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
   return p;
 }
 
-typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of the rail's slope
+typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos of the rail's slope, zr its height
 
 /* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
    from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
@@ -79,7 +69,7 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   s += ds;
   zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
   double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
-  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
+  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
 
 /* the main strip of a zone: the strip at the zone's rail position u (seeding the knot hints of both its
@@ -97,11 +87,16 @@ static void main_strip(const Pose *p, double u, int hint[2][2], Strip *o, double
   double s1 = 1 / (p->c - dzw * p->sn), s2 = d2zw * p->sn * s1 * s1 * s1, tw = p->sn + dzw * p->c;
   double V = zr - s * p->sn - zw * p->c - p->dz, V1 = dr - tw * s1, V2 = d2r - d2zw * p->c * s1 * s1 - tw * s2;
   double c3 = cr * cr * cr, c1 = -dr * d2r * c3, c2 = d2r * d2r * c3 * (3 * dr * dr * cr * cr - 1);
-  *o = (Strip){ V * cr, ic, dr, p->r0 - zw, u, s };
+  *o = (Strip){ V * cr, ic, dr, p->r0 - zw, u, s, zr };
   *dpen = V1 * cr + V * c1;
   *d2pen = V2 * cr + 2 * V1 * c1 + V * c2;
   *d2zr = d2r;
 }
+
+/* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
+   (signed as du). The trapezoid on 1 / cos of the two slopes it replaces ran to 100 mm for a strip
+   10 mm down a gauge face, and swung with its slope */
+static inline double along(double du, double dz) { return copysign(sqrt(du * du + dz * dz), du); }
 
 /* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
 static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
@@ -189,9 +184,9 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     double d = z[k].P - x;
     for (int q = 0; q < 2; q++) {
       int j = 2 * k + q;
-      // its distance along the surface, the slope changing between the two strips (trapezoid on
-      // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
-      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + st[j].ic);
+      // its distance along the surface (the chord: on a flange root the angle turns by half a
+      // radian across a patch)
+      double du = u[j] - z[k].u0, y = along(du, st[j].zr - z[k].zr0);
       z[k].ys[q] = y;
       z[k].cu[q] = du / y;
       z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
@@ -218,7 +213,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
   strip(pose, uq, z->hint[q], &st);
-  double du = uq - z->u0, y = 0.5 * du * (1 / z->cd + st.ic);
+  double du = uq - z->u0, y = along(du, st.zr - z->zr0);
   z->ys[q] = y;
   z->cu[q] = du / y;
   z->Bs[q] = side_curvature(z, q, st.pen, d);
@@ -359,9 +354,9 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     // interpenetration, its curvature at least the zone's own from the tables (a plateau), the step
     // held within the zone's own Hertzian half-width at that penetration (softly: continuous in the
     // pose)
-    double cd0 = 1 / m.ic, kap = mx(-p2, KAPF * q->B / (cd0 * cd0)), d = p1 / kap;
-    double hz = HZF * sqrt(0.5 * mx(m.pen, 1e-9) / q->B) + 1e-5;
-    du[k] = MOVE * d / sqrt(1 + d * d / (hz * hz));
+    double cd0 = 1 / m.ic, kap = mx(-p2, 2 * q->B / (cd0 * cd0)), d = p1 / kap;
+    double hz = sqrt(0.5 * mx(m.pen, 1e-9) / q->B) + 1e-5;
+    du[k] = d / sqrt(1 + d * d / (hz * hz));
     ddel[k] = d2r * cd0 * cd0;   // the contact angle per rail position
   }
   // towards a neighbouring zone a step goes at most a quarter of the way (a zone whose interpenetration
@@ -384,6 +379,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->B = mx(q->B, 1e-3 * q->A);
     q->Bmin = mx(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
     q->P = q->P0 = m.pen;
+    q->zr0 = m.zr;
     q->cd = cd;
     q->v[1][0] = zk->delta + (q->u0 - u[k]) * ddel[k], q->v[1][1] = m.r, q->v[1][2] = q->u0, q->v[1][3] = m.s;
     q->Bs[0] = q->Bs[1] = q->B;
@@ -426,7 +422,6 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
   }
   x = serial_shift(z, n, ks);
-  { extern int mhs_dbg; if (mhs_dbg) for (int k = 0; k < n; k++) fprintf(stderr, "  side %d zone %d u0t %.3f u0 %.3f P %.2f P0 %.2f w %.3f w0 %.3f dead %d h %.3f %.3f B %.2f Bs %.3f %.3f Bmin %.3f pp %.2f %.2f ys %.3f %.3f wn %.2f %.2f S %.2f %.2f dR %.2f x %.2f\n", side, k, 1e3*all[idx[k]].u_rail, 1e3*z[k].u0, 1e6*z[k].P, 1e6*z[k].P0, z[k].w, z[k].w0, z[k].dead, 1e3*z[k].h[0], 1e3*z[k].h[1], z[k].B, z[k].Bs[0], z[k].Bs[1], z[k].Bmin, 1e6*z[k].pp[0], 1e6*z[k].pp[1], 1e3*z[k].ys[0], 1e3*z[k].ys[1], z[k].wn[0], z[k].wn[1], 1e6*z[k].S[0], 1e6*z[k].S[1], 1e6*dR[k], 1e6*x); }
   int np = 0;
   for (int k = 0; k < n && np < maxp; k++) {
     const Zone *q = &z[k];

@@ -113,13 +113,10 @@ static void test_sweep_continuity(void) {
     // cap, the wheel load jumped by 30 kN within 10 um of approach, and 12 / 18 poses stalled 59 / 65 kN
     // off, at |y| = 6.29 to 6.53 mm)
     CHECK(worst_res <= 0.03 * Q0);
-    // every pose balances to 1e-5 Q0. NOT MET YET at 1 pose of 4001 at either yaw (y = -6.3 mm: the
-    // load still falls by a few hundred newtons per micrometre pressed where the flange-root zone is
-    // born, so the Newton stalls 0.4 / 1.4 kN off): a known failure (TAP TODO), not a skip
-    char why[160];
-    snprintf(why, sizeof why, "%d poses unbalanced, largest residual %.0f N: the flange zone taking over from the "
-             "flange root stalls the Newton", unbalanced, worst_res);
-    t_todo(unbalanced == 0, "every pose balances", why);
+    // every pose balances to 1e-5 Q0 (before the main strips stood at the maxima of the normal
+    // interpenetration and the strips' distances along the surface were chords: 1 pose of 4001 at
+    // either yaw, y = -6.3 mm, stalled 0.4 / 1.4 kN off, the load falling as the wheel was pressed in)
+    CHECK(unbalanced == 0);
   }
   pair_free(&p);
 }
