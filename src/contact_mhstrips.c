@@ -72,25 +72,12 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
 
-/* the main strip of a zone: the strip at the zone's rail position u (seeding the knot hints of both its
-   sides) and the first and second derivatives in u of its normal penetration, from the profiles'
-   slopes and curvatures (the rail's third derivative left out) */
-static void main_strip(const Pose *p, double u, int hint[2][2], Strip *o, double *dpen, double *d2pen,
-                       double *d2zr) {
-  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalHint(p->wheel, s, &hint[0][0], &dzw, &d2zw);
-  double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
-  s += ds;
-  zw += ds * (dzw + 0.5 * ds * d2zw);
-  dzw += ds * d2zw;
-  double dr, d2r, zr = fe_profileEvalHint(p->rail, u, &hint[0][1], &dr, &d2r), ic = sqrt(1 + dr * dr), cr = 1 / ic;
-  hint[1][0] = hint[0][0], hint[1][1] = hint[0][1];
-  double s1 = 1 / (p->c - dzw * p->sn), s2 = d2zw * p->sn * s1 * s1 * s1, tw = p->sn + dzw * p->c;
-  double V = zr - s * p->sn - zw * p->c - p->dz, V1 = dr - tw * s1, V2 = d2r - d2zw * p->c * s1 * s1 - tw * s2;
-  double c3 = cr * cr * cr, c1 = -dr * d2r * c3, c2 = d2r * d2r * c3 * (3 * dr * dr * cr * cr - 1);
-  *o = (Strip){ V * cr, ic, dr, p->r0 - zw, u, s, zr };
-  *dpen = V1 * cr + V * c1;
-  *d2pen = V2 * cr + 2 * V1 * c1 + V * c2;
-  *d2zr = d2r;
+/* sine and cosine of a contact angle |x| <= 1.4 rad by their series to x^13 and x^14 (within 1.3e-9,
+   the contact angle's whole range on a wheel) */
+static void angle_sc(double x, double *sn, double *cs) {
+  double x2 = x * x;
+  *sn = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156))))));
+  *cs = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 * (1 - x2 / 182))))));
 }
 
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
@@ -336,7 +323,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   }
   if (!n) return 0;
   double du[FE_MAXCONTACT], ddel[FE_MAXCONTACT];
-  for (int k = 0; k < n; k++) {   // the strips at the tables' zones, and the steps to the maxima
+  for (int k = 0; k < n; k++) {   // the tables' zones, and the steps to the maxima
     Zone *q = &z[k];
     const feZone *zk = &all[idx[k]];
     q->w = zk->weight * fade[k] * weight;
@@ -346,18 +333,17 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->iz = idx[k];
     q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
     q->hint[0][0] = q->hint[0][1] = -1;
-    Strip m;
-    double p1, p2, d2r;
-    main_strip(&pose, u[k], q->hint, &m, &p1, &p2, &d2r);
-    q->B = mx(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / m.r);
-    // one Newton step from the tables' vertical-gap minimum towards the maximum of the normal
-    // interpenetration, its curvature at least the zone's own from the tables (a plateau), the step
-    // held within the zone's own Hertzian half-width at that penetration (softly: continuous in the
-    // pose)
-    double cd0 = 1 / m.ic, kap = mx(-p2, 2 * q->B / (cd0 * cd0)), d = p1 / kap;
-    double hz = sqrt(0.5 * mx(m.pen, 1e-9) / q->B) + 1e-5;
+    // the step from the tables' vertical-gap minimum to the maximum of the normal interpenetration
+    // pen = V cos(delta): there V' = 0, so pen' = V (cos delta)' = V tan(delta) k_rail, and Newton with
+    // the zone's own curvature, pen'' = -2 B / cos^2(delta), gives du = V sin cos k_rail / (2 B); held
+    // softly (continuous in the pose) within the zone's own Hertzian half-width at that penetration
+    double tp = -(zk->gap + dz), sd0, cd0;
+    angle_sc(zk->delta, &sd0, &cd0);
+    q->B = mx(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / zk->r);
+    double d = tp * sd0 * cd0 * zk->k_rail / (2 * q->B);
+    double hz = sqrt(0.5 * mx(tp * cd0, 1e-9) / q->B) + 1e-5;
     du[k] = d / sqrt(1 + d * d / (hz * hz));
-    ddel[k] = d2r * cd0 * cd0;   // the contact angle per rail position
+    ddel[k] = -zk->k_rail / cd0;   // the contact angle per rail position
   }
   // towards a neighbouring zone a step goes at most a quarter of the way (a zone whose interpenetration
   // rises into its neighbour's is that one's flank, not a maximum of its own), in proportion to the
