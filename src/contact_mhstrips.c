@@ -5,6 +5,8 @@
 #include "contact_mhstrips.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "profile.h"
 
@@ -70,6 +72,34 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
   double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
+}
+
+/* cube root of x >= 0 to round-off (as contact_geometry.c's: within 4 ulp of cbrt at a quarter of
+   its cost): a first guess from the exponent and a quintic in the mantissa in [1, 2), one Halley step;
+   cbrt itself for 0, subnormals, inf and NaN */
+static double cube_root(double x) {
+  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
+  static const double cbrt2[3] = { 1, 1.2599210498948732, 1.5874010519681994 };
+  uint64_t i;
+  memcpy(&i, &x, sizeof i);
+  int e = (int)(i >> 52) - 1023, q = (e + 1200) / 3 - 400, r = e - 3 * q;   // q = floor(e / 3)
+  uint64_t mb = (i & ((1ULL << 52) - 1)) | (1023ULL << 52), sb = (uint64_t)(q + 1023) << 52;
+  double m, scale;
+  memcpy(&m, &mb, sizeof m);
+  memcpy(&scale, &sb, sizeof scale);
+  double u = m - 1.5;
+  double y = (1.144712948162971 + u * (0.25438164562453464 + u * (-0.05643629468272812 + u * (0.020886322742380475
+             + u * (-0.010271170742075526 + u * 0.005072953325262378))))) * (cbrt2[r] * scale);
+  double y3 = y * y * y;
+  return y * ((y3 + 2 * x) / (2 * y3 + x));
+}
+
+/* a knot interval to start a profile's search from where there is no earlier strip: in proportion
+   to t over the knots' extent (exact for evenly spaced knots, the wheel's; the search steps on from
+   it instead of bisecting the whole profile) */
+static int first_hint(const feProfile *p, double t) {
+  int n = p->n, i = (int)((t - p->y[0]) / (p->y[n - 1] - p->y[0]) * (n - 1));
+  return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
 }
 
 /* sine and cosine of a contact angle |x| <= 1.4 rad by their series to x^13 and x^14 (within 1.3e-9,
@@ -332,7 +362,6 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     q->dep[1] = zk->depth2;
     q->iz = idx[k];
     q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
-    q->hint[0][0] = q->hint[0][1] = -1;
     // the step from the tables' vertical-gap minimum to the maximum of the normal interpenetration
     // pen = V cos(delta): there V' = 0, so pen' = V (cos delta)' = V tan(delta) k_rail, and Newton with
     // the zone's own curvature, pen'' = -2 B / cos^2(delta), gives du = V sin cos k_rail / (2 B); held
@@ -358,6 +387,8 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     const feZone *zk = &all[idx[k]];
     Strip m;
     q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
+    q->hint[0][0] = first_hint(pose.wheel, (q->u0 - pose.ut) / pose.c);
+    q->hint[0][1] = first_hint(pose.rail, q->u0);
     strip(&pose, q->u0, q->hint[0], &m);
     q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
     double cd = 1 / m.ic;
@@ -374,7 +405,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     // eps ~ 1 / (1 + (B/A)^(1/3)) (Hertz's within 2 % for B/A from 0.1 to 10: 1/2 for a circle,
     // 0.549 for a tread at B/A = 0.55, and eps(B/A) + eps(A/B) = 1 as Hertz's); the ellipse's own
     // comes from the Hertz table at the end
-    q->eps = 1 / (1 + cbrt(q->B / q->A));
+    q->eps = 1 / (1 + cube_root(q->B / q->A));
     q->dead = !(q->P > 0);
   }
   neighbours(z, n);
