@@ -59,6 +59,27 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
   return p;
 }
 
+/* a profile's height at t and its first and second derivatives (d2 may be NULL), from the knot
+   interval *hint when t lies in it (the same operations as fe_profileEvalHint, inlined: the strips
+   are the model's hot path), else from fe_profileEvalHint's search onwards from it */
+static inline double spline(const feProfile *p, double t, int *hint, double *d1, double *d2) {
+  const double *x = p->y;
+  int i = *hint;
+  if (!(x[i] <= t && t < x[i + 1])) return fe_profileEvalHint(p, t, hint, d1, d2);
+  const double *f = p->z, *m = p->m;
+  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
+  *d1 = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
+  if (d2) *d2 = a * m[i] + b * m[i + 1];
+  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+}
+
+/* a knot interval to start a profile's search from: in proportion to t over the knots' extent (exact
+   for evenly spaced knots, the wheel's) */
+static inline int first_hint(const feProfile *p, double t) {
+  int n = p->n, i = (int)((t - p->y[0]) / (p->y[n - 1] - p->y[0]) * (n - 1));
+  return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
+}
+
 typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos of the rail's slope, zr its height
 
 /* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
@@ -66,11 +87,13 @@ typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos o
    error of order (zw' sn)^2), the wheel's height there from its Taylor series at the first point, then
    the vertical gap made normal with the rail's slope. A fixed number of operations: smooth in the pose. */
 static void strip(const Pose *p, double u, int hint[2], Strip *o) {
-  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalHint(p->wheel, s, &hint[0], &dzw, &d2zw);
+  double s = (u - p->ut) / p->c, dzw, d2zw;
+  hint[0] = first_hint(p->wheel, s);
+  double zw = spline(p->wheel, s, &hint[0], &dzw, &d2zw);
   double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
   s += ds;
   zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
-  double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
+  double dr, zr = spline(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
 
@@ -94,20 +117,28 @@ static double cube_root(double x) {
   return y * ((y3 + 2 * x) / (2 * y3 + x));
 }
 
-/* a knot interval to start a profile's search from where there is no earlier strip: in proportion
-   to t over the knots' extent (exact for evenly spaced knots, the wheel's; the search steps on from
-   it instead of bisecting the whole profile) */
-static int first_hint(const feProfile *p, double t) {
-  int n = p->n, i = (int)((t - p->y[0]) / (p->y[n - 1] - p->y[0]) * (n - 1));
-  return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
-}
-
 /* sine and cosine of a contact angle |x| <= 1.4 rad by their series to x^13 and x^14 (within 1.3e-9,
-   the contact angle's whole range on a wheel) */
+   the contact angle's whole range on a wheel; they only set a strip's step) */
 static void angle_sc(double x, double *sn, double *cs) {
   double x2 = x * x;
-  *sn = x * (1 - x2 / 6 * (1 - x2 / 20 * (1 - x2 / 42 * (1 - x2 / 72 * (1 - x2 / 110 * (1 - x2 / 156))))));
-  *cs = 1 - x2 / 2 * (1 - x2 / 12 * (1 - x2 / 30 * (1 - x2 / 56 * (1 - x2 / 90 * (1 - x2 / 132 * (1 - x2 / 182))))));
+  *sn = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800
+        + x2 * (1.0 / 6227020800)))))));
+  *cs = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800
+        + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
+}
+
+/* the arc tangent to round-off at a third of atan's cost: odd in x; beyond 1 the complement of
+   atan(1/x), beyond tan(pi/12) pi/6 + atan((sqrt3 x - 1) / (sqrt3 + x)), and on |t| <= tan(pi/12)
+   its series to t^25 (the first term left out, t^27 / 27, is below 1.5e-17) */
+static double arctan(double x) {
+  double ax = fabs(x), off = 0, sg = x < 0 ? -1 : 1, fl = 1;
+  if (ax > 1) { ax = 1 / ax; off = M_PI / 2; fl = -1; }
+  if (ax > 0.2679491924311227) { ax = (1.7320508075688772 * ax - 1) / (1.7320508075688772 + ax); off += fl * (M_PI / 6); }
+  double t2 = ax * ax, c = 1.0 / 25;
+  static const double k[12] = { -1.0 / 23, 1.0 / 21, -1.0 / 19, 1.0 / 17, -1.0 / 15, 1.0 / 13, -1.0 / 11, 1.0 / 9,
+                                -1.0 / 7, 1.0 / 5, -1.0 / 3, 1 };
+  for (int i = 0; i < 12; i++) c = k[i] + t2 * c;
+  return sg * (off + fl * ax * c);
 }
 
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
@@ -210,7 +241,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+      v[0] = last ? arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
@@ -237,7 +268,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   z->yp[q] = y;
   z->pp[q] = st.pen;
   double *v = z->v[2 * q];
-  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+  v[0] = arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
 /* the force-weighted mean of a quantity across the patch from its values at the three strips: the
@@ -387,7 +418,6 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     const feZone *zk = &all[idx[k]];
     Strip m;
     q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
-    q->hint[0][0] = first_hint(pose.wheel, (q->u0 - pose.ut) / pose.c);
     q->hint[0][1] = first_hint(pose.rail, q->u0);
     strip(&pose, q->u0, q->hint[0], &m);
     q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
