@@ -459,9 +459,9 @@ static void mhstrips_wheel(const feContact *c, int w, int side, const feWheelset
   for (int i = 0; i < np; i++) {
     const feMhsPatch *q = &mp[i];
     if (!(q->N > 0)) continue;
-    Patch p = { .N = q->N, .a = q->a, .b = q->b, .p0 = q->p0, .delta = q->delta, .sd = sin(q->delta),
-                .cd = cos(q->delta), .yc = sg * (g->y_tape[side] + q->s_wheel), .r = q->r, .u_rail = q->u_rail,
-                .s_wheel = q->s_wheel, .kn = q->kn };
+    Patch p = { .N = q->N, .a = q->a, .b = q->b, .p0 = q->p0, .delta = q->delta, .yc = sg * (g->y_tape[side] + q->s_wheel),
+                .r = q->r, .u_rail = q->u_rail, .s_wheel = q->s_wheel, .kn = q->kn };
+    angle_sincos(q->delta, &p.sd, &p.cd);   // a tread's angle by the series, to an ulp or two
     if (i == main) {
       r->out[FE_W_URAIL] = q->u_rail;
       r->out[FE_W_SWHEEL] = q->s_wheel;

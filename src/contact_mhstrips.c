@@ -41,6 +41,7 @@ typedef struct {          // the pose of a wheel over its rail (as contact_strip
   const feProfile *wheel, *rail;
   double c, sn, ut, dz, r0; // cos, sin of the relative roll, tape point on the rail, vertical shift, radius
   double ulo, uhi;        // the rail profile's extent (strips kept inside it) [m]
+  double wlo, wsc;        // the wheel's first knot [m], knot intervals per metre [1/m]
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
@@ -53,9 +54,11 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
     sn = sin(th);
   }
   Pose p = { g->spec.wheel[side], g->spec.rail[side], c, sn, g->u_tape[side] + (side ? -dy : dy), dz,
-             g->r0[side], 0, 0 };
+             g->r0[side], 0, 0, 0, 0 };
   p.ulo = fe_profileYmin(p.rail) + 1e-5;
   p.uhi = fe_profileYmax(p.rail) - 1e-5;
+  p.wlo = p.wheel->y[0];
+  p.wsc = (p.wheel->n - 1) / (p.wheel->y[p.wheel->n - 1] - p.wlo);
   return p;
 }
 
@@ -80,6 +83,14 @@ static inline int first_hint(const feProfile *p, double t) {
   return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
 }
 
+/* the knot interval about a distance y along the surface from interval i, for knots laid evenly by
+   arc length (the rail's, its flanks' intervals short in u): by the arc length of interval i */
+static inline int arc_hint(const feProfile *p, int i, double y) {
+  double hx = p->y[i + 1] - p->y[i], hz = p->z[i + 1] - p->z[i];
+  int j = i + (int)(y / sqrt(hx * hx + hz * hz) + (y > 0 ? 0.5 : -0.5)), n = p->n;
+  return j < 0 ? 0 : (j > n - 2 ? n - 2 : j);
+}
+
 typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos of the rail's slope, zr its height
 
 /* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
@@ -88,7 +99,8 @@ typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos o
    the vertical gap made normal with the rail's slope. A fixed number of operations: smooth in the pose. */
 static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   double s = (u - p->ut) / p->c, dzw, d2zw;
-  hint[0] = first_hint(p->wheel, s);
+  int iw = (int)((s - p->wlo) * p->wsc), nw = p->wheel->n;   // in proportion: exact for even knots
+  hint[0] = iw < 0 ? 0 : (iw > nw - 2 ? nw - 2 : iw);
   double zw = spline(p->wheel, s, &hint[0], &dzw, &d2zw);
   double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
   s += ds;
@@ -125,20 +137,6 @@ static void angle_sc(double x, double *sn, double *cs) {
         + x2 * (1.0 / 6227020800)))))));
   *cs = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800
         + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
-}
-
-/* the arc tangent to round-off at a third of atan's cost: odd in x; beyond 1 the complement of
-   atan(1/x), beyond tan(pi/12) pi/6 + atan((sqrt3 x - 1) / (sqrt3 + x)), and on |t| <= tan(pi/12)
-   its series to t^25 (the first term left out, t^27 / 27, is below 1.5e-17) */
-static double arctan(double x) {
-  double ax = fabs(x), off = 0, sg = x < 0 ? -1 : 1, fl = 1;
-  if (ax > 1) { ax = 1 / ax; off = M_PI / 2; fl = -1; }
-  if (ax > 0.2679491924311227) { ax = (1.7320508075688772 * ax - 1) / (1.7320508075688772 + ax); off += fl * (M_PI / 6); }
-  double t2 = ax * ax, c = 1.0 / 25;
-  static const double k[12] = { -1.0 / 23, 1.0 / 21, -1.0 / 19, 1.0 / 17, -1.0 / 15, 1.0 / 13, -1.0 / 11, 1.0 / 9,
-                                -1.0 / 7, 1.0 / 5, -1.0 / 3, 1 };
-  for (int i = 0; i < 12; i++) c = k[i] + t2 * c;
-  return sg * (off + fl * ax * c);
 }
 
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
@@ -225,6 +223,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
+      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], (uq - z[k].u0) / z[k].cu[q]);
       strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
@@ -241,7 +240,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = last ? arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
@@ -260,6 +259,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
+  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q]);
   strip(pose, uq, z->hint[q], &st);
   double du = uq - z->u0, y = along(du, st.zr - z->zr0);
   z->ys[q] = y;
@@ -268,16 +268,21 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   z->yp[q] = y;
   z->pp[q] = st.pen;
   double *v = z->v[2 * q];
-  v[0] = arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
-/* the force-weighted mean of a quantity across the patch from its values at the three strips: the
-   parabola through them, averaged over [c - b, c + b] with the Hertz line load (1 - (y - c)^2/b^2) */
-static double weighted(const Zone *z, int i, double c, double b) {
-  double yl = -z->ys[0], yr = z->ys[1], v0 = z->v[1][i];
-  double gl = (z->v[0][i] - v0) / yl, gr = (z->v[2][i] - v0) / yr;
-  double beta = (gr + gl) / (yl + yr), alpha = gr - beta * yr;
-  return v0 + alpha * c + beta * (c * c + 0.2 * b * b);
+/* the weights of the three strips' values (-u side, main, +u side) in the force-weighted mean of a
+   quantity across the patch: the parabola through them, averaged over [c - b, c + b] with the Hertz
+   line load (1 - (y - c)^2/b^2), v(c) + v'' b^2 / 10 */
+static void mean_weights(const Zone *z, double c, double b, double w[3]) {
+  double yl = -z->ys[0], yr = z->ys[1], m2 = c * c + 0.2 * b * b, iyy = 1 / (yl + yr);
+  // v0 + alpha c + beta m2 with gl = (vl - v0)/yl, gr = (vr - v0)/yr, beta = (gr + gl)/(yl + yr),
+  // alpha = gr - beta yr: linear in vl, v0, vr
+  double bl = iyy / yl, br = iyy / yr;   // beta per vl, per vr (and -(bl + br) per v0)
+  double al = -bl * yr, ar = 1 / yr - br * yr;
+  w[0] = al * c + bl * m2;
+  w[2] = ar * c + br * m2;
+  w[1] = 1 - w[0] - w[2];
 }
 
 /* how far a saddle S above the reduced level T of a lobe of peak P joins it to its neighbour: 0 at
@@ -462,8 +467,9 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     Zone *q = &z[k];
     double d = q->P - x, b = 0.5 * (q->h[0] + q->h[1]);
     if (q->dead || !(d > 0) || !(b > 0)) continue;
-    double c = 0.5 * (q->h[1] - q->h[0]);
-    for (int i = 0; i < 4; i++) v[k][i] = weighted(q, i, c, b);
+    double c = 0.5 * (q->h[1] - q->h[0]), wt[3];
+    mean_weights(q, c, b, wt);
+    for (int i = 0; i < 4; i++) v[k][i] = wt[0] * q->v[0][i] + wt[1] * q->v[1][i] + wt[2] * q->v[2][i];
     q->B = q->eps * d / (b * b);
     if (!unit_hertz(t, Estar, q)) { q->dead = 1; continue; }
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
