@@ -139,6 +139,23 @@ static void angle_sc(double x, double *sn, double *cs) {
         + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
 }
 
+/* the arc tangent to round-off (within 1e-15 of atan, at half its cost): odd in x; beyond 1 the
+   complement of atan(1/x), beyond tan(pi/12) pi/6 + atan((sqrt3 x - 1) / (sqrt3 + x)), and on
+   |t| <= tan(pi/12) its Taylor series to t^25 (the first term left out, t^27 / 27, below 1.5e-17) */
+static double arctan(double x) {
+  double t = fabs(x), off = 0, fl = 1;
+  if (t > 1) { t = 1 / t; off = M_PI / 2; fl = -1; }
+  if (t > 0.2679491924311227) {
+    t = (1.7320508075688772 * t - 1) / (1.7320508075688772 + t);
+    off += fl * (M_PI / 6);
+  }
+  double u = t * t;
+  double c = 1 + u * (-1.0 / 3 + u * (1.0 / 5 + u * (-1.0 / 7 + u * (1.0 / 9 + u * (-1.0 / 11 + u * (1.0 / 13
+             + u * (-1.0 / 15 + u * (1.0 / 17 + u * (-1.0 / 19 + u * (1.0 / 21 + u * (-1.0 / 23 + u * (1.0 / 25))))))))))));
+  double r = off + fl * t * c;
+  return x < 0 ? -r : r;
+}
+
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
    (signed as du). The trapezoid on 1 / cos of the two slopes it replaces ran to 100 mm for a strip
    10 mm down a gauge face, and swung with its slope */
@@ -180,7 +197,7 @@ static double serial_shift(const Zone *z, int n, double ks) {
 /* half-width towards side q at the approach d: where the side's parabola P - Bs y^2 meets the
    reduced level P - eps d, capped at FE_MHS_HMAX; towards a neighbour in overlap it stops where the
    parabola reaches their saddle (or at the neighbour), in proportion to the neighbour's weight */
-static double half_width(const Zone *z, int q, double d) {
+static inline double half_width(const Zone *z, int q, double d) {
   double h = sqrt(z->eps * d / z->Bs[q]);
   h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
   if (z->wn[q] > 0) {
@@ -193,7 +210,7 @@ static double half_width(const Zone *z, int q, double d) {
 /* the lateral curvature of side q that puts its edge where the penetration meets the reduced level
    T = P - eps d: from the vertex's parabola through the new strip (pen at ys), and once there is an
    earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
-static double side_curvature(const Zone *z, int q, double pen, double d) {
+static inline double side_curvature(const Zone *z, int q, double pen, double d) {
   double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = z->Bmin;
   Bv = mx(Bv, floor);
   if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
@@ -240,7 +257,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+      v[0] = last ? arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
@@ -268,7 +285,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   z->yp[q] = y;
   z->pp[q] = st.pen;
   double *v = z->v[2 * q];
-  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+  v[0] = arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
 /* the weights of the three strips' values (-u side, main, +u side) in the force-weighted mean of a
