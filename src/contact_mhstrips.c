@@ -16,6 +16,7 @@ static inline double mn(double a, double b) { return a < b ? a : b; }   // (oper
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
   double zr0;             // the rail's height there [m]
+  double rk;              // the rail's knots per metre of arc there [1/m]
   double P, A;            // its rigid penetration [m] and longitudinal curvature [1/m]
   double P0;              // the penetration before a merge lowers it [m]
   double Bs[2];           // secant lateral curvatures towards -u, +u [1/m]
@@ -84,11 +85,16 @@ static inline int first_hint(const feProfile *p, double t) {
 }
 
 /* the knot interval about a distance y along the surface from interval i, for knots laid evenly by
-   arc length (the rail's, its flanks' intervals short in u): by the arc length of interval i */
-static inline int arc_hint(const feProfile *p, int i, double y) {
-  double hx = p->y[i + 1] - p->y[i], hz = p->z[i + 1] - p->z[i];
-  int j = i + (int)(y / sqrt(hx * hx + hz * hz) + (y > 0 ? 0.5 : -0.5)), n = p->n;
+   arc length (the rail's: its flanks' intervals are short in u), rk knots per metre of arc there */
+static inline int arc_hint(const feProfile *p, int i, double y, double rk) {
+  int j = i + (int)(y * rk + (y > 0 ? 0.5 : -0.5)), n = p->n;
   return j < 0 ? 0 : (j > n - 2 ? n - 2 : j);
+}
+
+/* knots per metre of arc of interval i */
+static inline double arc_density(const feProfile *p, int i) {
+  double hx = p->y[i + 1] - p->y[i], hz = p->z[i + 1] - p->z[i];
+  return 1 / sqrt(hx * hx + hz * hz);
 }
 
 typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos of the rail's slope, zr its height
@@ -240,7 +246,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
-      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], (uq - z[k].u0) / z[k].cu[q]);
+      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], (uq - z[k].u0) / z[k].cu[q], z[k].rk);
       strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
@@ -276,7 +282,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
-  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q]);
+  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q], z->rk);
   strip(pose, uq, z->hint[q], &st);
   double du = uq - z->u0, y = along(du, st.zr - z->zr0);
   z->ys[q] = y;
@@ -440,9 +446,11 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     const feZone *zk = &all[idx[k]];
     Strip m;
     q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
-    q->hint[0][1] = first_hint(pose.rail, q->u0);
+    q->hint[0][1] = k ? arc_hint(pose.rail, z[k - 1].hint[0][1], (q->u0 - z[k - 1].u0) / z[k - 1].cd, z[k - 1].rk)
+                      : first_hint(pose.rail, q->u0);   // the rail's knot from the previous zone's, if any
     strip(&pose, q->u0, q->hint[0], &m);
     q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
+    q->rk = arc_density(pose.rail, q->hint[0][1]);
     double cd = 1 / m.ic;
     q->A = 0.5 * cd / m.r;
     q->B = mx(q->B, 1e-3 * q->A);
