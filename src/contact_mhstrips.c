@@ -238,15 +238,15 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
   double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
   Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
-    for (int q = 0; q < 2; q++) {
-      double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
+    for (int q = 0; q < 2 && !z[k].dead; q++) {   // a dead zone lays no strips
+      double d = z[k].P - x, h = !(d > 0) ? 0 : half_width(&z[k], q, d);
       h = mx(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
       double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
-      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], (uq - z[k].u0) / z[k].cu[q], z[k].rk);
+      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], z[k].ys[q], z[k].rk);
       strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
