@@ -84,11 +84,25 @@ static inline int first_hint(const feProfile *p, double t) {
   return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
 }
 
-/* the knot interval about a distance y along the surface from interval i, for knots laid evenly by
-   arc length (the rail's: its flanks' intervals are short in u), rk knots per metre of arc there */
-static inline int arc_hint(const feProfile *p, int i, double y, double rk) {
-  int j = i + (int)(y * rk + (y > 0 ? 0.5 : -0.5)), n = p->n;
-  return j < 0 ? 0 : (j > n - 2 ? n - 2 : j);
+/* from knot interval j towards that of t: two steps in proportion to the knot spacing where each
+   lands (one for evenly spaced knots) */
+static inline int jump_hint(const feProfile *p, int j, double t) {
+  const double *x = p->y;
+  int n2 = p->n - 2;
+  for (int it = 0; it < 2 && !(x[j] <= t && t < x[j + 1]); it++) {
+    double g = (t - x[j]) / (x[j + 1] - x[j]);
+    if (g > -n2 && g < n2) j += (int)g - (g < 0);
+    j = j < 0 ? 0 : (j > n2 ? n2 : j);
+  }
+  return j;
+}
+
+/* the knot interval of t about a distance y along the surface from interval i, for knots laid evenly
+   by arc length (the rail's: its flanks' intervals are short in u), rk knots per metre of arc there;
+   then jump_hint (the arc length is the chord's guess) */
+static inline int arc_hint(const feProfile *p, int i, double y, double rk, double t) {
+  int j = i + (int)(y * rk + (y > 0 ? 0.5 : -0.5)), n2 = p->n - 2;
+  return jump_hint(p, j < 0 ? 0 : (j > n2 ? n2 : j), t);
 }
 
 /* knots per metre of arc of interval i */
@@ -246,7 +260,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
-      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], z[k].ys[q], z[k].rk);
+      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], z[k].ys[q], z[k].rk, uq);
       strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
@@ -282,7 +296,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
-  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q], z->rk);
+  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q], z->rk, uq);
   strip(pose, uq, z->hint[q], &st);
   double du = uq - z->u0, y = along(du, st.zr - z->zr0);
   z->ys[q] = y;
@@ -446,8 +460,8 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     const feZone *zk = &all[idx[k]];
     Strip m;
     q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
-    q->hint[0][1] = k ? arc_hint(pose.rail, z[k - 1].hint[0][1], (q->u0 - z[k - 1].u0) / z[k - 1].cd, z[k - 1].rk)
-                      : first_hint(pose.rail, q->u0);   // the rail's knot from the previous zone's, if any
+    q->hint[0][1] = k ? arc_hint(pose.rail, z[k - 1].hint[0][1], (q->u0 - z[k - 1].u0) / z[k - 1].cd, z[k - 1].rk, q->u0)
+                      : jump_hint(pose.rail, first_hint(pose.rail, q->u0), q->u0);   // from the previous zone's
     strip(&pose, q->u0, q->hint[0], &m);
     q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
     q->rk = arc_density(pose.rail, q->hint[0][1]);
