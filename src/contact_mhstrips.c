@@ -1,7 +1,8 @@
-/* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips at
-   the zones, secondary strips marched to the edges of each reduced patch by secants, the merge of a
-   lower zone into a higher neighbour, the Hertz ellipses on one serial spring, and the force-weighted
-   positions. Fixed arrays, no allocation. */
+/* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips
+   stepped from the tables' zones to the maxima of the normal interpenetration, secondary strips
+   marched to the edges of each reduced patch by secants, the merge of a lower zone into a higher
+   neighbour, the Hertz ellipses on one serial spring, and the force-weighted positions. Fixed
+   arrays, no allocation. */
 #include "contact_mhstrips.h"
 
 #include <math.h>
@@ -149,8 +150,8 @@ static double cube_root(double x) {
   return y * ((y3 + 2 * x) / (2 * y3 + x));
 }
 
-/* sine and cosine of a contact angle |x| <= 1.4 rad by their series to x^13 and x^14 (within 1.3e-9,
-   the contact angle's whole range on a wheel; they only set a strip's step) */
+/* sine and cosine of a contact angle |x| <= pi/2 by their series to x^13 and x^14 (within 1.3e-9 to
+   1.4 rad, 7e-10 to pi/2; they set the main strip's step and its angle's change along it) */
 static void angle_sc(double x, double *sn, double *cs) {
   double x2 = x * x;
   *sn = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800
@@ -451,9 +452,9 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   // rises into its neighbour's is that one's flank, not a maximum of its own), in proportion to the
   // neighbour's weight
   for (int k = 0; k < n; k++) {
-    double lim, e;
-    if (k + 1 < n && (e = du[k] - (lim = 0.25 * (u[k + 1] - u[k]))) > 0) du[k] -= mn(z[k + 1].w0, 1) * e;
-    if (k > 0 && (e = -du[k] - (lim = 0.25 * (u[k] - u[k - 1]))) > 0) du[k] += mn(z[k - 1].w0, 1) * e;
+    double e;
+    if (k + 1 < n && (e = du[k] - 0.25 * (u[k + 1] - u[k])) > 0) du[k] -= mn(z[k + 1].w0, 1) * e;
+    if (k > 0 && (e = -du[k] - 0.25 * (u[k] - u[k - 1])) > 0) du[k] += mn(z[k - 1].w0, 1) * e;
   }
   for (int k = 0; k < n; k++) {   // the main strips there
     Zone *q = &z[k];
