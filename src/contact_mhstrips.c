@@ -1,10 +1,13 @@
-/* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips at
-   the zones, secondary strips marched to the edges of each reduced patch by secants, the merge of a
-   lower zone into a higher neighbour, the Hertz ellipses on one serial spring, and the force-weighted
-   positions. Fixed arrays, no allocation. */
+/* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips
+   stepped from the tables' zones to the maxima of the normal interpenetration, secondary strips
+   marched to the edges of each reduced patch by secants, the merge of a lower zone into a higher
+   neighbour, the Hertz ellipses on one serial spring, and the force-weighted positions. Fixed
+   arrays, no allocation. */
 #include "contact_mhstrips.h"
 
 #include <math.h>
+#include <stdint.h>
+#include <string.h>
 
 #include "profile.h"
 
@@ -13,6 +16,8 @@ static inline double mn(double a, double b) { return a < b ? a : b; }   // (oper
 
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
+  double zr0;             // the rail's height there [m]
+  double rk;              // the rail's knots per metre of arc there [1/m]
   double P, A;            // its rigid penetration [m] and longitudinal curvature [1/m]
   double P0;              // the penetration before a merge lowers it [m]
   double Bs[2];           // secant lateral curvatures towards -u, +u [1/m]
@@ -38,6 +43,7 @@ typedef struct {          // the pose of a wheel over its rail (as contact_strip
   const feProfile *wheel, *rail;
   double c, sn, ut, dz, r0; // cos, sin of the relative roll, tape point on the rail, vertical shift, radius
   double ulo, uhi;        // the rail profile's extent (strips kept inside it) [m]
+  double wlo, wsc;        // the wheel's first knot [m], knot intervals per metre [1/m]
 } Pose;
 
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
@@ -50,26 +56,131 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
     sn = sin(th);
   }
   Pose p = { g->spec.wheel[side], g->spec.rail[side], c, sn, g->u_tape[side] + (side ? -dy : dy), dz,
-             g->r0[side], 0, 0 };
+             g->r0[side], 0, 0, 0, 0 };
   p.ulo = fe_profileYmin(p.rail) + 1e-5;
   p.uhi = fe_profileYmax(p.rail) - 1e-5;
+  p.wlo = p.wheel->y[0];
+  p.wsc = (p.wheel->n - 1) / (p.wheel->y[p.wheel->n - 1] - p.wlo);
   return p;
 }
 
-typedef struct { double pen, ic, slope, r, u, s; } Strip;   // ic: 1 / cos of the rail's slope
+/* a profile's height at t and its first and second derivatives (d2 may be NULL), from the knot
+   interval *hint when t lies in it (the same operations as fe_profileEvalHint, inlined: the strips
+   are the model's hot path), else from fe_profileEvalHint's search onwards from it */
+static inline double spline(const feProfile *p, double t, int *hint, double *d1, double *d2) {
+  const double *x = p->y;
+  int i = *hint;
+  if (!(x[i] <= t && t < x[i + 1])) return fe_profileEvalHint(p, t, hint, d1, d2);
+  const double *f = p->z, *m = p->m;
+  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
+  *d1 = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
+  if (d2) *d2 = a * m[i] + b * m[i + 1];
+  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+}
+
+/* a knot interval to start a profile's search from: in proportion to t over the knots' extent (exact
+   for evenly spaced knots, the wheel's) */
+static inline int first_hint(const feProfile *p, double t) {
+  int n = p->n, i = (int)((t - p->y[0]) / (p->y[n - 1] - p->y[0]) * (n - 1));
+  return i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
+}
+
+/* from knot interval j towards that of t: two steps in proportion to the knot spacing where each
+   lands (one for evenly spaced knots) */
+static inline int jump_hint(const feProfile *p, int j, double t) {
+  const double *x = p->y;
+  int n2 = p->n - 2;
+  for (int it = 0; it < 2 && !(x[j] <= t && t < x[j + 1]); it++) {
+    double g = (t - x[j]) / (x[j + 1] - x[j]);
+    if (g > -n2 && g < n2) j += (int)g - (g < 0);
+    j = j < 0 ? 0 : (j > n2 ? n2 : j);
+  }
+  return j;
+}
+
+/* the knot interval of t about a distance y along the surface from interval i, for knots laid evenly
+   by arc length (the rail's: its flanks' intervals are short in u), rk knots per metre of arc there;
+   then jump_hint (the arc length is the chord's guess) */
+static inline int arc_hint(const feProfile *p, int i, double y, double rk, double t) {
+  int j = i + (int)(y * rk + (y > 0 ? 0.5 : -0.5)), n2 = p->n - 2;
+  return jump_hint(p, j < 0 ? 0 : (j > n2 ? n2 : j), t);
+}
+
+/* knots per metre of arc of interval i */
+static inline double arc_density(const feProfile *p, int i) {
+  double hx = p->y[i + 1] - p->y[i], hz = p->z[i + 1] - p->z[i];
+  return 1 / sqrt(hx * hx + hz * hz);
+}
+
+typedef struct { double pen, ic, slope, r, u, s, zr; } Strip;   // ic: 1 / cos of the rail's slope, zr its height
 
 /* the strip at rail position u: the wheel point above it (ut + s c - zw(s) sn = u) by one Newton step
    from the point of the unrolled wheel, s = u - ut (the relative roll is small: the step leaves an
    error of order (zw' sn)^2), the wheel's height there from its Taylor series at the first point, then
    the vertical gap made normal with the rail's slope. A fixed number of operations: smooth in the pose. */
 static void strip(const Pose *p, double u, int hint[2], Strip *o) {
-  double s = (u - p->ut) / p->c, dzw, d2zw, zw = fe_profileEvalHint(p->wheel, s, &hint[0], &dzw, &d2zw);
+  double s = (u - p->ut) / p->c, dzw, d2zw;
+  int iw = (int)((s - p->wlo) * p->wsc), nw = p->wheel->n;   // in proportion: exact for even knots
+  hint[0] = iw < 0 ? 0 : (iw > nw - 2 ? nw - 2 : iw);
+  double zw = spline(p->wheel, s, &hint[0], &dzw, &d2zw);
   double ds = -(p->ut + s * p->c - zw * p->sn - u) / (p->c - dzw * p->sn);
   s += ds;
   zw += ds * (dzw + 0.5 * ds * d2zw);   // the step is of order zw sn: its cubic term is below 1e-15 m
-  double dr, zr = fe_profileEvalHint(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
-  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s };
+  double dr, zr = spline(p->rail, u, &hint[1], &dr, NULL), ic = sqrt(1 + dr * dr);
+  *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
+
+/* cube root of x >= 0 to round-off (as contact_geometry.c's: within 4 ulp of cbrt at a quarter of
+   its cost): a first guess from the exponent and a quintic in the mantissa in [1, 2), one Halley step;
+   cbrt itself for 0, subnormals, inf and NaN */
+static double cube_root(double x) {
+  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
+  static const double cbrt2[3] = { 1, 1.2599210498948732, 1.5874010519681994 };
+  uint64_t i;
+  memcpy(&i, &x, sizeof i);
+  int e = (int)(i >> 52) - 1023, q = (e + 1200) / 3 - 400, r = e - 3 * q;   // q = floor(e / 3)
+  uint64_t mb = (i & ((1ULL << 52) - 1)) | (1023ULL << 52), sb = (uint64_t)(q + 1023) << 52;
+  double m, scale;
+  memcpy(&m, &mb, sizeof m);
+  memcpy(&scale, &sb, sizeof scale);
+  double u = m - 1.5;
+  double y = (1.144712948162971 + u * (0.25438164562453464 + u * (-0.05643629468272812 + u * (0.020886322742380475
+             + u * (-0.010271170742075526 + u * 0.005072953325262378))))) * (cbrt2[r] * scale);
+  double y3 = y * y * y;
+  return y * ((y3 + 2 * x) / (2 * y3 + x));
+}
+
+/* sine and cosine of a contact angle |x| <= pi/2 by their series to x^13 and x^14 (within 1.3e-9 to
+   1.4 rad, 7e-10 to pi/2; they set the main strip's step and its angle's change along it) */
+static void angle_sc(double x, double *sn, double *cs) {
+  double x2 = x * x;
+  *sn = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800
+        + x2 * (1.0 / 6227020800)))))));
+  *cs = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800
+        + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
+}
+
+/* the arc tangent to round-off (within 1e-15 of atan, at half its cost): odd in x; beyond 1 the
+   complement of atan(1/x), beyond tan(pi/12) pi/6 + atan((sqrt3 x - 1) / (sqrt3 + x)), and on
+   |t| <= tan(pi/12) its Taylor series to t^25 (the first term left out, t^27 / 27, below 1.5e-17) */
+static double arctan(double x) {
+  double t = fabs(x), off = 0, fl = 1;
+  if (t > 1) { t = 1 / t; off = M_PI / 2; fl = -1; }
+  if (t > 0.2679491924311227) {
+    t = (1.7320508075688772 * t - 1) / (1.7320508075688772 + t);
+    off += fl * (M_PI / 6);
+  }
+  double u = t * t;
+  double c = 1 + u * (-1.0 / 3 + u * (1.0 / 5 + u * (-1.0 / 7 + u * (1.0 / 9 + u * (-1.0 / 11 + u * (1.0 / 13
+             + u * (-1.0 / 15 + u * (1.0 / 17 + u * (-1.0 / 19 + u * (1.0 / 21 + u * (-1.0 / 23 + u * (1.0 / 25))))))))))));
+  double r = off + fl * t * c;
+  return x < 0 ? -r : r;
+}
+
+/* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
+   (signed as du). The trapezoid on 1 / cos of the two slopes it replaces ran to 100 mm for a strip
+   10 mm down a gauge face, and swung with its slope */
+static inline double along(double du, double dz) { return copysign(sqrt(du * du + dz * dz), du); }
 
 /* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
 static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
@@ -107,7 +218,7 @@ static double serial_shift(const Zone *z, int n, double ks) {
 /* half-width towards side q at the approach d: where the side's parabola P - Bs y^2 meets the
    reduced level P - eps d, capped at FE_MHS_HMAX; towards a neighbour in overlap it stops where the
    parabola reaches their saddle (or at the neighbour), in proportion to the neighbour's weight */
-static double half_width(const Zone *z, int q, double d) {
+static inline double half_width(const Zone *z, int q, double d) {
   double h = sqrt(z->eps * d / z->Bs[q]);
   h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
   if (z->wn[q] > 0) {
@@ -120,7 +231,7 @@ static double half_width(const Zone *z, int q, double d) {
 /* the lateral curvature of side q that puts its edge where the penetration meets the reduced level
    T = P - eps d: from the vertex's parabola through the new strip (pen at ys), and once there is an
    earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
-static double side_curvature(const Zone *z, int q, double pen, double d) {
+static inline double side_curvature(const Zone *z, int q, double pen, double d) {
   double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = z->Bmin;
   Bv = mx(Bv, floor);
   if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
@@ -142,14 +253,15 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
   double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
   Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
-    for (int q = 0; q < 2; q++) {
-      double d = z[k].P - x, h = z[k].dead || !(d > 0) ? 0 : half_width(&z[k], q, d);
+    for (int q = 0; q < 2 && !z[k].dead; q++) {   // a dead zone lays no strips
+      double d = z[k].P - x, h = !(d > 0) ? 0 : half_width(&z[k], q, d);
       h = mx(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
       double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
+      z[k].hint[q][1] = arc_hint(pose->rail, z[k].hint[q][1], z[k].ys[q], z[k].rk, uq);
       strip(pose, uq, z[k].hint[q], &st[2 * k + q]);
     }
   for (int k = 0; k < n; k++) {
@@ -157,16 +269,16 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     double d = z[k].P - x;
     for (int q = 0; q < 2; q++) {
       int j = 2 * k + q;
-      // its distance along the surface, the slope changing between the two strips (trapezoid on
-      // 1 / cos(delta): on a flange root the angle turns by half a radian across a patch)
-      double du = u[j] - z[k].u0, y = 0.5 * du * (1 / z[k].cd + st[j].ic);
+      // its distance along the surface (the chord: on a flange root the angle turns by half a
+      // radian across a patch)
+      double du = u[j] - z[k].u0, y = along(du, st[j].zr - z[k].zr0);
       z[k].ys[q] = y;
       z[k].cu[q] = du / y;
       z[k].Bs[q] = side_curvature(&z[k], q, st[j].pen, d);
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = last ? atan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+      v[0] = last ? arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
@@ -185,24 +297,30 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
+  z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q], z->rk, uq);
   strip(pose, uq, z->hint[q], &st);
-  double du = uq - z->u0, y = 0.5 * du * (1 / z->cd + st.ic);
+  double du = uq - z->u0, y = along(du, st.zr - z->zr0);
   z->ys[q] = y;
   z->cu[q] = du / y;
   z->Bs[q] = side_curvature(z, q, st.pen, d);
   z->yp[q] = y;
   z->pp[q] = st.pen;
   double *v = z->v[2 * q];
-  v[0] = atan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+  v[0] = arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
-/* the force-weighted mean of a quantity across the patch from its values at the three strips: the
-   parabola through them, averaged over [c - b, c + b] with the Hertz line load (1 - (y - c)^2/b^2) */
-static double weighted(const Zone *z, int i, double c, double b) {
-  double yl = -z->ys[0], yr = z->ys[1], v0 = z->v[1][i];
-  double gl = (z->v[0][i] - v0) / yl, gr = (z->v[2][i] - v0) / yr;
-  double beta = (gr + gl) / (yl + yr), alpha = gr - beta * yr;
-  return v0 + alpha * c + beta * (c * c + 0.2 * b * b);
+/* the weights of the three strips' values (-u side, main, +u side) in the force-weighted mean of a
+   quantity across the patch: the parabola through them, averaged over [c - b, c + b] with the Hertz
+   line load (1 - (y - c)^2/b^2), v(c) + v'' b^2 / 10 */
+static void mean_weights(const Zone *z, double c, double b, double w[3]) {
+  double yl = -z->ys[0], yr = z->ys[1], m2 = c * c + 0.2 * b * b, iyy = 1 / (yl + yr);
+  // v0 + alpha c + beta m2 with gl = (vl - v0)/yl, gr = (vr - v0)/yr, beta = (gr + gl)/(yl + yr),
+  // alpha = gr - beta yr: linear in vl, v0, vr
+  double bl = iyy / yl, br = iyy / yr;   // beta per vl, per vr (and -(bl + br) per v0)
+  double al = -bl * yr, ar = 1 / yr - br * yr;
+  w[0] = al * c + bl * m2;
+  w[2] = ar * c + br * m2;
+  w[1] = 1 - w[0] - w[2];
 }
 
 /* how far a saddle S above the reduced level T of a lobe of peak P joins it to its neighbour: 0 at
@@ -296,39 +414,73 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   double u[FE_MAXCONTACT];
   int n = 0;
   int idx[FE_MAXCONTACT];
-  for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones in overlap, by rail position
-    if (!(-(all[i].gap + dz) > 0) || !(all[i].weight > 0)) continue;
+  double fade[FE_MAXCONTACT];
+  for (int i = 0; i < nall && n < FE_MAXCONTACT; i++) {   // zones near overlap, by rail position
+    double tp = -(all[i].gap + dz);   // the tables' vertical penetration: the profiles' may differ
+    if (!(tp > -FE_MHS_NEAR) || !(all[i].weight > 0)) continue;
     int k = n++;
-    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; }
+    for (; k > 0 && u[k - 1] > all[i].u_rail; k--) { u[k] = u[k - 1]; idx[k] = idx[k - 1]; fade[k] = fade[k - 1]; }
     u[k] = all[i].u_rail;
     idx[k] = i;
+    double f = (tp + FE_MHS_NEAR) / (0.5 * FE_MHS_NEAR);
+    fade[k] = f < 1 ? f : 1;
   }
   if (!n) return 0;
-  for (int k = 0; k < n; k++) {   // the main strips: the zones' deepest points, from the tables
+  double du[FE_MAXCONTACT], ddel[FE_MAXCONTACT];
+  for (int k = 0; k < n; k++) {   // the tables' zones, and the steps to the maxima
     Zone *q = &z[k];
     const feZone *zk = &all[idx[k]];
-    q->w = zk->weight * weight;
-    q->w0 = zk->weight;
-    q->B = 0.5 * (zk->k_wheel + zk->k_rail);
+    q->w = zk->weight * fade[k] * weight;
+    q->w0 = zk->weight * fade[k];
     q->dep[0] = zk->depth;
     q->dep[1] = zk->depth2;
     q->iz = idx[k];
     q->yp[0] = q->yp[1] = 0;   // no secondary strips yet
-    q->hint[0][0] = q->hint[0][1] = q->hint[1][0] = q->hint[1][1] = -1;
-    q->u0 = u[k];
-    q->cd = cos(zk->delta);
-    q->P = q->P0 = -(zk->gap + dz) * q->cd;
-    q->A = 0.5 * q->cd / zk->r;
-    q->v[1][0] = zk->delta, q->v[1][1] = zk->r, q->v[1][2] = zk->u_rail, q->v[1][3] = zk->s_wheel;
+    // the step from the tables' vertical-gap minimum to the maximum of the normal interpenetration
+    // pen = V cos(delta): there V' = 0, so pen' = V (cos delta)' = V tan(delta) k_rail, and Newton with
+    // the zone's own curvature, pen'' = -2 B / cos^2(delta), gives du = V sin cos k_rail / (2 B); held
+    // softly (continuous in the pose) within the zone's own Hertzian half-width at that penetration
+    double tp = -(zk->gap + dz), sd0, cd0;
+    angle_sc(zk->delta, &sd0, &cd0);
+    q->B = mx(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / zk->r);
+    double d = tp * sd0 * cd0 * zk->k_rail / (2 * q->B);
+    double hz = sqrt(0.5 * mx(tp * cd0, 1e-9) / q->B) + 1e-5;
+    du[k] = d / sqrt(1 + d * d / (hz * hz));
+    ddel[k] = -zk->k_rail / cd0;   // the contact angle per rail position
+  }
+  // towards a neighbouring zone a step goes at most a quarter of the way (a zone whose interpenetration
+  // rises into its neighbour's is that one's flank, not a maximum of its own), in proportion to the
+  // neighbour's weight
+  for (int k = 0; k < n; k++) {
+    double e;
+    if (k + 1 < n && (e = du[k] - 0.25 * (u[k + 1] - u[k])) > 0) du[k] -= mn(z[k + 1].w0, 1) * e;
+    if (k > 0 && (e = -du[k] - 0.25 * (u[k] - u[k - 1])) > 0) du[k] += mn(z[k - 1].w0, 1) * e;
+  }
+  for (int k = 0; k < n; k++) {   // the main strips there
+    Zone *q = &z[k];
+    const feZone *zk = &all[idx[k]];
+    Strip m;
+    q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
+    q->hint[0][1] = k ? arc_hint(pose.rail, z[k - 1].hint[0][1], (q->u0 - z[k - 1].u0) / z[k - 1].cd, z[k - 1].rk, q->u0)
+                      : jump_hint(pose.rail, first_hint(pose.rail, q->u0), q->u0);   // from the previous zone's
+    strip(&pose, q->u0, q->hint[0], &m);
+    q->hint[1][0] = q->hint[0][0], q->hint[1][1] = q->hint[0][1];
+    q->rk = arc_density(pose.rail, q->hint[0][1]);
+    double cd = 1 / m.ic;
+    q->A = 0.5 * cd / m.r;
     q->B = mx(q->B, 1e-3 * q->A);
     q->Bmin = mx(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
+    q->P = q->P0 = m.pen;
+    q->zr0 = m.zr;
+    q->cd = cd;
+    q->v[1][0] = zk->delta + (q->u0 - u[k]) * ddel[k], q->v[1][1] = m.r, q->v[1][2] = q->u0, q->v[1][3] = m.s;
     q->Bs[0] = q->Bs[1] = q->B;
     q->cu[0] = q->cu[1] = q->cd;
     // where to put the secondary strips: the reduction factor of the zone's own curvatures by
     // eps ~ 1 / (1 + (B/A)^(1/3)) (Hertz's within 2 % for B/A from 0.1 to 10: 1/2 for a circle,
     // 0.549 for a tread at B/A = 0.55, and eps(B/A) + eps(A/B) = 1 as Hertz's); the ellipse's own
     // comes from the Hertz table at the end
-    q->eps = 1 / (1 + cbrt(q->B / q->A));
+    q->eps = 1 / (1 + cube_root(q->B / q->A));
     q->dead = !(q->P > 0);
   }
   neighbours(z, n);
@@ -355,8 +507,9 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     Zone *q = &z[k];
     double d = q->P - x, b = 0.5 * (q->h[0] + q->h[1]);
     if (q->dead || !(d > 0) || !(b > 0)) continue;
-    double c = 0.5 * (q->h[1] - q->h[0]);
-    for (int i = 0; i < 4; i++) v[k][i] = weighted(q, i, c, b);
+    double c = 0.5 * (q->h[1] - q->h[0]), wt[3];
+    mean_weights(q, c, b, wt);
+    for (int i = 0; i < 4; i++) v[k][i] = wt[0] * q->v[0][i] + wt[1] * q->v[1][i] + wt[2] * q->v[2][i];
     q->B = q->eps * d / (b * b);
     if (!unit_hertz(t, Estar, q)) { q->dead = 1; continue; }
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
