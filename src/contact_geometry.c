@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include "error.h"
+#include "fastmath.h"
 
 #define WHEEL_STEP 1e-4     /* wheel sampling step of the gap scan [m] */
 #define MATCH_DU 2e-3       /* zones of table nodes next in y closer than this on the rail are the
@@ -473,33 +474,12 @@ static double load_measure(double p) { return p * sqrt(p); }
 static double max2(double a, double b) { return a > b ? a : b; }
 static double min2(double a, double b) { return a < b ? a : b; }
 
-/* cube root of x >= 0 to round-off (within 4 ulp of cbrt, as before, at a quarter of its cost): a
-   first guess from the exponent (2^floor(e/3) cbrt(2^(e mod 3))) and a quintic in the mantissa m in
-   [1, 2) (interpolating cbrt(m) at the Chebyshev nodes: within 1.8e-6), refined by one Halley step
-   (cubic convergence: below 1e-17, round-off); cbrt itself for 0, subnormals, inf and NaN */
-static double cube_root(double x) {
-  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
-  static const double cbrt2[3] = { 1, 1.2599210498948732, 1.5874010519681994 };
-  uint64_t i;
-  memcpy(&i, &x, sizeof i);
-  int e = (int)(i >> 52) - 1023, q = (e + 1200) / 3 - 400, r = e - 3 * q;   // q = floor(e / 3)
-  uint64_t mb = (i & ((1ULL << 52) - 1)) | (1023ULL << 52), sb = (uint64_t)(q + 1023) << 52;
-  double m, scale;
-  memcpy(&m, &mb, sizeof m);
-  memcpy(&scale, &sb, sizeof scale);
-  double u = m - 1.5;
-  double y = (1.144712948162971 + u * (0.25438164562453464 + u * (-0.05643629468272812 + u * (0.020886322742380475
-             + u * (-0.010271170742075526 + u * 0.005072953325262378))))) * (cbrt2[r] * scale);
-  double y3 = y * y * y;
-  return y * ((y3 + 2 * x) / (2 * y3 + x));
-}
-
 static double indentation(const feZone *z, double pen) {
   double d1 = z->depth, d2 = max2(z->depth2, d1);
   if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
   double x1 = load_measure(d1), x2 = load_measure(min2(pen, d2));
   double x = x1 + z->share * (x2 - x1 + z->share2 * (pen > d2 ? load_measure(pen) - load_measure(d2) : 0.0));
-  double c = cube_root(x);
+  double c = fe_cubeRoot(x);
   return z->weight * c * c;
 }
 

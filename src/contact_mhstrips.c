@@ -9,6 +9,7 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "fastmath.h"
 #include "profile.h"
 
 static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
@@ -130,26 +131,6 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
 
-/* cube root of x >= 0 to round-off (as contact_geometry.c's: within 4 ulp of cbrt at a quarter of
-   its cost): a first guess from the exponent and a quintic in the mantissa in [1, 2), one Halley step;
-   cbrt itself for 0, subnormals, inf and NaN */
-static double cube_root(double x) {
-  if (!(x >= 0x1p-1000 && x <= 0x1p1000)) return cbrt(x);
-  static const double cbrt2[3] = { 1, 1.2599210498948732, 1.5874010519681994 };
-  uint64_t i;
-  memcpy(&i, &x, sizeof i);
-  int e = (int)(i >> 52) - 1023, q = (e + 1200) / 3 - 400, r = e - 3 * q;   // q = floor(e / 3)
-  uint64_t mb = (i & ((1ULL << 52) - 1)) | (1023ULL << 52), sb = (uint64_t)(q + 1023) << 52;
-  double m, scale;
-  memcpy(&m, &mb, sizeof m);
-  memcpy(&scale, &sb, sizeof scale);
-  double u = m - 1.5;
-  double y = (1.144712948162971 + u * (0.25438164562453464 + u * (-0.05643629468272812 + u * (0.020886322742380475
-             + u * (-0.010271170742075526 + u * 0.005072953325262378))))) * (cbrt2[r] * scale);
-  double y3 = y * y * y;
-  return y * ((y3 + 2 * x) / (2 * y3 + x));
-}
-
 /* sine and cosine of a contact angle |x| <= pi/2 by their series to x^13 and x^14 (within 1.3e-9 to
    1.4 rad, 7e-10 to pi/2; they set the main strip's step and its angle's change along it) */
 static void angle_sc(double x, double *sn, double *cs) {
@@ -158,23 +139,6 @@ static void angle_sc(double x, double *sn, double *cs) {
         + x2 * (1.0 / 6227020800)))))));
   *cs = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800
         + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
-}
-
-/* the arc tangent to round-off (within 1e-15 of atan, at half its cost): odd in x; beyond 1 the
-   complement of atan(1/x), beyond tan(pi/12) pi/6 + atan((sqrt3 x - 1) / (sqrt3 + x)), and on
-   |t| <= tan(pi/12) its Taylor series to t^25 (the first term left out, t^27 / 27, below 1.5e-17) */
-static double arctan(double x) {
-  double t = fabs(x), off = 0, fl = 1;
-  if (t > 1) { t = 1 / t; off = M_PI / 2; fl = -1; }
-  if (t > 0.2679491924311227) {
-    t = (1.7320508075688772 * t - 1) / (1.7320508075688772 + t);
-    off += fl * (M_PI / 6);
-  }
-  double u = t * t;
-  double c = 1 + u * (-1.0 / 3 + u * (1.0 / 5 + u * (-1.0 / 7 + u * (1.0 / 9 + u * (-1.0 / 11 + u * (1.0 / 13
-             + u * (-1.0 / 15 + u * (1.0 / 17 + u * (-1.0 / 19 + u * (1.0 / 21 + u * (-1.0 / 23 + u * (1.0 / 25))))))))))));
-  double r = off + fl * t * c;
-  return x < 0 ? -r : r;
 }
 
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
@@ -278,7 +242,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
       z[k].yp[q] = y;
       z[k].pp[q] = st[j].pen;
       double *v = z[k].v[2 * q];
-      v[0] = last ? arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
+      v[0] = last ? fe_arctan(st[j].slope) : 0, v[1] = st[j].r, v[2] = st[j].u, v[3] = st[j].s;
     }
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
@@ -306,7 +270,7 @@ static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   z->yp[q] = y;
   z->pp[q] = st.pen;
   double *v = z->v[2 * q];
-  v[0] = arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
+  v[0] = fe_arctan(st.slope), v[1] = st.r, v[2] = st.u, v[3] = st.s;
 }
 
 /* the weights of the three strips' values (-u side, main, +u side) in the force-weighted mean of a
@@ -480,7 +444,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     // eps ~ 1 / (1 + (B/A)^(1/3)) (Hertz's within 2 % for B/A from 0.1 to 10: 1/2 for a circle,
     // 0.549 for a tread at B/A = 0.55, and eps(B/A) + eps(A/B) = 1 as Hertz's); the ellipse's own
     // comes from the Hertz table at the end
-    q->eps = 1 / (1 + cube_root(q->B / q->A));
+    q->eps = 1 / (1 + fe_cubeRoot(q->B / q->A));
     q->dead = !(q->P > 0);
   }
   neighbours(z, n);

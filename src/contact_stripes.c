@@ -7,6 +7,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "fastmath.h"
+
 double fe_stripsEps(const feHertzTable *t, double A, double B) {
   feHertz h;
   double a1, b1, K1;          // the table's unit-approach solution, to the bit as fe_hertzApproachTab's
@@ -485,7 +487,7 @@ static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int 
   double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &p->ir, &dr, &cd);
   st->u[j] = u;
   st->s[j] = sw;
-  st->delta[j] = atan(dr);
+  st->delta[j] = fe_arctan(dr);
   st->r[j] = p->r0 - zw;
   st->pen[j] = -gap * cd;
   st->w[j] = du / cd;
@@ -839,7 +841,7 @@ static double strip_saturated(double aj, double nj, double yy, double dxi, const
   double F = sqrt(fx * fx + fy * fy), muN = in->mu * nj;
   if (!(F > 0)) return 1;
   double k = muN > 0 ? 0.25 * M_PI * F / muN : HUGE_VAL, k2 = k * k;
-  double e = k < 1e150 ? 0.5 * (atan(k) + k / (1 + k2)) / k : 0.5 * M_PI / k;   // F_sat / F
+  double e = k < 1e150 ? 0.5 * (fe_arctan(k) + k / (1 + k2)) / k : 0.5 * M_PI / k;   // F_sat / F
   f[0] += e * fx;
   f[1] += e * fy;
   f[2] += e * (-yy * fx);
