@@ -72,11 +72,7 @@ static inline double spline(const feProfile *p, double t, int *hint, double *d1,
   const double *x = p->y;
   int i = *hint;
   if (!(x[i] <= t && t < x[i + 1])) return fe_profileEvalHint(p, t, hint, d1, d2);
-  const double *f = p->z, *m = p->m;
-  double h = x[i + 1] - x[i], a = (x[i + 1] - t) / h, b = 1 - a;
-  *d1 = (f[i + 1] - f[i]) / h + h * ((1 - 3 * a * a) * m[i] + (3 * b * b - 1) * m[i + 1]) / 6;
-  if (d2) *d2 = a * m[i] + b * m[i + 1];
-  return a * f[i] + b * f[i + 1] + h * h * ((a * a * a - a) * m[i] + (b * b * b - b) * m[i + 1]) / 6;
+  return fe_profileEvalAt(p, i, t, d1, d2);
 }
 
 /* a knot interval to start a profile's search from: in proportion to t over the knots' extent (exact

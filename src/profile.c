@@ -145,15 +145,6 @@ static int find_interval(const double *x, int n, double t) {
   return lo;
 }
 
-/* the spline on knot interval i at t, its slope and curvature */
-static inline double eval_in(const feProfile *p, int i, double t, double *dz, double *d2z) {
-  const double *c = p->c + 3 * i;
-  double u = t - p->y[i];
-  if (dz) *dz = c[0] + u * (2 * c[1] + 3 * c[2] * u);
-  if (d2z) *d2z = 2 * (c[1] + 3 * c[2] * u);
-  return p->z[i] + u * (c[0] + u * (c[1] + u * c[2]));
-}
-
 double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   const double *x = p->y, *f = p->z, *m = p->m;
   int n = p->n;
@@ -166,7 +157,7 @@ double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
     if (d2z) *d2z = 0;
     return f[e] + s * (t - x[e]);
   }
-  return eval_in(p, find_interval(x, n, t), t, dz, d2z);
+  return fe_profileEvalAt(p, find_interval(x, n, t), t, dz, d2z);
 }
 
 /* the interval find_interval gives (x[0] <= t <= x[n-1]), searched from interval i: a step in
@@ -202,7 +193,7 @@ double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, d
   if (t < x[0] || t > x[n - 1]) return fe_profileEval(p, t, dz, d2z);
   i = i >= 0 && i <= n - 2 ? find_from(x, n, t, i) : find_interval(x, n, t);
   *hint = i;
-  return eval_in(p, i, t, dz, d2z);
+  return fe_profileEvalAt(p, i, t, dz, d2z);
 }
 
 /* ---------------------------------------------------------------- S1002 */

@@ -47,6 +47,17 @@ typedef struct {
   int top_at_origin;     /* rail: the top of rail is z = 0 of the file (EN 15302 files), not its highest point */
 } feProfileOpts;
 
+/* the spline on knot interval i (y[i] <= t <= y[i+1]) at t, in its power form; *dz, *d2z (each may
+   be NULL) its slope and curvature. The evaluation behind fe_profileEval and fe_profileEvalHint,
+   inlined for callers that keep their own interval. */
+static inline double fe_profileEvalAt(const feProfile *p, int i, double t, double *dz, double *d2z) {
+  const double *c = p->c + 3 * i;
+  double u = t - p->y[i];
+  if (dz) *dz = c[0] + u * (2 * c[1] + 3 * c[2] * u);
+  if (d2z) *d2z = 2 * (c[1] + 3 * c[2] * u);
+  return p->z[i] + u * (c[0] + u * (c[1] + u * c[2]));
+}
+
 /* Build from points (y strictly increasing, in m). FE_OK, or FE_ERROR with a message in err. */
 int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen);
