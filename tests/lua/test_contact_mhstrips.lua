@@ -114,4 +114,49 @@ function T.selectable_everywhere(t)
   t.near_rel(Q, 54.6e3, 0.05, "a vehicle on its wheelsets: wheel load near the static 54.6 kN")
 end
 
+local function util_split(line)
+  local out = {}
+  for f in (line .. ","):gmatch("([^,]*),") do out[#out + 1] = f end
+  return out
+end
+
+-- plasticity (contact_options.sigma_max): the Manchester vehicle kicked 4 mm aside at 30 m/s on 60E1
+-- 1:40, its wheels' peak pressures recorded at 500 Hz: none above sigma_max = 400 MPa (elastic, the
+-- treads reach about 1.1 GPa), and the wheel load settles at its static value all the same (before
+-- the model took the option: refused, "applied by contact = \"semi-hertz\" only")
+function T.plasticity_caps_the_pressure_in_a_run(t)
+  local v = ferro.model("manchester1", { contact = "multi-hertz-strips" })
+  local sigma = 400e6
+  local function run(opts)
+    local sim = ferro.simulation { vehicle = v, track = ferro.track { gauge = 1.435, rail = ferro.profile.uic60 { incline = 1 / 40 } },
+                                   speed = 30, contact = "multi-hertz-strips", creep = "polach", contact_options = opts }
+    sim:set { ["1.1.1.y"] = 0.004 }
+    local file = t.tmpdir .. "/mhstrips_plastic.csv"
+    sim:record { file = file, rate = 500, channels = { "1.1.1.y" }, contact = { "1.1.1" } }
+    sim:run { time = 0.4, progress = false }
+    sim:close_record()
+    local Q = sim:get("1.1.1.L.Q")
+    sim:close()
+    local lines = io.lines(file)
+    local cols, pmax, n = {}, 0, 0
+    for i, name in ipairs(util_split(lines())) do
+      if name:find("%.p0 %[Pa%]$") then cols[#cols + 1] = i end
+    end
+    for line in lines do
+      local row = util_split(line)
+      for _, i in ipairs(cols) do pmax = math.max(pmax, tonumber(row[i])) end
+      n = n + 1
+    end
+    return pmax, #cols, n, Q
+  end
+  local pe = run(nil)
+  local pp, ncol, n, Q = run { sigma_max = sigma }
+  t.equal(ncol, 2, "the peak pressure of both wheels recorded")
+  t.check(n > 100, "recorded rows: " .. n)
+  t.check(pe > 2 * sigma, string.format("elastic peak pressure %.0f MPa", 1e-6 * pe))
+  t.check(pp <= sigma * (1 + 1e-12), string.format("plastic peak pressure %.6g MPa <= 400 MPa", 1e-6 * pp))
+  t.check(pp > 0.99 * sigma, "the cap is reached")
+  t.near_rel(Q, 54.6e3, 0.05, "wheel load near the static 54.6 kN")
+end
+
 return T
