@@ -438,8 +438,8 @@ static int mhstrips_patches(const feContact *c, const feWheelRail *g, int side, 
   else fe_wheelrailPose(g, side, y, z, k->q[3], &dy, &dz, &dphi);
   dphi -= k->rail_roll[side];
   int na = fe_wheelrailZonesAll(g, side, dy, dphi, all);
-  return np + fe_mhsPatches(g, side, dy, dphi, dz, all, na, &c->hertz, c->Estar, c->k_serial, wt, mp + np,
-                            FE_MAXCONTACT - np);
+  return np + fe_mhsPatchesPlastic(g, side, dy, dphi, dz, all, na, &c->hertz, c->Estar, c->k_serial, c->sigma_max, wt,
+                                   mp + np, FE_MAXCONTACT - np);
 }
 
 /* multi-Hertzian from strips (contact_mhstrips.c): per zone a Hertz ellipse shaped by its main and

@@ -91,7 +91,7 @@ typedef struct feContact {
                           // patch, so the step can choose the implicit update [m/s] (5; option
                           // implicit_speed); above it only for patches whose damping exceeds c_limit
   int explicit_only;      // 1: never the implicit update (for tests of the explicit path)
-  double sigma_max;       // semi-Hertzian: plastic limit of the pressure [Pa] (0: elastic)
+  double sigma_max;       // semi-hertz, multi-hertz-strips: plastic limit of the pressure [Pa] (0: elastic)
   feRailSupport rail;     // rail masses (rail.on = 0: rigid rails)
   int nwheelset;
   const feWheelRail **geo;  // geometry per wheelset (nwheelset), multi-Hertzian

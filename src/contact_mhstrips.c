@@ -32,6 +32,7 @@ typedef struct {          // one zone on its strips
   double eps, B;          // reduction factor, lateral curvature of the ellipse
   double Bmin;            // least secant lateral curvature of a side: FE_MHS_BFLOOR of the zone's own [1/m]
   double a1, b1, K1;      // its Hertz solution at unit approach
+  double dc;              // the approach at which its peak pressure reaches sigma_max (HUGE_VAL: elastic) [m]
   double v[3][4];         // delta, r, u, s of the strips: -u side, main, +u side
   double wm[2];           // weight of a second strip towards -u, +u (a merging neighbour; 0: none) [-]
   double w, w0;           // weight of its load (blends), and of its zone in the tables [-]
@@ -146,8 +147,10 @@ static void angle_sc(double x, double *sn, double *cs) {
    10 mm down a gauge face, and swung with its slope */
 static inline double along(double du, double dz) { return copysign(sqrt(du * du + dz * dz), du); }
 
-/* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach) */
-static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
+/* Hertz at unit approach for (A, B); the reduction factor eps = B b1^2 (A a^2 + B b^2 = approach);
+   with a plastic limit sigma > 0, the approach dc at which the peak pressure p1 sqrt(d),
+   p1 = 3 K1 / (2 pi a1 b1), reaches it */
+static int unit_hertz(const feHertzTable *t, double Estar, double sigma, Zone *z) {
   double B = mx(z->B, FE_HERTZ_TAB_RMIN * z->A);
   if (!fe_hertzUnitTab(t, z->A, B, Estar, &z->a1, &z->b1, &z->K1)) {
     feHertz h;
@@ -156,11 +159,33 @@ static int unit_hertz(const feHertzTable *t, double Estar, Zone *z) {
   }
   double e = B * z->b1 * z->b1;
   z->eps = e > 0.02 ? (e < 0.98 ? e : 0.98) : 0.02;
+  z->dc = HUGE_VAL;
+  if (sigma > 0) {
+    double s = sigma * M_PI * z->a1 * z->b1 / (1.5 * z->K1);
+    z->dc = s * s;
+  }
   return 1;
 }
 
-/* the serial spring of the wheel's patches: ks x = sum w K1 (P - x)^1.5, by Newton from x = 0 (a
-   concave, increasing residual: the iterates rise monotonically to the root) */
+/* the load of a zone's ellipse at the approach d > 0 per unit weight, and its slope dN/dd in *dN:
+   Hertz's K1 d^1.5 while the peak pressure is below sigma_max (d <= dc), beyond it the pressure
+   p0 sqrt(1 - rho^2) capped at sigma_max = p0 s over the ellipse, pi a b p0 (s - s^3 / 3), which
+   with p0 = p1 sqrt(d), s = sqrt(dc / d) is K1 sqrt(dc) (1.5 d - 0.5 dc): linear in d (the capped
+   area grows as d), with the same value and slope at dc */
+static inline double zone_load(const Zone *z, double d, double *dN) {
+  if (d <= z->dc) {
+    double s = sqrt(d);
+    *dN = 1.5 * z->K1 * s;
+    return z->K1 * d * s;
+  }
+  double S = sqrt(z->dc);
+  *dN = 1.5 * z->K1 * S;
+  return z->K1 * S * (1.5 * d - 0.5 * z->dc);
+}
+
+/* the serial spring of the wheel's patches: ks x = sum w K1 (P - x)^1.5 (zone_load's beyond a plastic
+   limit: convex in the approach all the same), by Newton from x = 0 (a concave, increasing residual:
+   the iterates rise monotonically to the root) */
 static double serial_shift(const Zone *z, int n, double ks) {
   double x = 0;
   for (int it = 0; it < 40; it++) {
@@ -168,6 +193,12 @@ static double serial_shift(const Zone *z, int n, double ks) {
     for (int k = 0; k < n; k++) {
       double d = z[k].P - x;
       if (z[k].dead || !(d > 0)) continue;
+      if (d > z[k].dc) {   // capped at sigma_max (the elastic branch below as it was, to the bit)
+        double dN, N = zone_load(&z[k], d, &dN);
+        f -= z[k].w * N;
+        df += z[k].w * dN;
+        continue;
+      }
       double s = sqrt(d), wk = z[k].w * z[k].K1;
       f -= wk * d * s;
       df += 1.5 * wk * s;
@@ -212,8 +243,8 @@ static inline double side_curvature(const Zone *z, int q, double pen, double d) 
 
 /* one pass: a secondary strip at each edge of each zone's reduced patch, the secant curvatures
    through them, the ellipse's lateral curvature from the mean half-width, its Hertz solution */
-static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double x, Zone *z, int n,
-                           int last) {
+static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar, double sigma, double x, Zone *z,
+                           int n, int last) {
   double u[2 * FE_MAXCONTACT], ulo = pose->ulo, uhi = pose->uhi;
   Strip st[2 * FE_MAXCONTACT];
   for (int k = 0; k < n; k++)
@@ -247,7 +278,7 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
     if (last || !(d > 0)) continue;   // the last pass's ellipse comes with the final half-widths
     double b = 0.5 * (half_width(&z[k], 0, d) + half_width(&z[k], 1, d));
     z[k].B = z[k].eps * d / (b * b);
-    if (!unit_hertz(t, Estar, &z[k])) z[k].dead = 1;
+    if (!unit_hertz(t, Estar, sigma, &z[k])) z[k].dead = 1;
   }
 }
 
@@ -373,6 +404,12 @@ static void merge_sides(Zone *z, int n, double x) {
 
 int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                   const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp) {
+  return fe_mhsPatchesPlastic(g, side, dy, dphi, dz, all, nall, t, Estar, ks, 0, weight, out, maxp);
+}
+
+int fe_mhsPatchesPlastic(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all,
+                         int nall, const feHertzTable *t, double Estar, double ks, double sigma_max, double weight,
+                         feMhsPatch *out, int maxp) {
   Zone z[FE_MAXCONTACT];
   Pose pose = make_pose(g, side, dy, dphi, dz);
   double u[FE_MAXCONTACT];
@@ -451,7 +488,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
   double x = 0;
   for (int pass = 0; pass < FE_MHS_PASSES; pass++) {
     int last = pass == FE_MHS_PASSES - 1;
-    secondary_pass(&pose, t, Estar, x, z, n, last);
+    secondary_pass(&pose, t, Estar, sigma_max, x, z, n, last);
     if (!last) x = serial_shift(z, n, ks);
   }
   merge_sides(z, n, x);
@@ -475,7 +512,7 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     mean_weights(q, c, b, wt);
     for (int i = 0; i < 4; i++) v[k][i] = wt[0] * q->v[0][i] + wt[1] * q->v[1][i] + wt[2] * q->v[2][i];
     q->B = q->eps * d / (b * b);
-    if (!unit_hertz(t, Estar, q)) { q->dead = 1; continue; }
+    if (!unit_hertz(t, Estar, sigma_max, q)) { q->dead = 1; continue; }
     q->P -= dR[k] * (1 - q->eps) / q->eps;   // a merged zone's approach under its raised reference
   }
   x = serial_shift(z, n, ks);
@@ -491,6 +528,13 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     p->a = q->a1 * sd;
     p->b = q->b1 * sd;
     p->p0 = 1.5 * p->N / (M_PI * p->a * p->b);
+    double kh = 1.5 * q->w * q->K1 * sd;
+    if (d > q->dc) {   // the pressure capped at sigma_max: the larger patch of the same approach
+      double dN;
+      p->N = q->w * zone_load(q, d, &dN);
+      p->p0 = q->w * sigma_max;
+      kh = q->w * dN;
+    }
     p->A = q->A;
     p->B = q->B;
     p->pen = q->P0;
@@ -502,7 +546,6 @@ int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double
     p->r = v[k][1];
     p->u_rail = v[k][2];
     p->s_wheel = v[k][3];
-    double kh = 1.5 * q->w * q->K1 * sd;
     p->kn = ks * kh / (ks + kh);
   }
   return np;

@@ -20,7 +20,7 @@
 
 typedef struct {          // one patch of the multi-Hertzian contact from strips
   double N;               // normal force [N] (its weight included)
-  double a, b, p0;        // semi-axes of its Hertz ellipse [m], peak pressure [Pa]
+  double a, b, p0;        // semi-axes of its Hertz ellipse [m], peak pressure [Pa] (at most sigma_max)
   double A, B;            // longitudinal and secant lateral curvature of the ellipse [1/m]
   double pen;             // rigid penetration of the main strip normal to the rail [m]
   double pen_v;           // the same, vertical [m]
@@ -39,5 +39,12 @@ typedef struct {          // one patch of the multi-Hertzian contact from strips
    to out and returns their number. No allocation. */
 int fe_mhsPatches(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                   const feHertzTable *t, double Estar, double ks, double weight, feMhsPatch *out, int maxp);
+
+/* the same with the pressure of each patch capped at sigma_max > 0 [Pa] (0: elastic, fe_mhsPatches to
+   the bit): the patch of an approach is the same ellipse, its pressure p0 sqrt(1 - x^2/a^2 - y^2/b^2)
+   capped, so that under a given load the serial spring leaves more approach and the patch grows */
+int fe_mhsPatchesPlastic(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all,
+                         int nall, const feHertzTable *t, double Estar, double ks, double sigma_max, double weight,
+                         feMhsPatch *out, int maxp);
 
 #endif

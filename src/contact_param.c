@@ -101,9 +101,10 @@ static int check_rail(const feRailSupport *r, char *err, size_t errlen) {
 
 int fe_contactCheck(const feContact *c, char *err, size_t errlen) {
   if (check_names(c, err, errlen) || check_scalars(c, err, errlen)) return FE_ERROR;
-  if (c->sigma_max > 0 && c->kind != FE_CONTACT_SEMIHERTZ)
-    return fe_fail(FE_ERROR, err, errlen, "field 'sigma_max' (plasticity) is applied by contact = \"semi-hertz\" only, "
-                   "not by \"%s\": remove it or use the semi-Hertzian model", fe_contact_model_names[c->kind]);
+  if (c->sigma_max > 0 && c->kind != FE_CONTACT_SEMIHERTZ && c->kind != FE_CONTACT_MHSTRIPS)
+    return fe_fail(FE_ERROR, err, errlen, "field 'sigma_max' (plasticity) is applied by contact = \"semi-hertz\" and "
+                   "\"multi-hertz-strips\" only, not by \"%s\": remove it or use one of those models",
+                   fe_contact_model_names[c->kind]);
   for (int w = 0; w < c->nwheelset; w++) {
     if ((c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_SEMIHERTZ || c->kind == FE_CONTACT_MHSTRIPS) &&
         !c->geo[w])

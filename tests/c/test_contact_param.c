@@ -54,15 +54,15 @@ static void test_check(void) {
   c = valid(geo);
   c.fastsim_n = FE_FASTSIM_NMAX + 1;
   CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'fastsim_grid'"));
-  c = valid(geo);                    // plasticity: the semi-Hertzian model's only, never silently ignored
+  c = valid(geo);                    // plasticity: the semi-Hertzian models' only, never silently ignored
   c.sigma_max = 400e6;
   c.kind = FE_CONTACT_SEMIHERTZ;
   CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_OK);
   c.kind = FE_CONTACT_MHSTRIPS;
-  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'sigma_max'") &&
-        strstr(err, "\"multi-hertz-strips\""));
+  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_OK);
   c.kind = FE_CONTACT_MULTIHERTZ;
-  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'sigma_max'"));
+  CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "field 'sigma_max'") &&
+        strstr(err, "\"multi-hertz\""));
   c = valid(none);
   CHECK(fe_contactCheck(&c, err, sizeof(err)) == FE_ERROR && strstr(err, "wheelset 1 has no contact geometry"));
   feCone cone;

@@ -121,9 +121,9 @@ local function util_split(line)
 end
 
 -- plasticity (contact_options.sigma_max): the Manchester vehicle kicked 4 mm aside at 30 m/s on 60E1
--- 1:40, its wheels' peak pressures recorded at 500 Hz: none above sigma_max = 400 MPa (elastic, the
--- treads reach about 1.1 GPa), and the wheel load settles at its static value all the same (before
--- the model took the option: refused, "applied by contact = \"semi-hertz\" only")
+-- 1:40 (flange contact at first), its wheels' peak pressures recorded at 500 Hz for 0.4 s: none above
+-- sigma_max = 400 MPa (elastic: 1.9 GPa), and the wheel load back near its static value all the same
+-- (before the model took the option: refused, "applied by contact = \"semi-hertz\" only")
 function T.plasticity_caps_the_pressure_in_a_run(t)
   local v = ferro.model("manchester1", { contact = "multi-hertz-strips" })
   local sigma = 400e6
