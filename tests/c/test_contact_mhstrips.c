@@ -87,7 +87,7 @@ static void sweep_continuity(double sigma_max) {
   p.c.sigma_max = sigma_max;
   const double tol = 0.005 * Q0;
   for (int k = 0; k < 2; k++) {
-    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0, worst_res = 0, worst_flange = 0;
+    double yaw = k ? 5e-3 : 0, worst_jump = 0, at_jump = 0, worst_res = 0, worst_flange = 0, pmax = 0;
     double q[6] = { 0, -0.010, 0, 0, 0, yaw }, qp[6];
     feRigid rg;
     fe_wheelrailRigidSolve(&p.geo, q[1], &rg);
@@ -103,7 +103,10 @@ static void sweep_continuity(double sigma_max) {
       int np = r[0].npatch * 10 + r[1].npatch;
       if (lastnp >= 0 && np != lastnp) changes++;
       lastnp = np;
-      for (int side = 0; side < 2; side++) if (r[side].npatch > maxp) maxp = r[side].npatch;
+      for (int side = 0; side < 2; side++) {
+        if (r[side].npatch > maxp) maxp = r[side].npatch;
+        for (int j = 0; j < r[side].npatch; j++) pmax = fmax(pmax, r[side].patch[j].p0);
+      }
       if (i > 0 && step_change(r, prev) > tol) {
         followed++;
         double jump = path_jump(&p, qp, prev, q, r, tol, 24);
@@ -114,8 +117,9 @@ static void sweep_continuity(double sigma_max) {
     }
     printf("# sigma_max %g MPa, yaw %g mrad: %d changes of the patch count, up to %d patches per wheel; %d steps beyond %.0f N "
            "followed: largest jump %.1f N (y = %.4f mm); %d poses unbalanced, largest residual %.2f N (%.2f N beyond "
-           "|y| = 6.5 mm)\n",
-           1e-6 * sigma_max, 1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res, worst_flange);
+           "|y| = 6.5 mm); largest pressure %.1f MPa\n",
+           1e-6 * sigma_max, 1e3 * yaw, changes, maxp, followed, tol, worst_jump, 1e3 * at_jump, unbalanced, worst_res, worst_flange,
+           1e-6 * pmax);
     CHECK(changes > 0);
     CHECK(worst_jump <= tol);          // no jump beyond what the 5 um step explains
     // where the flange zone takes over from the flange-root zone (|y| = 6.2 to 6.6 mm) the tables' zone is
@@ -140,6 +144,7 @@ static void sweep_continuity(double sigma_max) {
       // saddle is its peak), a jump of 0.4 kN that the elastic model has too (0.23 kN at the same pose,
       // which its own equilibria do not reach)
       CHECK(worst_res <= 0.01 * Q0);
+      CHECK(pmax <= sigma_max * (1 + 1e-12));   // no patch above the cap at any pose
     }
   }
   pair_free(&p);
@@ -148,8 +153,8 @@ static void sweep_continuity(double sigma_max) {
 static void test_sweep_continuity(void) { sweep_continuity(0); }
 
 /* the same sweep with the pressure capped at 400 MPa (below every loaded patch's elastic peak): the
-   plastic patches are as continuous through births and merges (before the model took the option:
-   the elastic sweep, the cap ignored) */
+   plastic patches are as continuous through births and merges, and no pressure exceeds the cap
+   (before the model took the option: the elastic sweep, the cap ignored, p_max up to 5.9 GPa) */
 static void test_sweep_continuity_plastic(void) { sweep_continuity(400e6); }
 
 /* where the flange-root zone is born and the flange zone takes over (|y| = 6.1 to 6.6 mm, yaw 0 and
