@@ -1,8 +1,8 @@
 /* The multi-Hertzian contact from strips (see contact_mhstrips.h and doc/theory.md): main strips
    stepped from the tables' zones to the maxima of the normal interpenetration, secondary strips
    marched to the edges of each reduced patch by secants, the merge of a lower zone into a higher
-   neighbour, the Hertz ellipses on one serial spring, and the force-weighted positions. Fixed
-   arrays, no allocation. */
+   neighbour, the Hertz ellipses on one serial spring (their pressure optionally capped at
+   sigma_max), and the force-weighted positions. Fixed arrays, no allocation. */
 #include "contact_mhstrips.h"
 
 #include <math.h>

@@ -1,7 +1,8 @@
 /* Tests of the multi-Hertzian contact from strips (contact_mhstrips.c): a flat wheel on rails with a
    parabolic crown (a Hertzian gap) at curvature ratios 0.1 to 10 against Hertz's exact solution, and
    continuity of the forces through the births and merges of patches on S1002 / 60E1 1:40 (the sweep of
-   test_contact_stripes.c, on this model). */
+   test_contact_stripes.c, on this model), and the pressure capped at sigma_max (plasticity) against
+   the capped Hertz pressure and the semi-Hertzian model with the same cap. */
 #include <stdlib.h>
 #include <string.h>
 
