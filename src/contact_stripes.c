@@ -242,12 +242,22 @@ static void lobe_eps(const feStrips *s, const unsigned char *lk, const double *p
   l->B = B;
 }
 
-/* force per unit width of a strip: the integral over x of min(p sqrt(1 - x^2/a^2), sigma) */
-static double strip_load(double p, double a, double sigma) {
-  if (!(sigma > 0) || p <= sigma) return 0.5 * M_PI * p * a;
-  double t = sqrt(1 - (sigma / p) * (sigma / p));
-  return 2 * a * (t * sigma + p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t))));
+/* force per unit width of a strip: the integral over x of min(p sqrt(1 - x^2/a^2), sigma); *pF
+   (unless NULL) p dF/dp, the integral of the pressure over the uncapped part (F, elastic). Capped,
+   with u = sigma / p and t = sqrt(1 - u^2) (the capped half-width over a): F = 2 a (t sigma + p c),
+   p dF/dp = 2 a p c, c = pi/4 - (t u + asin t) / 2, asin t = atan(t / u) */
+static double strip_force(double p, double a, double sigma, double *pF) {
+  if (!(sigma > 0) || p <= sigma) {
+    double F = 0.5 * M_PI * p * a;
+    if (pF) *pF = F;
+    return F;
+  }
+  double u = sigma / p, t = sqrt(1 - u * u), c = 0.25 * M_PI - 0.5 * (t * u + fe_arctan(t / u));
+  if (pF) *pF = 2 * a * p * c;
+  return 2 * a * (t * sigma + p * c);
 }
+
+static double strip_load(double p, double a, double sigma) { return strip_force(p, a, sigma, NULL); }
 
 /* the edge of a patch between strip j (inside) and its neighbour in direction dir */
 static double edge(const feStrips *s, const unsigned char *lk, const double *d, int j, int dir) {
@@ -257,9 +267,9 @@ static double edge(const feStrips *s, const unsigned char *lk, const double *d, 
 }
 
 static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, double sigma) {
-  double N = 0, area = 0, pm = 0, am = 0, yc = 0, u = 0, sw = 0, de = 0, r = 0, dm = 0;
+  double N = 0, area = 0, pm = 0, am = 0, yc = 0, u = 0, sw = 0, de = 0, r = 0, dm = 0, fl[FE_STRIPS_MAX];
   for (int j = p->j0; j < p->j1; j++) {
-    double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j];
+    double f = fl[j] = strip_load(o->p[j], o->a[j], sigma) * s->w[j];
     N += f;
     area += 2 * o->a[j] * s->w[j];
     double pj = sigma > 0 && !(o->p[j] < sigma) ? sigma : o->p[j];   // fmax, fmin as ternaries (libm
@@ -289,7 +299,7 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
   // (its plastic cap ignored), its width w^2 / 12 across; an ellipse's load a^2 / 5 and b^2 / 5
   double mx = 0, my = 0;
   for (int j = p->j0; j < p->j1; j++) {
-    double f = strip_load(o->p[j], o->a[j], sigma) * s->w[j], dy = s->y[j] - p->yc;
+    double f = fl[j], dy = s->y[j] - p->yc;
     mx += f * 0.25 * o->a[j] * o->a[j];
     my += f * (dy * dy + s->w[j] * s->w[j] / 12);
   }
@@ -328,14 +338,7 @@ typedef struct { double N, S, D; } LoadSums;
    pressure go as sqrt(d), so that its load per unit width F(d) has dF/dd = (F + p dF/dp) / (2 d),
    p dF/dp the integral of the pressure over the uncapped part of the strip (F / d, elastic). Exact
    for a Hertzian gap (1.5 N / D: the sum of the strips' loads over their mean reduced penetration) */
-static double strip_slope(double p, double a, double d, double sigma, double F) {
-  double pF = F;
-  if (sigma > 0 && p > sigma) {
-    double t = sqrt(1 - (sigma / p) * (sigma / p));
-    pF = 2 * a * p * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
-  }
-  return (F + pF) / (2 * d);
-}
+static double strip_slope(double F, double pF, double d) { return (F + pF) / (2 * d); }
 
 /* the normal problem with every penetration lowered by shift + (shift_j or 0); full: every patch's
    sums (patch_sums), else only their loads and *ls */
@@ -384,10 +387,10 @@ static int solve_shift(const feStrips *s, double shift, const double *shift_j, c
       if (full) patch_sums(s, o, p, sigma_max);
       else
         for (int q = j; q < j1; q++) {
-          double F = strip_load(o->p[q], o->a[q], o->sigma);
+          double pF, F = strip_force(o->p[q], o->a[q], o->sigma, &pF);
           o->patch[q] = (int)(p - o->patch_);
           p->N += F * s->w[q];
-          ls->S += s->w[q] * strip_slope(o->p[q], o->a[q], o->d[q], o->sigma, F);
+          ls->S += s->w[q] * strip_slope(F, pF, o->d[q]);
           ls->D = o->d[q] > ls->D ? o->d[q] : ls->D;
         }
       double e = 0;
@@ -636,34 +639,18 @@ static double series_start(const feStrips *s, const feHertzTable *t, double ks, 
   return x > 0 && x < P ? x : 0;
 }
 
-/* the load of the solution o with every reduced penetration lowered by y, the lobes' references,
-   reductions and curvatures held (each strip's half-length and peak pressure as sqrt(d)); *dN its
-   derivative in y; with `apply`, o becomes that solution (its patches' sums again) */
-static double held_load(const feStrips *s, feStripsNormal *o, double y, double *dN, int apply) {
-  double N = 0, S = 0, sigma = o->sigma;
+/* the solution o with every reduced penetration lowered by y, the lobes' references, reductions
+   and curvatures held (each strip's half-length and peak pressure as sqrt(d)), its patches' sums again */
+static void held_lower(const feStrips *s, feStripsNormal *o, double y) {
   for (int j = 0; j < s->n; j++) {
-    double d = o->d[j], a = o->a[j], p = o->p[j];
-    if (!(d > 0) || !(a > 0) || o->patch[j] < 0) continue;
-    double q = (d - y) / d, sq = q > 0 ? sqrt(q) : 0, F = strip_load(p * sq, a * sq, sigma);
-    N += s->w[j] * F;
-    if (q > 0) {
-      double pF = F;
-      if (sigma > 0 && p * sq > sigma) {
-        double u = sigma / (p * sq), t = sqrt(1 - u * u);
-        pF = 2 * a * sq * p * sq * (0.25 * M_PI - 0.5 * (t * sqrt(1 - t * t) + asin(t)));
-      }
-      S += s->w[j] * (F + pF) / (2 * (d - y));
-    }
-    if (apply) {
-      o->d[j] = d - y;
-      o->a[j] = a * sq;
-      o->p[j] = p * sq;
-    }
+    double d = o->d[j];
+    if (!(d > 0) || !(o->a[j] > 0) || o->patch[j] < 0) continue;
+    double q = (d - y) / d, sq = q > 0 ? sqrt(q) : 0;
+    o->d[j] = d - y;
+    o->a[j] *= sq;
+    o->p[j] *= sq;
   }
-  if (apply)
-    for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], sigma);
-  *dN = S;
-  return N;
+  for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], o->sigma);
 }
 
 /* the last step of the serial spring without a new solution: the load N_t = ks (x + y) on the
@@ -676,8 +663,7 @@ static int held_step(const feStrips *s, double ks, double x, double N0, double S
   double y = (N0 - ks * x) / (ks + Se), yh = (N0 - ks * (x + y)) / S;
   for (int j = 0; j < s->n; j++)
     if (o->d[j] > 0 && o->a[j] > 0 && o->patch[j] >= 0 && !(o->d[j] - yh > 0)) return 0;
-  double dN;
-  held_load(s, o, yh, &dN, 1);
+  held_lower(s, o, yh);
   return 1;
 }
 
