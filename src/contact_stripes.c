@@ -39,7 +39,7 @@ static void link_strips(const feStrips *s, unsigned char *lk) {
 
 /* the parabola through strips j-1, j, j+1 at its vertex, the offset t of the vertex in strips
    (|t| <= 1/2); the strip's own value, t = 0, at an edge or where the three are not concave */
-static double vertex(const feStrips *s, const unsigned char *lk, const double *pen, int j, double *t) {
+static inline double vertex(const feStrips *s, const unsigned char *lk, const double *pen, int j, double *t) {
   *t = 0;
   if (j < 0 || j >= s->n || !lk[j] || !lk[j + 1]) return j >= 0 && j < s->n ? pen[j] : 0;
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
@@ -177,7 +177,7 @@ static void walk_init(const unsigned char *lk, const double *pen, int j0, int di
 
 /* lateral crossing of pen = T walking from the walk's strip j0 (interpolated), at most to the
    lobe's own edge strip `stop` (its saddle; -1: none), or the window's edge */
-static double walk_crossing(const feStrips *s, const double *pen, const Walk *w, double T, int stop) {
+static inline double walk_crossing(const feStrips *s, const double *pen, const Walk *w, double T, int stop) {
   int S = (stop - w->j0) * w->dir, lim = S >= 0 && S < w->L ? S : w->L;
   int lo = 0, hi = lim;        // the first i < lim with rm[i] <= T, lim when none
   while (lo < hi) {
@@ -310,7 +310,7 @@ static void patch_sums(const feStrips *s, feStripsNormal *o, feStripPatch *p, do
 /* strip j's reduced penetration d = R - (R - pen) / eps, half-length sqrt((1 - eps) d / A_j) and
    peak pressure C sqrt((A_j + B) d) on lobe l, or on lobe l and the neighbour lobe nb (NULL: none)
    blended in proportion f to nb */
-static void strip_normal(const feStrips *s, const double *pen, const Lobe *l, const Lobe *nb, double f, int j,
+static inline void strip_normal(const feStrips *s, const double *pen, const Lobe *l, const Lobe *nb, double f, int j,
                          feStripsNormal *o) {
   double R = l->R, eps = l->eps, B = l->B, C = l->C;
   if (nb && f > 0) {
@@ -445,7 +445,7 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* the wheel point above rail position u: its profile position *s (from *s, the neighbour's) and
    height zw (returned) */
-static double wheel_point(Pose *p, double u, double *s) {
+static inline double wheel_point(Pose *p, double u, double *s) {
   double sw = *s, zw = 0, zw1 = 0;
   if (!(sw > p->slo && sw < p->shi)) sw = u - p->ut;
   else if (p->has_e && fabs(sw - p->se) < 1e-6)   // the neighbour's point: its first step from the
@@ -471,7 +471,7 @@ static double wheel_point(Pose *p, double u, double *s) {
 
 /* the gap at rail position u of the wheel point (sw, zw) above it, vertical; *dr, *cd the rail's
    slope there and its cosine (the gap times cd is normal to the rail) */
-static double gap_at(const Pose *p, double u, double sw, double zw, int *ir, double *dr, double *cd) {
+static inline double gap_at(const Pose *p, double u, double sw, double zw, int *ir, double *dr, double *cd) {
   double zr = fe_profileEvalHint(p->rail, u, ir, dr, NULL);
   *cd = 1 / sqrt(1 + *dr * *dr);
   int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
