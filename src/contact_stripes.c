@@ -34,7 +34,9 @@ typedef struct {              // a local maximum of the interpenetration
 
 /* lk[j] = 1 where strips j - 1 and j are neighbours, for j = 0 .. n (0 at both ends) */
 static void link_strips(const feStrips *s, unsigned char *lk) {
-  for (int j = 0; j <= s->n; j++) lk[j] = j > 0 && j < s->n && !s->brk[j];
+  lk[0] = 0;
+  for (int j = 1; j < s->n; j++) lk[j] = !s->brk[j];
+  lk[s->n > 0 ? s->n : 0] = 0;
 }
 
 /* the parabola through strips j-1, j, j+1 at its vertex, the offset t of the vertex in strips
@@ -343,7 +345,7 @@ static double strip_slope(double F, double pF, double d) { return (F + pF) / (2 
 /* the normal problem with every penetration lowered by shift + (shift_j or 0); full: every patch's
    sums (patch_sums), else only their loads and *ls */
 static int solve_shift(const feStrips *s, double shift, const double *shift_j, const feHertzTable *t, double Estar,
-                       double sigma_max, feStripsNormal *o, int full, LoadSums *ls) {
+                       double sigma_max, feStripsNormal *o, int full, LoadSums *ls, int linked) {
   double pen[FE_STRIPS_MAX], saddle[FE_STRIPS_NLOBE];
   Lobe lb[FE_STRIPS_NLOBE];
   o->npatch = 0;
@@ -353,7 +355,7 @@ static int solve_shift(const feStrips *s, double shift, const double *shift_j, c
     o->d[j] = o->a[j] = o->p[j] = 0;
     o->patch[j] = -1;
   }
-  link_strips(s, o->lk);
+  if (!linked) link_strips(s, o->lk);   // else o->lk holds s's already
   const unsigned char *lk = o->lk;
   int nl = find_lobes(s, lk, pen, lb, saddle);
   for (int l = 0; l < nl; l++) {   // each lobe on its own peak, then on its blended reference
@@ -407,12 +409,12 @@ static int solve_shift(const feStrips *s, double shift, const double *shift_j, c
 
 int fe_stripsSolve(const feStrips *s, double shift, const feHertzTable *t, double Estar, double sigma_max,
                    feStripsNormal *o) {
-  return solve_shift(s, shift, NULL, t, Estar, sigma_max, o, 1, NULL);
+  return solve_shift(s, shift, NULL, t, Estar, sigma_max, o, 1, NULL, 0);
 }
 
 int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTable *t, double Estar,
                         double sigma_max, feStripsNormal *o) {
-  return solve_shift(s, 0, shift, t, Estar, sigma_max, o, 1, NULL);
+  return solve_shift(s, 0, shift, t, Estar, sigma_max, o, 1, NULL, 0);
 }
 
 #ifndef FE_STRIPS_HELD_TOL
@@ -682,7 +684,8 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   // root on the deepest strip (series_start), from x = 0 where that leaves no contact
   double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
   LoadSums ls = { 0, 0, 0 };
-  solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls);
+  link_strips(s, o->lk);   // once for all the solutions
+  solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls, 1);
   for (int pass = 0; pass < 12; pass++) {
     double N0 = ls.N, D = ls.D;
     if ((!(N0 > 0) || !(D > 0)) && x > 0) {   // the start beyond the overlap: from x = 0
@@ -691,7 +694,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
       x = 0;
       pass--;
       ls = (LoadSums){ 0, 0, 0 };
-      solve_shift(s, 0, NULL, t, Estar, sigma_max, o, 0, &ls);
+      solve_shift(s, 0, NULL, t, Estar, sigma_max, o, 0, &ls, 1);
       continue;
     }
     if (!(N0 > 0) || !(D > 0)) break;
@@ -725,7 +728,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
       xn = hi == HUGE_VAL ? x + y : flo > -HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
     x = xn;
     ls = (LoadSums){ 0, 0, 0 };
-    solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls);
+    solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls, 1);
   }
   for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], o->sigma);   // the last solution's sums
   return o->npatch;
