@@ -65,6 +65,8 @@ local ROWS = {
   -- and a few secondary strips per zone instead of the full strips), with and without rail roll
   { label = "Multi-Hz from strips", model = "multi-hertz-strips", paper = { "-", "-", "-" } },
   { label = "  same + rail roll", model = "multi-hertz-strips", roll = true, paper = { "-", "-", "-" } },
+  { label = "  same +rr +plast.", model = "multi-hertz-strips", roll = true, options = { sigma_max = 400e6 },
+    paper = { "-", "-", "-" } },
 }
 
 local models = {}   -- equilibrated vehicles by model name, contact model and rail roll
