@@ -24,16 +24,27 @@ static void forget(pid_t pid) {
     if (workers[i] == pid) { workers[i] = workers[--nworkers]; return; }
 }
 
+/* in a child: stdin from /dev/null, stdout and stderr to log (async-signal-safe calls only);
+   -1 when either cannot be opened */
+static int redirect_io(const char *log) {
+  int in = open("/dev/null", O_RDONLY);
+  int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
+  if (in > 0) { dup2(in, 0); close(in); }   // (0 already: stdin was closed and it took its place)
+  if (out >= 0) {
+    if (out != 1) dup2(out, 1);
+    if (out != 2) dup2(out, 2);
+    if (out > 2) close(out);
+  }
+  return in >= 0 && out >= 0 ? 0 : -1;
+}
+
 /* in the child, between fork and exec: only async-signal-safe calls */
 static void start_child(char *const argv[], const char *log) {
   setpgid(0, 0);
   signal(SIGINT, SIG_DFL);
   signal(SIGTERM, SIG_DFL);
   signal(SIGHUP, SIG_DFL);
-  int in = open("/dev/null", O_RDONLY);
-  int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (in >= 0) dup2(in, 0);
-  if (out >= 0) { dup2(out, 1); dup2(out, 2); }
+  redirect_io(log);
   execv(argv[0], argv);
   const char *msg = "ferro campaign: cannot start the worker program\n";
   if (write(2, msg, strlen(msg)) < 0) _exit(127);
@@ -55,21 +66,30 @@ static int can_start(const char *log, char *err, size_t errlen) {
   return 1;
 }
 
+/* a fork of the pool, the worker in its own process group and counted in the pool; the pid, 0 in
+   the child, -1 with a message in err */
+static pid_t fork_worker(char *err, size_t errlen) {
+  fflush(NULL);   // nothing buffered in the pool is written twice
+  pid_t pid = fork();
+  if (pid < 0) {
+    snprintf(err, errlen, "cannot start a worker: fork: %s", strerror(errno));
+    return -1;
+  }
+  if (pid > 0) {
+    setpgid(pid, pid);   // also here, so a kill right after the fork reaches the group
+    workers[nworkers++] = pid;
+  }
+  return pid;
+}
+
 pid_t fe_poolSpawn(char *const argv[], const char *log, char *err, size_t errlen) {
   if (!can_start(log, err, errlen)) return -1;
   if (access(argv[0], X_OK) != 0) {
     snprintf(err, errlen, "cannot run '%s': %s", argv[0], strerror(errno));
     return -1;
   }
-  fflush(NULL);
-  pid_t pid = fork();
-  if (pid < 0) {
-    snprintf(err, errlen, "cannot start a worker: fork: %s", strerror(errno));
-    return -1;
-  }
+  pid_t pid = fork_worker(err, errlen);
   if (pid == 0) start_child(argv, log);
-  setpgid(pid, pid);   // also here, so a kill right after the fork reaches the group
-  workers[nworkers++] = pid;
   return pid;
 }
 
@@ -80,30 +100,17 @@ static int become_worker(const char *log) {
   fe_interrupt = fe_running = fe_terminate = 0;
   signal(SIGINT, SIG_DFL);
   fe_interruptInstall();
-  int in = open("/dev/null", O_RDONLY);
-  int out = open(log, O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  if (in < 0 || out < 0 || dup2(in, 0) < 0 || dup2(out, 1) < 0 || dup2(out, 2) < 0) return -1;
-  close(in);
-  close(out);
-  return 0;
+  return redirect_io(log);
 }
 
 pid_t fe_poolFork(const char *log, char *err, size_t errlen) {
   if (!can_start(log, err, errlen)) return -1;
-  fflush(NULL);   // nothing buffered in the pool is written twice
-  pid_t pid = fork();
-  if (pid < 0) {
-    snprintf(err, errlen, "cannot start a worker: fork: %s", strerror(errno));
-    return -1;
-  }
-  if (pid == 0) {
-    if (become_worker(log) == 0) return 0;
+  pid_t pid = fork_worker(err, errlen);
+  if (pid == 0 && become_worker(log) != 0) {
     const char *msg = "ferro campaign: cannot set up the worker's input and log\n";
     if (write(2, msg, strlen(msg)) < 0) _exit(127);
     _exit(127);
   }
-  setpgid(pid, pid);
-  workers[nworkers++] = pid;
   return pid;
 }
 

@@ -10,6 +10,7 @@
 #include "contact.h"
 #include "contact_mhstrips.h"
 #include "contact_table.h"
+#include "fastmath.h"
 #include "track_frame.h"
 
 _Static_assert(FE_WOUT == FE_NWOUT, "model.h FE_NWOUT must match contact.h FE_WOUT");
@@ -169,20 +170,10 @@ typedef struct {          // one zone in contact, before the creep law
   double *adh;            // semi-Hertzian: adhesion share per strip out (may be NULL)
 } Patch;
 
-/* sine and cosine of a contact angle: below 1/8 rad (the treads) their Taylor series to x^11 and
-   x^12 (the first term left out is below 1e-17 of the sum: within an ulp or two of sin and cos,
-   about a third of their cost), beyond it sin and cos themselves (the flanks and flanges) */
-static void angle_sincos(double x, double *s, double *c) {
-  if (!(fabs(x) < 0.125)) { *s = sin(x); *c = cos(x); return; }
-  double x2 = x * x;
-  *s = x + x * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800)))));
-  *c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
-}
-
 /* normal problem of one zone: Hertz in series with the serial stiffness */
 static int normal_problem(const feContact *c, const feZone *z, double yc, Patch *p) {
   double sd, cd;
-  angle_sincos(z->delta, &sd, &cd);
+  fe_angleSinCos(z->delta, &sd, &cd);
   double dn = z->pen * cd;
   double A, B;
   if (!(dn > 0)) return 0;
@@ -461,7 +452,7 @@ static void mhstrips_wheel(const feContact *c, int w, int side, const feWheelset
     if (!(q->N > 0)) continue;
     Patch p = { .N = q->N, .a = q->a, .b = q->b, .p0 = q->p0, .delta = q->delta, .yc = sg * (g->y_tape[side] + q->s_wheel),
                 .r = q->r, .u_rail = q->u_rail, .s_wheel = q->s_wheel, .kn = q->kn };
-    angle_sincos(q->delta, &p.sd, &p.cd);   // a tread's angle by the series, to an ulp or two
+    fe_angleSinCos(q->delta, &p.sd, &p.cd);   // a tread's angle by the series, to an ulp or two
     if (i == main) {
       r->out[FE_W_URAIL] = q->u_rail;
       r->out[FE_W_SWHEEL] = q->s_wheel;
@@ -640,7 +631,7 @@ static void wheelset_contact(const feModel *m, feData *d, int w, const double *q
     }
   if (c->kind == FE_CONTACT_MULTIHERTZ || c->kind == FE_CONTACT_MHSTRIPS) {   // the roll's cosine and sine, once for both wheels
     k.has_cs = 1;
-    angle_sincos(q[3], &k.sphi, &k.cphi);
+    fe_angleSinCos(q[3], &k.sphi, &k.cphi);
   }
   memset(st, 0, rs || c->rail.on ? sizeof(*st) : offsetof(Stiffness, Kwr));
   st->kn_side[0] = st->kn_side[1] = 0;

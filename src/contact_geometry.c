@@ -470,14 +470,11 @@ static int build_tables(feWheelRail *g, char *err, size_t errlen) {
    two zones that split one region carry together about what one zone would */
 static double load_measure(double p) { return p * sqrt(p); }
 
-/* max and min of two finite numbers, inlined (fmax, fmin are library calls at -O2) */
-static double max2(double a, double b) { return a > b ? a : b; }
-static double min2(double a, double b) { return a < b ? a : b; }
 
 static double indentation(const feZone *z, double pen) {
-  double d1 = z->depth, d2 = max2(z->depth2, d1);
+  double d1 = z->depth, d2 = fe_max(z->depth2, d1);
   if (!(pen > d1) || (z->share >= 1 && z->share2 >= 1)) return z->weight * pen;   /* its own alone */
-  double x1 = load_measure(d1), x2 = load_measure(min2(pen, d2));
+  double x1 = load_measure(d1), x2 = load_measure(fe_min(pen, d2));
   double x = x1 + z->share * (x2 - x1 + z->share2 * (pen > d2 ? load_measure(pen) - load_measure(d2) : 0.0));
   double c = fe_cubeRoot(x);
   return z->weight * c * c;

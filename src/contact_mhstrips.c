@@ -9,11 +9,10 @@
 #include <stdint.h>
 #include <string.h>
 
+#include "contact_stripes.h"
 #include "fastmath.h"
 #include "profile.h"
 
-static inline double mx(double a, double b) { return a > b ? a : b; }   // fmax, fmin without the call
-static inline double mn(double a, double b) { return a < b ? a : b; }   // (operands never NaN here)
 
 typedef struct {          // one zone on its strips
   double u0, cd;          // main strip's rail position [m], cosine of its contact angle
@@ -128,16 +127,6 @@ static void strip(const Pose *p, double u, int hint[2], Strip *o) {
   *o = (Strip){ -(s * p->sn + zw * p->c + p->dz - zr) / ic, ic, dr, p->r0 - zw, u, s, zr };
 }
 
-/* sine and cosine of a contact angle |x| <= pi/2 by their series to x^13 and x^14 (within 1.3e-9 to
-   1.4 rad, 7e-10 to pi/2; they set the main strip's step and its angle's change along it) */
-static void angle_sc(double x, double *sn, double *cs) {
-  double x2 = x * x;
-  *sn = x * (1 + x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800
-        + x2 * (1.0 / 6227020800)))))));
-  *cs = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800
-        + x2 * (1.0 / 479001600 + x2 * (-1.0 / 87178291200)))))));
-}
-
 /* the distance along the rail's surface between two strips du apart in u, dz in height: the chord
    (signed as du). The trapezoid on 1 / cos of the two slopes it replaces ran to 100 mm for a strip
    10 mm down a gauge face, and swung with its slope */
@@ -147,7 +136,7 @@ static inline double along(double du, double dz) { return copysign(sqrt(du * du 
    with a plastic limit sigma > 0, the approach dc at which the peak pressure p1 sqrt(d),
    p1 = 3 K1 / (2 pi a1 b1), reaches it */
 static int unit_hertz(const feHertzTable *t, double Estar, double sigma, Zone *z) {
-  double B = mx(z->B, FE_HERTZ_TAB_RMIN * z->A);
+  double B = fe_max(z->B, FE_HERTZ_TAB_RMIN * z->A);
   if (!fe_hertzUnitTab(t, z->A, B, Estar, &z->a1, &z->b1, &z->K1)) {
     feHertz h;
     if (fe_hertzApproachTab(t, z->A, B, Estar, 1.0, &h) != FE_HERTZ_OK) return 0;
@@ -213,7 +202,7 @@ static inline double half_width(const Zone *z, int q, double d) {
   double h = sqrt(z->eps * d / z->Bs[q]);
   h = h < FE_MHS_HMAX ? h : FE_MHS_HMAX;
   if (z->wn[q] > 0) {
-    double cap = mn(sqrt(mx(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
+    double cap = fe_min(sqrt(fe_max(z->P - z->S[q], 0) / z->Bs[q]), z->D[q]);
     if (cap < h) h += z->wn[q] * (cap - h);
   }
   return h;
@@ -224,13 +213,13 @@ static inline double half_width(const Zone *z, int q, double d) {
    earlier strip on that side, from the secant in y^2 through the two (regula falsi on the edge) */
 static inline double side_curvature(const Zone *z, int q, double pen, double d) {
   double y = z->ys[q], y2 = y * y, Bv = (z->P - pen) / y2, floor = z->Bmin;
-  Bv = mx(Bv, floor);
+  Bv = fe_max(Bv, floor);
   if (z->yp[q] != 0 && d > 0) {   // the secant once the two strips are apart (blended in from 0.1 % to
     double yp2 = z->yp[q] * z->yp[q], dy2 = y2 - yp2, f = (fabs(dy2) / y2 - 1e-3) / 9e-3;   // 1 % of y^2)
     if (f > 0) {
-      double Bsec = mx((z->pp[q] - pen) / dy2, 0.2 * Bv);
-      double T = z->P - z->eps * d, e2 = mx(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
-      double Bs = mx(z->eps * d / e2, floor);
+      double Bsec = fe_max((z->pp[q] - pen) / dy2, 0.2 * Bv);
+      double T = z->P - z->eps * d, e2 = fe_max(y2 + (pen - T) / Bsec, 0.04 * y2);   // the edge, squared
+      double Bs = fe_max(z->eps * d / e2, floor);
       return f < 1 ? Bv + f * (Bs - Bv) : Bs;
     }
   }
@@ -246,9 +235,9 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
   for (int k = 0; k < n; k++)
     for (int q = 0; q < 2 && !z[k].dead; q++) {   // a dead zone lays no strips
       double d = z[k].P - x, h = !(d > 0) ? 0 : half_width(&z[k], q, d);
-      h = mx(h, 1e-6);
+      h = fe_max(h, 1e-6);
       // on the rail profile: a strip past its end has no gap (the edge of the gauge face)
-      double uq = mn(mx(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
+      double uq = fe_min(fe_max(z[k].u0 + (q ? h : -h) * z[k].cu[q], ulo), uhi);
       if (fabs(uq - z[k].u0) < 1e-6 * z[k].cu[q]) uq = z[k].u0 + (q ? 1e-6 : -1e-6) * z[k].cu[q];
       z[k].ys[q] = (uq - z[k].u0) / z[k].cu[q];
       u[2 * k + q] = uq;
@@ -284,8 +273,8 @@ static void secondary_pass(const Pose *pose, const feHertzTable *t, double Estar
 static void second_strip(const Pose *pose, double x, Zone *z, int q) {
   double d = z->P - x;
   if (z->dead || !(d > 0)) return;
-  double y0 = fabs(z->ys[q]), h = mx(y0 + z->wm[q] * (half_width(z, q, d) - y0), 1e-6);
-  double uq = mn(mx(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
+  double y0 = fabs(z->ys[q]), h = fe_max(y0 + z->wm[q] * (half_width(z, q, d) - y0), 1e-6);
+  double uq = fe_min(fe_max(z->u0 + (q ? h : -h) * z->cu[q], pose->ulo), pose->uhi);
   if (fabs(uq - z->u0) < 1e-6 * z->cu[q]) uq = z->u0 + (q ? 1e-6 : -1e-6) * z->cu[q];
   Strip st;
   z->hint[q][1] = arc_hint(pose->rail, z->hint[q][1], (uq - z->v[2 * q][2]) / z->cu[q], z->rk, uq);
@@ -314,20 +303,13 @@ static void mean_weights(const Zone *z, double c, double b, double w[3]) {
   w[1] = 1 - w[0] - w[2];
 }
 
-/* how far a saddle S above the reduced level T of a lobe of peak P joins it to its neighbour: 0 at
-   the level, 1 once the saddle is halfway from the level to the peak (as the semi-Hertzian lobes) */
-static double through(double S, double T, double P) {
-  double w = (S - T) / (0.5 * (P - T));
-  return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
-}
-
 /* the saddle between neighbouring zones L (at 0) and R (at D along the surface) where L's parabola
    towards +u, P_L - B_L y^2, meets R's towards -u, P_R - B_R (D - y)^2; its distance from L in *ys */
 static double saddle(const Zone *L, const Zone *R, double D, double *ys) {
   double B1 = L->Bs[1], B2 = R->Bs[0], c = L->P - R->P + B2 * D * D;
   if (!(c > 0)) { *ys = 0; return L->P; }                       // L lies under R's parabola
   if (!(L->P - B1 * D * D - R->P < 0)) { *ys = D; return R->P; } // R lies under L's
-  double a = B2 - B1, y = c / (B2 * D + sqrt(mx(B2 * B2 * D * D - a * c, 0)));
+  double a = B2 - B1, y = c / (B2 * D + sqrt(fe_max(B2 * B2 * D * D - a * c, 0)));
   *ys = y;
   return L->P - B1 * y * y;
 }
@@ -343,7 +325,7 @@ static double table_saddle(const Zone *L, const Zone *R, double S) {
       double sl = L->P - L->dep[i] * L->cd, sr = R->P - R->dep[j] * R->cd, e = fabs(sl - sr);
       if (e < best) { best = e; out = 0.5 * (sl + sr); }
     }
-  return mn(out, mn(L->P, R->P));
+  return fe_min(out, fe_min(L->P, R->P));
 }
 
 /* neighbouring zones both in overlap: their saddle and distance, for the half-widths */
@@ -355,14 +337,14 @@ static void neighbours(Zone *z, int n) {
     double D = (R->u0 - L->u0) / (0.5 * (L->cd + R->cd)), ys, S = table_saddle(L, R, saddle(L, R, D, &ys));
     L->S[1] = R->S[0] = S;
     L->D[1] = R->D[0] = D;
-    L->wn[1] = mn(R->w0, 1);
-    R->wn[0] = mn(L->w0, 1);
+    L->wn[1] = fe_min(R->w0, 1);
+    R->wn[0] = fe_min(L->w0, 1);
   }
 }
 
 /* neighbouring zones in overlap whose saddle S rises above the lower one's reduced level merge as the
    semi-Hertzian lobes do: the lower zone takes the higher one's peak as its reference in proportion
-   w = through(S, T_lower, P_lower), its reference rising by dR = w (P_higher - P_lower), which lowers its
+   w = fe_stripsThrough(S, T_lower, P_lower), its reference rising by dR = w (P_higher - P_lower), which lowers its
    approach by dR (1 - eps) / eps (its patch shrinks under the higher one's level, and vanishes once
    submerged); in proportion to the higher zone's own weight (a zone fading out of a blend of table
    nodes acts less and less). dR of each zone into ref. */
@@ -373,8 +355,8 @@ static void merge(const Zone *z, int n, double x, double *ref) {
     if (!(L->wn[1] > 0) || !(L->P - x > 0) || !(R->P - x > 0)) continue;
     int lo = L->P < R->P ? k : k + 1;
     const Zone *zl = &z[lo], *zh = &z[lo == k ? k + 1 : k];
-    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
-    ref[lo] = mx(ref[lo], w * mn(zh->w0, 1) * (zh->P - zl->P));
+    double w = fe_stripsThrough(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    ref[lo] = fe_max(ref[lo], w * fe_min(zh->w0, 1) * (zh->P - zl->P));
   }
 }
 
@@ -392,9 +374,9 @@ static void merge_sides(Zone *z, int n, double x) {
     if (!(L->wn[1] > 0) || L->dead || R->dead || !(L->P - x > 0) || !(R->P - x > 0)) continue;
     int lo = L->P < R->P;
     Zone *zl = lo ? L : R, *zh = lo ? R : L;
-    double w = through(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
+    double w = fe_stripsThrough(L->S[1], zl->P - zl->eps * (zl->P - x), zl->P);
     double e = (zh->P - zl->P) / (0.5 * zh->eps * (zh->P - x));
-    zh->wm[lo ? 0 : 1] = w * mn(e, 1) * mn(mn(zh->w0, zl->w0), 1);
+    zh->wm[lo ? 0 : 1] = w * fe_min(e, 1) * fe_min(fe_min(zh->w0, zl->w0), 1);
   }
 }
 
@@ -438,10 +420,10 @@ int fe_mhsPatchesPlastic(const feWheelRail *g, int side, double dy, double dphi,
     // the zone's own curvature, pen'' = -2 B / cos^2(delta), gives du = V sin cos k_rail / (2 B); held
     // softly (continuous in the pose) within the zone's own Hertzian half-width at that penetration
     double tp = -(zk->gap + dz), sd0, cd0;
-    angle_sc(zk->delta, &sd0, &cd0);
-    q->B = mx(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / zk->r);
+    fe_angleSinCos(zk->delta, &sd0, &cd0);
+    q->B = fe_max(0.5 * (zk->k_wheel + zk->k_rail), 1e-3 * 0.5 / zk->r);
     double d = tp * sd0 * cd0 * zk->k_rail / (2 * q->B);
-    double hz = sqrt(0.5 * mx(tp * cd0, 1e-9) / q->B) + 1e-5;
+    double hz = sqrt(0.5 * fe_max(tp * cd0, 1e-9) / q->B) + 1e-5;
     du[k] = d / sqrt(1 + d * d / (hz * hz));
     ddel[k] = -zk->k_rail / cd0;   // the contact angle per rail position
   }
@@ -450,14 +432,14 @@ int fe_mhsPatchesPlastic(const feWheelRail *g, int side, double dy, double dphi,
   // neighbour's weight
   for (int k = 0; k < n; k++) {
     double e;
-    if (k + 1 < n && (e = du[k] - 0.25 * (u[k + 1] - u[k])) > 0) du[k] -= mn(z[k + 1].w0, 1) * e;
-    if (k > 0 && (e = -du[k] - 0.25 * (u[k] - u[k - 1])) > 0) du[k] += mn(z[k - 1].w0, 1) * e;
+    if (k + 1 < n && (e = du[k] - 0.25 * (u[k + 1] - u[k])) > 0) du[k] -= fe_min(z[k + 1].w0, 1) * e;
+    if (k > 0 && (e = -du[k] - 0.25 * (u[k] - u[k - 1])) > 0) du[k] += fe_min(z[k - 1].w0, 1) * e;
   }
   for (int k = 0; k < n; k++) {   // the main strips there
     Zone *q = &z[k];
     const feZone *zk = &all[idx[k]];
     Strip m;
-    q->u0 = mn(mx(u[k] + du[k], pose.ulo), pose.uhi);
+    q->u0 = fe_min(fe_max(u[k] + du[k], pose.ulo), pose.uhi);
     q->hint[0][1] = k ? arc_hint(pose.rail, z[k - 1].hint[0][1], (q->u0 - z[k - 1].u0) / z[k - 1].cd, z[k - 1].rk, q->u0)
                       : jump_hint(pose.rail, first_hint(pose.rail, q->u0), q->u0);   // from the previous zone's
     strip(&pose, q->u0, q->hint[0], &m);
@@ -465,8 +447,8 @@ int fe_mhsPatchesPlastic(const feWheelRail *g, int side, double dy, double dphi,
     q->rk = arc_density(pose.rail, q->hint[0][1]);
     double cd = 1 / m.ic;
     q->A = 0.5 * cd / m.r;
-    q->B = mx(q->B, 1e-3 * q->A);
-    q->Bmin = mx(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
+    q->B = fe_max(q->B, 1e-3 * q->A);
+    q->Bmin = fe_max(1e-3 * q->A, FE_MHS_BFLOOR * q->B);
     q->P = q->P0 = m.pen;
     q->zr0 = m.zr;
     q->cd = cd;

@@ -109,18 +109,9 @@ static int find_lobes(const feStrips *s, const unsigned char *lk, const double *
   return nl;
 }
 
-/* how far past a saddle at pen S the width of a lobe reaches at the level T, towards a neighbour
-   whose peak (or the lobe's own, the lower) is P: 0 while the saddle is below the level, 1 once it
-   is halfway from the level to the peak, so that the width grows continuously as the level sinks
-   past the saddle */
-static double through(double S, double T, double P) {
-  double w = (S - T) / (0.5 * (P - T));
-  return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
-}
-
 /* smoothing through merges: a lobe sees a higher neighbour m's reference in proportion to how far
    the saddle S between them rises above m's reduced level T_m = (1 - eps_m) R_m, w =
-   through(S, T_m, P): 0 while m's contact does not reach over the saddle (separate patches, each on
+   fe_stripsThrough(S, T_m, P): 0 while m's contact does not reach over the saddle (separate patches, each on
    its own peak), 1 once the saddle is halfway from that level to the lower peak (one patch). Against
    the lower lobe's own level, lobes whose saddle lay far below m's contact counted as merged, and
    the merged lobe lost its load as the wheel was pressed (the load fell with the approach) */
@@ -140,7 +131,7 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
       int m = order[k], a = m < order[i] ? m : order[i], b = m < order[i] ? order[i] : m;
       double S = HUGE_VAL;
       for (int q = a; q < b; q++) S = fmin(S, saddle[q]);
-      double w = through(S, (1 - lb[m].eps) * lb[m].R, l->P);
+      double w = fe_stripsThrough(S, (1 - lb[m].eps) * lb[m].R, l->P);
       if (l->P + (lb[m].R - l->P) * w > l->R) {
         l->R = l->P + (lb[m].R - l->P) * w;
         l->dom = m;
@@ -202,7 +193,7 @@ static double lobe_halfwidth(const feStrips *s, const double *pen, const Lobe *l
   if (!(pen[l->j] > T)) return 0;
   double yr = fmin(walk_crossing(s, pen, right, T, l->hi - 1), l->yhi);
   double yl = fmax(walk_crossing(s, pen, left, T, l->lo), l->ylo);
-  double wr = sr ? through(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? through(*sl, T, fmin(l->P, pl)) : 0;
+  double wr = sr ? fe_stripsThrough(*sr, T, fmin(l->P, pr)) : 0, wl = sl ? fe_stripsThrough(*sl, T, fmin(l->P, pl)) : 0;
   if (l->yhi < HUGE_VAL || wr > 0) {           // through the strip split, cut at the vertex
     double yf = walk_crossing(s, pen, right, T, -1);
     if (l->yhi < HUGE_VAL) yr = fmin(yf, l->yhi);
@@ -416,10 +407,6 @@ int fe_stripsSolveShift(const feStrips *s, const double *shift, const feHertzTab
                         double sigma_max, feStripsNormal *o) {
   return solve_shift(s, 0, shift, t, Estar, sigma_max, o, 1, NULL, 0);
 }
-
-#ifndef FE_STRIPS_HELD_TOL
-#define FE_STRIPS_HELD_TOL 1e-5   // residual of the serial spring below which the last step is held
-#endif
 
 /* ---------------------------------------------------------------- strips from the profiles */
 
@@ -655,6 +642,10 @@ static void held_lower(const feStrips *s, feStripsNormal *o, double y) {
   for (int k = 0; k < o->npatch; k++) patch_sums(s, o, &o->patch_[k], o->sigma);
 }
 
+#ifndef FE_STRIPS_HELD_TOL
+#define FE_STRIPS_HELD_TOL 1e-5   // residual of the serial spring below which the last step is held
+#endif
+
 /* the last step of the serial spring without a new solution: the load N_t = ks (x + y) on the
    linear model N0 - Se y (Se the held slope S scaled by the secant's ratio), reached by lowering the
    strips of the solution held by (N0 - N_t) / S (exact for elastic strips, whose held load is
@@ -759,9 +750,6 @@ static void flexibilities(const feCreepInput *in, const feKalkerCoef *k, double 
   }
 }
 
-/* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
-   centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
-   force and moment per unit width, returns its slipping cells */
 /* the cells of a strip, the same for every strip of a patch: the step's share hf (half the first),
    the positions cs where the rigid slip is taken and cc of the cell centres (in half-lengths from the
    leading edge), and the elliptic pressure shape sqrt(1 - cc^2) there; tabulated up to
@@ -783,6 +771,9 @@ static void cells_init(int nx, Cells *c) {
   for (int i = 0; i < nx && i < FE_FASTSIM_NMAX; i++) cell_at(i, nx, &c->hf[i], &c->cs[i], &c->cc[i], &c->sq[i]);
 }
 
+/* FASTSIM along strip j (half-length aj, peak pressure pj, lateral offset yy from the force
+   centre): traction marched from the leading edge, bound mu p (capped at sigma); adds the strip's
+   force and moment per unit width, returns its slipping cells */
 static int strip_fastsim(double aj, double pj, double yy, double dxi, double sigma, const double L[3],
                          const feCreepInput *in, const Cells *cl, double f[3]) {
   int nx = cl->nx;

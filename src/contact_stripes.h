@@ -52,6 +52,15 @@ typedef struct {              // the normal solution on the strips
   feStripPatch patch_[FE_STRIPS_NPATCH];
 } feStripsNormal;
 
+/* how far past a saddle at pen S the width of a lobe reaches at the level T, towards a neighbour
+   whose peak (or the lobe's own, the lower) is P: 0 while the saddle is below the level, 1 once it
+   is halfway from the level to the peak, so that the width grows continuously as the level sinks
+   past the saddle (the strips' lobes, and the zones of the multi-Hertzian contact from strips) */
+static inline double fe_stripsThrough(double S, double T, double P) {
+  double w = (S - T) / (0.5 * (P - T));
+  return P > T && w > 0 ? (w < 1 ? w : 1) : 0;
+}
+
 /* Hertz's share of the approach taken by the lateral semi-axis, eps = B b^2 / delta (A a^2 + B b^2
    = delta exactly): 1/2 for a circle, about 0.55 for a wheel tread, -> 1 as B/A -> 0 */
 double fe_stripsEps(const feHertzTable *t, double A, double B);

@@ -103,7 +103,6 @@ int fe_creepForces(feCreepLaw law, const feCreepInput *in, feCreepResult *out) {
   return creep_solve(law, in, out, 0);
 }
 
-
 const char *fe_creepStrerror(int status) {
   switch (status) {
   case FE_CREEP_OK: return "ok";

@@ -1,6 +1,7 @@
 /* Round-off accurate replacements for libm functions on the contact's hot paths, cheaper than the
-   library's general ones: the cube root (Hertz's shape factors, the reduction factor) and the arc
-   tangent (contact angles, saturation laws). Header-only, inlined where used. */
+   library's general ones: the cube root (Hertz's shape factors, the reduction factor), the arc
+   tangent (contact angles, saturation laws), the sine and cosine of a contact angle, and max / min
+   without the call. Header-only, inlined where used. */
 #ifndef FE_FASTMATH_H
 #define FE_FASTMATH_H
 
@@ -44,6 +45,20 @@ static inline double fe_arctan(double x) {
              + u * (-1.0 / 15 + u * (1.0 / 17 + u * (-1.0 / 19 + u * (1.0 / 21 + u * (-1.0 / 23 + u * (1.0 / 25))))))))))));
   double r = off + fl * t * c;
   return x < 0 ? -r : r;
+}
+
+/* max and min of two numbers that are not NaN (fmax and fmin are library calls at -O2) */
+static inline double fe_max(double a, double b) { return a > b ? a : b; }
+static inline double fe_min(double a, double b) { return a < b ? a : b; }
+
+/* sine and cosine of a contact angle: below 1/8 rad (the treads) their Taylor series to x^11 and
+   x^12 (the first term left out is below 1e-17 of the sum: within an ulp or two of sin and cos,
+   about a third of their cost), beyond it sin and cos themselves (the flanks and flanges) */
+static inline void fe_angleSinCos(double x, double *s, double *c) {
+  if (!(fabs(x) < 0.125)) { *s = sin(x); *c = cos(x); return; }
+  double x2 = x * x;
+  *s = x + x * x2 * (-1.0 / 6 + x2 * (1.0 / 120 + x2 * (-1.0 / 5040 + x2 * (1.0 / 362880 + x2 * (-1.0 / 39916800)))));
+  *c = 1 + x2 * (-0.5 + x2 * (1.0 / 24 + x2 * (-1.0 / 720 + x2 * (1.0 / 40320 + x2 * (-1.0 / 3628800 + x2 * (1.0 / 479001600))))));
 }
 
 #endif

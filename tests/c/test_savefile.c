@@ -30,22 +30,28 @@ static int leftovers(void) {
   return n;
 }
 
+/* a child saves data to path under a 4 KiB file size limit, so the write fails part way: 1 when it
+   reports that, naming the file */
+static int save_cut_short(const char *data, size_t len, int flags) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    signal(SIGXFSZ, SIG_IGN);
+    struct rlimit r = { 4096, 4096 };
+    setrlimit(RLIMIT_FSIZE, &r);
+    int st = fe_saveFileFlags(path, data, len, flags, err, sizeof(err));
+    _exit(st == FE_ERROR && strstr(err, path) && strstr(err, "not saved") ? 0 : 1);
+  }
+  int status = 1;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
 static void test_whole_or_nothing(void) {
   static char big[100000];
   memset(big, 'x', sizeof(big));
   CHECK(fe_saveFile(path, "old model\n", 10, err, sizeof(err)) == FE_OK);
   CHECK(file_size(path) == 10);
-  pid_t pid = fork();
-  if (pid == 0) {   // the child saves under a 4 KiB file size limit: the write fails part way
-    signal(SIGXFSZ, SIG_IGN);
-    struct rlimit r = { 4096, 4096 };
-    setrlimit(RLIMIT_FSIZE, &r);
-    int st = fe_saveFile(path, big, sizeof(big), err, sizeof(err));
-    _exit(st == FE_ERROR && strstr(err, path) && strstr(err, "not saved") ? 0 : 1);
-  }
-  int status = 1;
-  waitpid(pid, &status, 0);
-  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  CHECK(save_cut_short(big, sizeof(big), 0));
   CHECK(file_size(path) == 10);
   CHECK(leftovers() == 0);
   CHECK(fe_saveFile(path, big, sizeof(big), err, sizeof(err)) == FE_OK && file_size(path) == sizeof(big));
@@ -56,17 +62,7 @@ static void test_nosync_whole_or_nothing(void) {
   static char big[100000];
   memset(big, 'y', sizeof(big));
   CHECK(fe_saveFileFlags(path, "old result\n", 11, FE_SAVE_NOSYNC, err, sizeof(err)) == FE_OK && file_size(path) == 11);
-  pid_t pid = fork();
-  if (pid == 0) {
-    signal(SIGXFSZ, SIG_IGN);
-    struct rlimit r = { 4096, 4096 };
-    setrlimit(RLIMIT_FSIZE, &r);
-    int st = fe_saveFileFlags(path, big, sizeof(big), FE_SAVE_NOSYNC, err, sizeof(err));
-    _exit(st == FE_ERROR && strstr(err, path) && strstr(err, "not saved") ? 0 : 1);
-  }
-  int status = 1;
-  waitpid(pid, &status, 0);
-  CHECK(WIFEXITED(status) && WEXITSTATUS(status) == 0);
+  CHECK(save_cut_short(big, sizeof(big), FE_SAVE_NOSYNC));
   CHECK(file_size(path) == 11);
   CHECK(leftovers() == 0);
   CHECK(fe_saveFileFlags(path, big, sizeof(big), FE_SAVE_NOSYNC, err, sizeof(err)) == FE_OK && file_size(path) == sizeof(big));

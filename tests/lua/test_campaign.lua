@@ -369,6 +369,15 @@ function T.forked_workers_load_the_file_once(t)
   for i = 2, #e do t.equal(split(e[i])[4], split(r[i])[4], "--exec: case " .. (i - 1) .. " the same result") end
 end
 
+-- a simulation of one mass on a spring, for the fixtures below (campaign files)
+local ONE_MASS = [[
+local function one_mass()
+  local v = ferro.vehicle { name = "m", gravity = 0 }
+  local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
+  v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 } })
+  return ferro.simulation { vehicle = v, dt = 1e-4 }
+end]]
+
 -- a forked worker ends without closing its Lua state, but what a case leaves open is not lost: its
 -- simulations' recordings are finished and its files flushed; a simulation the pool had open
 -- before forking is left to the pool
@@ -377,12 +386,10 @@ function T.forked_worker_finalises_what_a_case_left_open(t)
   local file = dir .. "/open.lua"
   write(file, string.format([[
 local DIR = %q
+%s
 return ferro.campaign { name = "open", dir = DIR .. "/out", vary = { n = { 1, 2 } },
   run = function(case)
-    local v = ferro.vehicle { name = "m", gravity = 0 }
-    local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
-    v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 } })
-    local sim = ferro.simulation { vehicle = v, dt = 1e-4 }
+    local sim = one_mass()
     sim:set { ["1.z"] = 0.01 }
     sim:record { file = DIR .. "/rec" .. case.n .. ".csv", rate = 1000 }
     sim:run { time = 0.5 }                                        -- never closed
@@ -390,7 +397,7 @@ return ferro.campaign { name = "open", dir = DIR .. "/out", vary = { n = { 1, 2 
     f:write(string.rep("x", 100000))                               -- never closed either
     return { n2 = case.n * case.n }
   end }
-]], dir))
+]], dir, ONE_MASS))
   t.equal(run(sh(FERRO) .. " campaign " .. sh(file) .. " --jobs 2 --quiet"), 0, "both cases finished")
   for n = 1, 2 do
     local rec = rows(read_all(dir .. "/rec" .. n .. ".csv"))
@@ -404,10 +411,8 @@ function T.forked_workers_leave_the_pools_recording_alone(t)
   local file = dir .. "/pool.lua"
   write(file, string.format([[
 local DIR = %q
-local v = ferro.vehicle { name = "m", gravity = 0 }
-local body = v:carbody { mass = 1000, inertia = { 1, 1, 1 }, h = 1 }
-v:connect(v.track, body, ferro.spring { k = { 0, 0, 1e6 } })
-local sim = ferro.simulation { vehicle = v, dt = 1e-4 }
+%s
+local sim = one_mass()
 sim:record { file = DIR .. "/pool.csv", rate = 1000 }
 sim:run { time = 0.2 }
 local c = ferro.campaign { name = "p", dir = DIR .. "/out", vary = { n = { 1, 2, 3 } },
@@ -416,7 +421,7 @@ local s = c:run { fork = true, progress = false }
 assert(s.done == 3, "the three cases")
 sim:run { time = 0.2 }
 sim:close()
-]], dir))
+]], dir, ONE_MASS))
   t.equal(run(sh(FERRO) .. " " .. sh(file)), 0, "the script ran")
   local rec = rows(read_all(dir .. "/pool.csv"))
   local last, ok = -1, true
