@@ -67,7 +67,7 @@ static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, do
 
 /* a profile's height at t and its first and second derivatives (d2 may be NULL), from the knot
    interval *hint when t lies in it (the same operations as fe_profileEvalHint, inlined: the strips
-   are the model's hot path), else from fe_profileEvalHint's search onwards from it */
+   are the model's hot path), else from fe_profileEvalHint (its interval from the profile's cells) */
 static inline double spline(const feProfile *p, double t, int *hint, double *d1, double *d2) {
   const double *x = p->y;
   int i = *hint;

@@ -88,6 +88,26 @@ static int smooth_values(int n, const double *x, double *f, double alpha) {
   return 0;
 }
 
+/* the cells of fe_profileInterval: as wide as the narrowest knot interval, or the width / (4 n) */
+static int build_cells(feProfile *p) {
+  const double *x = p->y;
+  int n = p->n;
+  double hmin = x[n - 1] - x[0];
+  for (int i = 0; i + 1 < n; i++) hmin = fmin(hmin, x[i + 1] - x[i]);
+  double w = x[n - 1] - x[0], h = fmax(hmin, w / (4.0 * n));
+  int nc = (int)ceil(w / h) + 1;
+  p->cell = malloc(sizeof(int) * (size_t)nc);
+  if (!p->cell) return -1;
+  p->ncell = nc;
+  p->cell_inv = 1 / h;
+  for (int k = 0, i = 0; k < nc; k++) {
+    double t = x[0] + k * h;
+    while (i < n - 2 && x[i + 1] <= t) i++;
+    p->cell[k] = i;
+  }
+  return 0;
+}
+
 int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen) {
   memset(p, 0, sizeof *p);
@@ -117,6 +137,11 @@ int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *
   p->c = buf + 4 * n;
   power_form(n, p->y, p->z, p->m, p->c);
   p->n = n;
+  if (build_cells(p) != 0) {
+    free(buf);
+    memset(p, 0, sizeof *p);
+    return fail(err, errlen, "%s: out of memory", name);
+  }
   p->kind = kind;
   p->y_back = kind == FE_WHEEL ? -0.070 : 0;
   if (kind == FE_RAIL) {
@@ -129,21 +154,12 @@ int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *
 
 void fe_profileFree(feProfile *p) {
   free(p->y);
+  free(p->cell);
   memset(p, 0, sizeof *p);
 }
 
 double fe_profileYmin(const feProfile *p) { return p->y[0]; }
 double fe_profileYmax(const feProfile *p) { return p->y[p->n - 1]; }
-
-/* index i with y[i] <= t < y[i+1], clamped to [0, n-2] */
-static int find_interval(const double *x, int n, double t) {
-  int lo = 0, hi = n - 1;
-  while (hi - lo > 1) {
-    int mid = (lo + hi) >> 1;
-    if (x[mid] <= t) lo = mid; else hi = mid;
-  }
-  return lo;
-}
 
 double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
   const double *x = p->y, *f = p->z, *m = p->m;
@@ -157,41 +173,12 @@ double fe_profileEval(const feProfile *p, double t, double *dz, double *d2z) {
     if (d2z) *d2z = 0;
     return f[e] + s * (t - x[e]);
   }
-  return fe_profileEvalAt(p, find_interval(x, n, t), t, dz, d2z);
-}
-
-/* the interval find_interval gives (x[0] <= t <= x[n-1]), searched from interval i: a step in
-   proportion to the knot spacing there (one step for evenly spaced knots), then doubling steps to
-   bracket t, then the bisection inside the bracket */
-static int find_from(const double *x, int n, double t, int i) {
-  double g = (t - x[i]) / (x[i + 1] - x[i]);
-  if (g > -n && g < n) {
-    i += (int)g;
-    i = i < 0 ? 0 : (i > n - 2 ? n - 2 : i);
-  }
-  int lo, hi, step = 1;
-  if (x[i] <= t) {            // x[lo] <= t, and x[hi] > t or hi = n - 1
-    if (i == n - 2 || t < x[i + 1]) return i;
-    lo = i + 1;
-    for (hi = lo + 1; hi < n - 1 && x[hi] <= t; hi = lo + step) { lo = hi; step *= 2; }
-    if (hi > n - 1) hi = n - 1;
-  } else {
-    hi = i;
-    for (lo = hi - 1; lo > 0 && x[lo] > t; lo = hi - step) { hi = lo; step *= 2; }
-    if (lo < 0) lo = 0;
-  }
-  while (hi - lo > 1) {
-    int mid = (lo + hi) >> 1;
-    if (x[mid] <= t) lo = mid; else hi = mid;
-  }
-  return lo;
+  return fe_profileEvalAt(p, fe_profileInterval(p, t), t, dz, d2z);
 }
 
 double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, double *d2z) {
-  const double *x = p->y;
-  int n = p->n, i = *hint;
-  if (t < x[0] || t > x[n - 1]) return fe_profileEval(p, t, dz, d2z);
-  i = i >= 0 && i <= n - 2 ? find_from(x, n, t, i) : find_interval(x, n, t);
+  if (t < p->y[0] || t > p->y[p->n - 1]) return fe_profileEval(p, t, dz, d2z);
+  int i = fe_profileInterval(p, t);
   *hint = i;
   return fe_profileEvalAt(p, i, t, dz, d2z);
 }

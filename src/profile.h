@@ -31,6 +31,11 @@ typedef struct {
   double z_top;          /* rail: height of the top of rail, the gauge is measured 14 mm below it [m]
                             (the highest knot, or 0 when loaded with top_at_origin); wheel: 0 */
   char name[64];         /* short description (builder or file name) */
+  int *cell;             /* knot interval search: cell[k] is the interval holding y[0] + k / cell_inv,
+                            cells no wider than the narrowest interval (at most 4 n cells), so that a
+                            point's interval is its cell's or one of the next few (ncell) */
+  int ncell;
+  double cell_inv;       /* cells per metre */
 } feProfile;
 
 /* Options for fe_profileLoad. Zero-initialised means: metres, no mirroring, z up, auto-detect. */
@@ -58,6 +63,18 @@ static inline double fe_profileEvalAt(const feProfile *p, int i, double t, doubl
   return p->z[i] + u * (c[0] + u * (c[1] + u * c[2]));
 }
 
+/* the knot interval i (0 .. n - 2) with y[i] <= t < y[i+1] of a t inside the knots (y[n-1] itself
+   in the last), from its cell: the interval a bisection finds, in a few instructions */
+static inline int fe_profileInterval(const feProfile *p, double t) {
+  const double *x = p->y;
+  int k = (int)((t - x[0]) * p->cell_inv);
+  k = k < 0 ? 0 : (k >= p->ncell ? p->ncell - 1 : k);
+  int i = p->cell[k];
+  while (i > 0 && x[i] > t) i--;                   // (rounding of the cell's edge)
+  while (i < p->n - 2 && x[i + 1] <= t) i++;
+  return i;
+}
+
 /* Build from points (y strictly increasing, in m). FE_OK, or FE_ERROR with a message in err. */
 int fe_profileFromPoints(feProfile *p, int kind, const double *y, const double *z, int n,
                            const char *name, char *err, size_t errlen);
@@ -65,9 +82,9 @@ void fe_profileFree(feProfile *p);
 
 /* z(y), and dz/dy, d2z/dy2 if the pointers are not NULL. Outside the knots: linear extension. */
 double fe_profileEval(const feProfile *p, double y, double *dz, double *d2z);
-/* the same, the knot interval searched from *hint (a neighbouring point's, updated; < 0: none),
-   the same result to the bit: cheap for points that march along the profile */
-double fe_profileEvalHint(const feProfile *p, double y, int *hint, double *dz, double *d2z);
+/* the same to the bit, inlined, with the interval found left in *hint (its callers' neighbouring
+   points start from it) */
+double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, double *d2z);
 double fe_profileYmin(const feProfile *p);
 double fe_profileYmax(const feProfile *p);
 

@@ -280,6 +280,55 @@ static void eval_hint_matches_eval(void) {
   fe_profileFree(&q);
 }
 
+/* the interval of a point from the profile's cells is the one a bisection of the knots finds
+   (y[i] <= t < y[i+1], the last interval at the last knot), at the knots, a rounding either side of
+   them and between them: on S1002, on the inclined 60E1 and on knots spaced from 1 um to 5 mm
+   (cells of width / (4 n), several knots a cell) */
+static int bisect(const double *x, int n, double t) {
+  int lo = 0, hi = n - 1;
+  while (hi - lo > 1) {
+    int mid = (lo + hi) >> 1;
+    if (x[mid] <= t) lo = mid; else hi = mid;
+  }
+  return lo;
+}
+
+static void interval_matches_bisection(void) {
+  feProfile s, r, q;
+  CHECK(fe_profileS1002(&s, err, sizeof err) == 0);
+  CHECK(fe_profileUic60(&r, 1.0 / 40, err, sizeof err) == 0);
+  static double y[400], z[400];
+  double at = 0;
+  for (int i = 0; i < 400; i++) {
+    y[i] = at;
+    z[i] = 0.01 * sin(30 * at);
+    at += i % 7 == 3 ? 5e-3 : (i % 5 == 1 ? 1e-6 : 2e-4);
+  }
+  CHECK(fe_profileFromPoints(&q, FE_RAIL, y, z, 400, "uneven", err, sizeof err) == 0);
+  const feProfile *pr[3] = { &s, &r, &q };
+  int bad = 0, n = 0;
+  for (int k = 0; k < 3; k++) {
+    const feProfile *p = pr[k];
+    for (int i = 0; i < p->n; i++) {
+      double x = p->y[i], ts[5] = { x, nextafter(x, -1), nextafter(x, 1), 0, 0 };
+      ts[3] = i + 1 < p->n ? 0.5 * (x + p->y[i + 1]) : x;
+      ts[4] = i + 1 < p->n ? x + 0.999 * (p->y[i + 1] - x) : x;
+      for (int m = 0; m < 5; m++) {
+        double t = ts[m];
+        if (t < p->y[0] || t > p->y[p->n - 1]) continue;
+        bad += fe_profileInterval(p, t) != bisect(p->y, p->n, t);
+        n++;
+      }
+    }
+  }
+  printf("# %d points at, beside and between the knots: %d in another interval than the bisection's\n", n, bad);
+  CHECK(n > 20000);
+  CHECK(bad == 0);
+  fe_profileFree(&s);
+  fe_profileFree(&r);
+  fe_profileFree(&q);
+}
+
 int main(void) {
   T_RUN(spline_reproduces_smooth_data);
   T_RUN(s1002_analytic_spot_values);
@@ -292,5 +341,6 @@ int main(void) {
   T_RUN(loader_rejects_misreads);
   T_RUN(profile_limits);
   T_RUN(eval_hint_matches_eval);
+  T_RUN(interval_matches_bisection);
   return t_done();
 }
