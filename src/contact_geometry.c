@@ -601,7 +601,7 @@ int fe_wheelrailBlend(const feZone *a, int na, const feZone *b, int nb, double t
 
 static double cell(double x, double lo, double h, int n, int *i) {
   double f = (x - lo) / h;
-  if (f < 0) f = 0;
+  if (!(f > 0)) f = 0;   // (a NaN pose: the first cell, and NaN results for the state's check)
   if (f > n - 1) f = n - 1;
   *i = (int)f;
   if (*i > n - 2) *i = n - 2;

@@ -45,7 +45,7 @@ static inline double vertex(const feStrips *s, const unsigned char *lk, const do
   *t = 0;
   if (j < 0 || j >= s->n || !lk[j] || !lk[j + 1]) return j >= 0 && j < s->n ? pen[j] : 0;
   double a = pen[j - 1], b = pen[j], c = pen[j + 1], den = a - 2 * b + c;
-  if (!(den < 0)) return b;
+  if (!(den < 0)) return b + 0.25 * fabs(a - c) + 0.125 * den;   // the higher end's (continuous at den = 0)
   double x = 0.5 * (a - c) / den;
   x = x > 0.5 ? 0.5 : (x < -0.5 ? -0.5 : x);
   *t = x;
@@ -106,6 +106,21 @@ static int find_lobes(const feStrips *s, const unsigned char *lk, const double *
     }
   }
   for (int l = 0; l < nl; l++) lb[l].ylo = l && lb[l - 1].yhi < HUGE_VAL ? lb[l - 1].yhi : -HUGE_VAL;
+  // a lobe's peak no higher above its strip j than (pen_j - S)^2 / (pen_k - S), S the saddle to a
+  // neighbour lobe and k that lobe's strip: a lobe dies when its strip and the saddle's tie (a flat
+  // top running on to a higher neighbour), where the parabola through a steep flank and the flat
+  // top overshoots the top by up to a quarter of the flank's step; capped, the dying lobe's peak
+  // sinks to its strip, and the cap it puts on its neighbour grows without bound, as when it is gone
+  for (int l = 0; l < nl; l++) {
+    double pj = pen[lb[l].j], cap = HUGE_VAL;
+    for (int side = 0; side < 2; side++) {
+      int k = side ? l + 1 : l - 1;
+      if (k < 0 || k >= nl) continue;
+      double S = saddle[side ? l : l - 1], dk = pen[lb[k].j] - S;
+      if (S > -HUGE_VAL && dk > 0) cap = fmin(cap, pj + (pj - S) * (pj - S) / dk);
+    }
+    if (lb[l].P > cap) lb[l].P = cap;
+  }
   return nl;
 }
 
@@ -117,7 +132,11 @@ static int find_lobes(const feStrips *s, const unsigned char *lk, const double *
    the merged lobe lost its load as the wheel was pressed (the load fell with the approach) */
 static void blend_references(Lobe *lb, int nl, const double *saddle) {
   int order[FE_STRIPS_NLOBE];
-  for (int l = 0; l < nl; l++) order[l] = l;
+  double own[FE_STRIPS_NLOBE][3], Sd[FE_STRIPS_NLOBE];   // each lobe's own eps, B, A; saddle to its dom
+  for (int l = 0; l < nl; l++) {
+    order[l] = l;
+    own[l][0] = lb[l].eps, own[l][1] = lb[l].B, own[l][2] = lb[l].A;
+  }
   for (int i = 1; i < nl; i++)   // by peak, highest first (insertion sort, nl small)
     for (int k = i; k > 0 && lb[order[k]].P > lb[order[k - 1]].P; k--) {
       int t = order[k]; order[k] = order[k - 1]; order[k - 1] = t;
@@ -136,14 +155,29 @@ static void blend_references(Lobe *lb, int nl, const double *saddle) {
         l->R = l->P + (lb[m].R - l->P) * w;
         l->dom = m;
         l->w = w;
+        Sd[order[i]] = S;
       }
     }
-    // and its reduction factor and lateral curvature in the same proportion: one patch (w = 1) is
-    // one reduced interpenetration R_m - (R_m - pen) / eps_m over both lobes, whatever the lower
-    // lobe's own width, and w = 0 its own solution (nothing is solved again: continuous in w)
+    // and its reduction factor, lateral curvature and its peak's longitudinal curvature in the same
+    // proportion: one patch (w = 1) is one reduced interpenetration R_m - (R_m - pen) / eps_m over
+    // both lobes, whatever the lower lobe's own width, and w = 0 its own solution (nothing is solved
+    // again: continuous in w). Towards equal peaks the pair's values meet halfway: the higher lobe
+    // takes the lower one's in proportion w phi, phi = (P - S) / (P_m - S) / 2 (0 as the lower lobe
+    // dies into the saddle S, 1/2 at equal peaks), and the lower one the higher one's so mixed, so
+    // that nothing jumps as the two peaks pass each other and swap roles
     if (l->dom >= 0) {
-      l->eps += l->w * (lb[l->dom].eps - l->eps);
-      l->B += l->w * (lb[l->dom].B - l->B);
+      Lobe *m = &lb[l->dom];
+      double S = Sd[order[i]], span = m->P - S;
+      double phi = span > 0 ? 0.5 * fmin(fmax((l->P - S) / span, 0), 1) : 0.5;
+      double pair[3];
+      for (int q = 0; q < 3; q++) pair[q] = own[l->dom][q] + phi * (own[order[i]][q] - own[l->dom][q]);
+      l->eps += l->w * (pair[0] - l->eps);
+      l->B += l->w * (pair[1] - l->B);
+      l->A += l->w * (pair[2] - l->A);
+      double mix = l->w * phi;
+      m->eps += mix * (own[order[i]][0] - own[l->dom][0]);
+      m->B += mix * (own[order[i]][1] - own[l->dom][1]);
+      m->A += mix * (own[order[i]][2] - own[l->dom][2]);
     }
   }
 }
@@ -486,19 +520,46 @@ static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int 
   st->A[j] = 0.5 * cd / st->r[j];
 }
 
-/* the strip width a zone asks for: sqrt(eps) sqrt(pen / B) / 6, about twelve across its patch; *wt
-   its weight among the zones, pen^(3/2) B / (A + B), as its Hertz load grows: it vanishes as a zone
-   is born at an inflection of the gap (B = 0 there, its rigid half-width unbounded), and a zone born
-   anywhere enters the harmonic mean of the widths as wt / du ~ pen, smoothly (with a weight ~ pen
-   its share grew as sqrt(pen): a zone born on the flange changed the width by 12 % within 50 nm) */
-static double zone_width(const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
+#ifndef FE_STRIPS_ACROSS
+#define FE_STRIPS_ACROSS 7     // strips across the half-width of a zone's overlap
+#endif
+
+/* how much wider (f > 1) or narrower the overlap around a zone is than the parabola of its lateral
+   curvature says: the penetration P0 at the zone and P1 at the parabola's edge u1 = u0 + dir H (on
+   the profiles, as the strips take it; u1 kept inside the rail profile, h = |u1 - u0| <= H), f = (h /
+   H) sqrt(P0 / (P0 - P1)), the half-width of the parabola through the two over H; 1/2 .. 4 (a
+   conformal tread's flat gap is several times wider than its curvature at one point: 24 mm across
+   for an 8 mm parabola). Continuous in the pose: a probe beyond the rail's end saw no contact there,
+   and the width of a flange contact near the gauge corner jumped by 9 % */
+static double probe_factor(Pose *p, double u0, double s0, double P0, double H, int dir) {
+  if (!(P0 > 0) || !(H > 0)) return 0.5;
+  double u1 = fmin(fmax(u0 + dir * H, p->ulo + 1e-6), p->uhi - 1e-6), h = fabs(u1 - u0);
+  double s = s0 + (u1 - u0), P1 = pen_at(p, u1, &s);
+  P1 = fmin(P1, 0.9375 * P0);                   // f <= 4
+  return fmin(fmax(h / H * sqrt(P0 / (P0 - P1)), 0.5), 4);
+}
+
+/* the strip width a zone asks for: sqrt(eps) h / 6, about twelve across its patch, h its overlap's
+   half-width: its lateral curvature's sqrt(pen / B) widened (or narrowed) by the gap on the
+   profiles either side (probe_factor); *wt its weight among the zones, pen^(3/2) B / (A + B), as its
+   Hertz load grows: it vanishes as a zone is born at an inflection of the gap (B = 0 there, its
+   rigid half-width unbounded), and a zone born anywhere enters the harmonic mean of the widths as
+   wt / du ~ pen, smoothly (with a weight ~ pen its share grew as sqrt(pen): a zone born on the flange
+   changed the width by 12 % within 50 nm). Every term continuous in the pose */
+static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
   *pen = -(z->gap + dz);
   *wt = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
-  *wt = B0 > 0 ? *pen * sqrt(*pen) * B0 / (A + B0) : 0;
-  return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / 6, 1e-6);
+  *wt = B0 > 0 ? *pen * sqrt(*pen) * B0 / (A + B0) * z->weight : 0;
+  {
+    double s = z->s_wheel, P0 = pen_at(p, z->u_rail, &s);
+    double f = 0.5 * (probe_factor(p, z->u_rail, s, P0, H * cd, 1) + probe_factor(p, z->u_rail, s, P0, H * cd, -1));
+    H *= f;
+    B /= f * f;
+  }
+  return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / FE_STRIPS_ACROSS, 1e-6);
 }
 
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
@@ -526,12 +587,12 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
                  const feHertzTable *t, feStrips *s) {
   double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
   s->n = 0;
+  Pose p = make_pose(g, side, dy, dphi, dz);
   for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
-    double wt = 0, du = zone_width(&all[i], dz, t, &pen[i], &wt);   // that the width changes
+    double wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt);   // that the width changes
     if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
   }                                  // harmonic mean: the narrowest patch sets it)
   if (!(wsum > 0)) return 0;
-  Pose p = make_pose(g, side, dy, dphi, dz);
   feStrips scratch, *sc = &scratch;
   // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
   // in the fixed arrays: 0.8 FE_STRIPS_MAX across them at most
@@ -674,6 +735,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   // solutions found (a secant through its ends otherwise). The first solution at Hertz's serial
   // root on the deepest strip (series_start), from x = 0 where that leaves no contact
   double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
+  double rp = HUGE_VAL;   // the last pass's residual
   LoadSums ls = { 0, 0, 0 };
   link_strips(s, o->lk);   // once for all the solutions
   solve_shift(s, x, NULL, t, Estar, sigma_max, o, 0, &ls, 1);
@@ -715,7 +777,12 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
       if (fabs(dy) <= 1e-12 * D) break;
     }
     double xn = x + y;
-    if (!(xn > lo && xn < hi))
+    // a step that did not halve the residual is no Newton step (the local slope far from the held
+    // one's: a patch being born): the secant through the bracket's ends instead, so that the passes
+    // cannot swing between two points either side of the root
+    int slow = fabs(r) > 0.5 * rp && hi < HUGE_VAL && flo > -HUGE_VAL;
+    rp = fabs(r);
+    if (slow || !(xn > lo && xn < hi))
       xn = hi == HUGE_VAL ? x + y : flo > -HUGE_VAL ? lo - flo * (hi - lo) / (fhi - flo) : 0.5 * (lo + hi);
     x = xn;
     ls = (LoadSums){ 0, 0, 0 };

@@ -67,8 +67,8 @@ static inline double fe_profileEvalAt(const feProfile *p, int i, double t, doubl
    in the last), from its cell: the interval a bisection finds, in a few instructions */
 static inline int fe_profileInterval(const feProfile *p, double t) {
   const double *x = p->y;
-  int k = (int)((t - x[0]) * p->cell_inv);
-  k = k < 0 ? 0 : (k >= p->ncell ? p->ncell - 1 : k);
+  double g = (t - x[0]) * p->cell_inv;
+  int k = g > 0 ? (g < p->ncell - 1 ? (int)g : p->ncell - 1) : 0;   // (a NaN: cell 0)
   int i = p->cell[k];
   while (i > 0 && x[i] > t) i--;                   // (rounding of the cell's edge)
   while (i < p->n - 2 && x[i + 1] <= t) i++;

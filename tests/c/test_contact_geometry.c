@@ -224,6 +224,14 @@ static void zone_lookup(void) {
   double maxd = 0;
   for (int i = 0; i < n; i++) if (z[i].delta > maxd) maxd = z[i].delta;
   CHECK(maxd > 1.0);
+  /* a pose that is not a number (a diverging state between two of the run's checks) looks up the
+     first cell, no memory beyond the tables (before: an index from (int) NaN, and a crash) */
+  feZone all[FE_MAXBLEND];
+  double nan = strtod("nan", NULL);
+  int nn = fe_wheelrailZonesAll(&g, FE_LEFT, nan, 0, all) + fe_wheelrailZonesAll(&g, FE_RIGHT, 0, nan, all);
+  printf("# NaN poses: %d zones from the first cells\n", nn);
+  CHECK(nn >= 0 && nn <= 2 * FE_MAXBLEND);
+  CHECK(isnan(fe_profileEval(&r, nan, NULL, NULL)));   // the NaN carried on, not cast to an index
   fe_wheelrailFree(&g);
   fe_profileFree(&w);
   fe_profileFree(&r);

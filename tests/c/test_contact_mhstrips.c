@@ -319,10 +319,15 @@ static void test_plastic_vs_semi_hertz(void) {
     qs[3] = rg.phi;
     memcpy(qm, qs, sizeof qm);
     feWheelResult rs[2], rm[2];
-    balance_on(&ps, qs, rs);
     balance_on(&pm, qm, rm);
-    // held at Q0 (the semi-Hertzian flange at 8 mm stalls 1.2 kN off, 2 % of Q0)
-    CHECK(residual(rs) <= 0.03 * Q0 && residual(rm) <= 1e-5 * Q0);
+    memcpy(qs, qm, sizeof qs);   // from the strips' equilibrium, the semi-Hertzian one nearest it
+    balance_on(&ps, qs, rs);
+    // both held at Q0, the semi-Hertzian wheelset from the strips' equilibrium (from the rigid pose
+    // its Newton stalled 1.2 to 4.6 kN off on the plastic flange at 8 mm, where the left wheel's
+    // load barely grows as the wheelset sinks or rolls: a step that lowers one wheel's residual
+    // raises the other's)
+    printf("# y = %.1f mm: residual of the loads %.1f N (strips) / %.1f N (semi-Hertzian)\n", 1e3 * ys[i], residual(rm), residual(rs));
+    CHECK(residual(rs) <= 1e-5 * Q0 && residual(rm) <= 1e-5 * Q0);
     for (int side = 0; side < 2; side++) {
       double psem, am = 0, pmx = 0, as = semi_area(&ps, qs, side, &psem);
       for (int k = 0; k < rm[side].npatch; k++) {

@@ -121,6 +121,46 @@ static void test_merge_continuity(void) {
   CHECK(worst < 0.0015 * prevN);
 }
 
+/* the load through two ties of a flat top after a steep flank, from the strips of a plastic-free
+   flange contact of the sweep below (S1002 on 60E1, y = -6.36 mm, 5 mrad, strips 0.14 mm wide): the
+   strip after the top rises from just below to just above the top (the lobe there dies into the
+   higher one further on), and the strip before it from just below to just above the line through
+   the next two (their parabola turns from concave to convex). The load may not jump: before,
+   the dying lobe's peak, a parabola through the flank overshooting the top by 0.29 um, fell to the
+   next one's (370 N of 103 kN), and the convex parabola's value was its middle strip's while the
+   concave one's, clamped, lay a quarter of the step higher */
+static double tie_load(const feHertzTable *t, double p5, double p6) {
+  static const double pen_um[] = { -128.5, -40.88, 43.47, 104.6, 140.87, 152.8353, 152.8353, 152.8420,
+                                   152.8294, 152.7874, 152.5, 151.9, 150.8, 149.0, 146.3, 142.6, 137.7,
+                                   131.4, 123.5, 113.8, 102.0, 88.0, 71.6, 52.6, 30.8, 6.0, -22.0 };
+  const int n = (int)(sizeof pen_um / sizeof pen_um[0]);
+  feStrips s;
+  hertz_strips(&s, n, 0.5 * n * 1.4e-4, 0.44, 0, 0);
+  for (int j = 0; j < n; j++) s.pen[j] = 1e-6 * pen_um[j];
+  s.pen[5] = p5;
+  s.pen[6] = p6;
+  feStripsNormal o;
+  int np = fe_stripsSolve(&s, 0, t, Es, 0, &o);
+  double N = 0;
+  for (int k = 0; k < np; k++) N += o.patch_[k].N;
+  return N;
+}
+
+static void test_flat_top_ties(void) {
+  feHertzTable t;
+  fe_hertzTableInit(&t);
+  const double top = 152.8353e-6, e = 1e-15;
+  double N0 = tie_load(&t, top, top - e), N1 = tie_load(&t, top, top + e);
+  // strip 5 on the line through strips 6 and 7, then just below and above it (the peak at strip 7
+  // leans to strip 6, whose parabola it blends in)
+  double line = 2 * top - 152.8420e-6, N2 = tie_load(&t, line - e, top), N3 = tie_load(&t, line + e, top);
+  printf("# flat top: the lobe's death %.3f N of %.0f N, the parabola's turn %.3f N of %.0f N\n", N1 - N0, N0,
+         N3 - N2, N2);
+  CHECK(N0 > 0 && N2 > 0);
+  CHECK(fabs(N1 - N0) < 1e-6 * N0);
+  CHECK(fabs(N3 - N2) < 1e-6 * N2);
+}
+
 /* plastic limit: with sigma_max below Hertz's peak pressure no strip exceeds it, and at the same
    load the patch is larger (solved here on the approach: the penetration that carries the load) */
 static void test_plastic_limit(void) {
@@ -367,6 +407,7 @@ static void test_tread_birth_continuity(void) {
 
 int main(void) {
   T_RUN(test_eps);
+  T_RUN(test_flat_top_ties);
   T_RUN(test_hertz_ratios);
   T_RUN(test_hertz_layout);
   T_RUN(test_merge_continuity);
