@@ -520,6 +520,9 @@ static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int 
   st->A[j] = 0.5 * cd / st->r[j];
 }
 
+#ifndef FE_STRIPS_STOP
+#define FE_STRIPS_STOP 0.5     // a march stops below this share of a zone's reduced level
+#endif
 #ifndef FE_STRIPS_ACROSS
 #define FE_STRIPS_ACROSS 7     // strips across the half-width of a zone's overlap
 #endif
@@ -539,16 +542,19 @@ static double probe_factor(Pose *p, double u0, double s0, double P0, double H, i
   return fmin(fmax(h / H * sqrt(P0 / (P0 - P1)), 0.5), 4);
 }
 
-/* the strip width a zone asks for: sqrt(eps) h / 6, about twelve across its patch, h its overlap's
+/* the strip width a zone asks for: sqrt(eps) h / 7, about fourteen across its patch, h its overlap's
    half-width: its lateral curvature's sqrt(pen / B) widened (or narrowed) by the gap on the
    profiles either side (probe_factor); *wt its weight among the zones, pen^(3/2) B / (A + B), as its
    Hertz load grows: it vanishes as a zone is born at an inflection of the gap (B = 0 there, its
    rigid half-width unbounded), and a zone born anywhere enters the harmonic mean of the widths as
    wt / du ~ pen, smoothly (with a weight ~ pen its share grew as sqrt(pen): a zone born on the flange
-   changed the width by 12 % within 50 nm). Every term continuous in the pose */
-static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt) {
+   changed the width by 12 % within 50 nm). Every term continuous in the pose. *stop the level below
+   which its march ends (FE_STRIPS_STOP of its reduced level) */
+static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt,
+                         double *stop) {
   *pen = -(z->gap + dz);
   *wt = 0;
+  *stop = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
@@ -558,8 +564,10 @@ static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable
     double f = 0.5 * (probe_factor(p, z->u_rail, s, P0, H * cd, 1) + probe_factor(p, z->u_rail, s, P0, H * cd, -1));
     H *= f;
     B /= f * f;
+    double e = fe_stripsEps(t, A, B);
+    *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
+    return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
   }
-  return fmax(sqrt(fe_stripsEps(t, A, B)) * H * cd / FE_STRIPS_ACROSS, 1e-6);
 }
 
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
@@ -585,11 +593,11 @@ static void overlap_extent(Pose *p, double u0, double s0, double h, double *lo, 
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND], stop[FE_MAXBLEND];
   s->n = 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
   for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
-    double wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt);   // that the width changes
+    double wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop[i]);   // that the width changes
     if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
   }                                  // harmonic mean: the narrowest patch sets it)
   if (!(wsum > 0)) return 0;
@@ -619,8 +627,10 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   // a change of du moves the strips near the patches little, not k du with k in the hundreds
   double uc = usum / wsum;
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
-  // strip out of overlap (the grid moves with du only, so strips never jump); each march a segment
-  // of scratch (the left ones reversed), then the segments in order of position
+  // strip below half the zone's reduced level (1 - eps) P0: the strips beyond carry no load, and a
+  // flange contact's patch covers half its overlap (the grid moves with du only, so strips never
+  // jump); each march a segment of scratch (the left ones reversed), then the segments in order of
+  // position
   typedef struct { long k0, k1; int at, dir; } Seg;   // grid strips k0..k1, in scratch from `at`
   Seg seg[2 * FE_MAXBLEND];
   int nseg = 0, nsc = 0;
@@ -641,7 +651,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
         if (seen) break;
         strip_at(&p, uc + (double)k * du, du, &sw, sc, nsc++);
         n++;
-        if (!(sc->pen[nsc - 1] > 0)) break;
+        if (!(sc->pen[nsc - 1] > stop[i])) break;
       }
       if (!n) continue;
       if (dir < 0) { g1.k1 = g1.k0; g1.k0 = g1.k0 - (n - 1); } else g1.k1 = g1.k0 + (n - 1);
