@@ -545,7 +545,8 @@ static double probe_factor(Pose *p, double u0, double s0, double P0, double H, i
 /* the strip width a zone asks for: sqrt(eps) h / 7, about fourteen across its patch, h its overlap's
    half-width: its lateral curvature's sqrt(pen / B) widened (or narrowed) by the gap on the
    profiles either side (probe_factor); *wt its weight among the zones, pen^(3/2) B / (A + B), as its
-   Hertz load grows: it vanishes as a zone is born at an inflection of the gap (B = 0 there, its
+   Hertz load grows, times its share of the table's blend (a zone fading in between the nodes enters
+   as it fades in; before, the width stepped by 1.3 % as one appeared by a flange contact): it vanishes as a zone is born at an inflection of the gap (B = 0 there, its
    rigid half-width unbounded), and a zone born anywhere enters the harmonic mean of the widths as
    wt / du ~ pen, smoothly (with a weight ~ pen its share grew as sqrt(pen): a zone born on the flange
    changed the width by 12 % within 50 nm). Every term continuous in the pose. *stop the level below
@@ -559,15 +560,13 @@ static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
   *wt = B0 > 0 ? *pen * sqrt(*pen) * B0 / (A + B0) * z->weight : 0;
-  {
-    double s = z->s_wheel, P0 = pen_at(p, z->u_rail, &s);
-    double f = 0.5 * (probe_factor(p, z->u_rail, s, P0, H * cd, 1) + probe_factor(p, z->u_rail, s, P0, H * cd, -1));
-    H *= f;
-    B /= f * f;
-    double e = fe_stripsEps(t, A, B);
-    *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
-    return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
-  }
+  double s = z->s_wheel, P0 = pen_at(p, z->u_rail, &s);
+  double f = 0.5 * (probe_factor(p, z->u_rail, s, P0, H * cd, 1) + probe_factor(p, z->u_rail, s, P0, H * cd, -1));
+  H *= f;
+  B /= f * f;
+  double e = fe_stripsEps(t, A, B);
+  *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
+  return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
 }
 
 /* the extent [lo, hi] on the rail's u of the overlap around u0 (wheel point s0), marched on a fixed
