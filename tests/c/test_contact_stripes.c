@@ -2,6 +2,7 @@
    100 against Hertz's exact solution (contact_hertz.c, elliptic integrals by the AGM), continuity
    of the load through the birth and merge of a second lobe, the plastic limit, and the tangential
    problem on the strips against FASTSIM on the ellipse and Kalker's linear theory. */
+#include <stdlib.h>
 #include <string.h>
 
 #include "contact.h"
@@ -405,6 +406,43 @@ static void test_tread_birth_continuity(void) {
   pair_free(&p);
 }
 
+/* a wheelset pose that is not a number (a state diverging between two of the run's checks, which
+   come every 8 steps) through every profile-based contact model and creep law on the strips: no
+   crash, no read outside the tables (ASan and UBSan in the CI), and no wheel whose forces all come
+   out finite and non-zero as if the NaN were a pose (before: the zone lookup's cell index from a
+   cast of the NaN, and a crash). The wheel's spin angle (q[4]) does not enter the contact */
+static void test_nan_pose(void) {
+  const int kinds[3] = { FE_CONTACT_MULTIHERTZ, FE_CONTACT_SEMIHERTZ, FE_CONTACT_MHSTRIPS };
+  const int laws[3] = { FE_CREEP_FASTSIM, FE_CREEP_SHE, FE_CREEP_POLACH };
+  const int dofs[4] = { 1, 2, 3, 5 };
+  double nan = strtod("nan", NULL);
+  int cases = 0, made_up = 0;
+  for (int k = 0; k < 3; k++)
+    for (int l = 0; l < 3; l++) {
+      Pair p;
+      if (!CHECK(pair_build(&p, kinds[k], laws[l], 0.01) == 0)) { printf("# %s\n", err); return; }
+      for (int d = 0; d < 4; d++) {
+        double q[6] = { 0, 0.002, -1e-4, 0, 0, 1e-3 };
+        q[dofs[d]] = nan;
+        feWheelResult r[2];
+        wheels(&p, q, r);
+        for (int side = 0; side < 2; side++) {
+          int finite = 0, zero = 0;
+          for (int j = 0; j < 6; j++) {
+            finite += isfinite(r[side].force[j]) != 0;
+            zero += r[side].force[j] == 0;
+          }
+          made_up += finite == 6 && zero < 6;
+        }
+        cases++;
+      }
+      pair_free(&p);
+    }
+  printf("# %d NaN poses (3 models x 3 creep laws x 4 DOFs): %d wheels with finite forces\n", cases, made_up);
+  CHECK(cases == 36);
+  CHECK(made_up == 0);
+}
+
 int main(void) {
   T_RUN(test_eps);
   T_RUN(test_flat_top_ties);
@@ -417,5 +455,6 @@ int main(void) {
   T_RUN(test_creep_on_strips);
   T_RUN(test_sweep_continuity);
   T_RUN(test_tread_birth_continuity);
+  T_RUN(test_nan_pose);
   return t_done();
 }
