@@ -549,13 +549,15 @@ static double probe_factor(Pose *p, double u0, double s0, double P0, double H, i
    as it fades in; before, the width stepped by 1.3 % as one appeared by a flange contact): it vanishes as a zone is born at an inflection of the gap (B = 0 there, its
    rigid half-width unbounded), and a zone born anywhere enters the harmonic mean of the widths as
    wt / du ~ pen, smoothly (with a weight ~ pen its share grew as sqrt(pen): a zone born on the flange
-   changed the width by 12 % within 50 nm). Every term continuous in the pose. *stop the level below
-   which its march ends (FE_STRIPS_STOP of its reduced level) */
+   changed the width by 12 % within 50 nm). Every term continuous in the pose. *stop: FE_STRIPS_STOP
+   of its reduced level; *K, *Pz: its Hertz law N = E* K (Pz - x)^(3/2) at that width, on the
+   profiles' penetration Pz, weighted by its share of the blend */
 static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt,
-                         double *stop) {
+                         double *stop, double *K, double *Pz) {
   *pen = -(z->gap + dz);
   *wt = 0;
   *stop = 0;
+  *K = *Pz = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
@@ -566,6 +568,10 @@ static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable
   B /= f * f;
   double e = fe_stripsEps(t, A, B);
   *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
+  feHertz h;
+  *K = 0;
+  if (P0 > 0 && fe_hertzApproachTab(t, A, B, 1.0, P0, &h) == FE_HERTZ_OK) *K = h.N / (P0 * sqrt(P0)) * z->weight;
+  *Pz = P0;
   return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
 }
 
@@ -595,11 +601,21 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND], stop[FE_MAXBLEND];
   s->n = 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
+  s->nz = 0;
   for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
-    double wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop[i]);   // that the width changes
+    double K, Pz, wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop[i], &K, &Pz);   // that the width changes
+    if (K > 0 && s->nz < FE_STRIPS_NLOBE) { s->zK[s->nz] = K; s->zP[s->nz++] = Pz; }
     if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
   }                                  // harmonic mean: the narrowest patch sets it)
   if (!(wsum > 0)) return 0;
+  // the marches end below half the lowest of the zones' reduced levels: a lobe's width is measured
+  // at its own level through its saddles into its neighbours' strips, so no march may end above a
+  // level some lobe measures at (a flange zone's own level cut the strips a tread lobe's width ran
+  // on into: its eps jumped as the last strip passed that level)
+  double stop_all = HUGE_VAL;
+  for (int i = 0; i < nall; i++)
+    if (pen[i] > 0) stop_all = fmin(stop_all, stop[i]);
+  if (!(stop_all < HUGE_VAL)) stop_all = 0;
   feStrips scratch, *sc = &scratch;
   // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
   // in the fixed arrays: 0.8 FE_STRIPS_MAX across them at most
@@ -626,10 +642,9 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   // a change of du moves the strips near the patches little, not k du with k in the hundreds
   double uc = usum / wsum;
   // from each zone in overlap, strips of the fixed grid u = k du marched outwards up to the first
-  // strip below half the zone's reduced level (1 - eps) P0: the strips beyond carry no load, and a
-  // flange contact's patch covers half its overlap (the grid moves with du only, so strips never
-  // jump); each march a segment of scratch (the left ones reversed), then the segments in order of
-  // position
+  // strip below stop_all (the strips beyond carry no load, and a flange contact's patch covers half
+  // its overlap; the grid moves with du only, so strips never jump); each march a segment of
+  // scratch (the left ones reversed), then the segments in order of position
   typedef struct { long k0, k1; int at, dir; } Seg;   // grid strips k0..k1, in scratch from `at`
   Seg seg[2 * FE_MAXBLEND];
   int nseg = 0, nsc = 0;
@@ -650,7 +665,7 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
         if (seen) break;
         strip_at(&p, uc + (double)k * du, du, &sw, sc, nsc++);
         n++;
-        if (!(sc->pen[nsc - 1] > stop[i])) break;
+        if (!(sc->pen[nsc - 1] > stop_all)) break;
       }
       if (!n) continue;
       if (dir < 0) { g1.k1 = g1.k0; g1.k0 = g1.k0 - (n - 1); } else g1.k1 = g1.k0 + (n - 1);
@@ -675,10 +690,28 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   return s->n;
 }
 
-/* a first lowering for the serial spring: Hertz's law K (P - x)^1.5 on the deepest strip's peak P,
-   its longitudinal curvature and the lateral one of the parabola through it and its neighbours, in
-   series with ks (0: no peak with neighbours, or no curvature) */
+/* a first lowering for the serial spring: the zones' Hertz laws at the widths their overlaps have on
+   the profiles, in series with ks (on the bench's conformal tread 3.16 full solutions a wheel against
+   3.56 from the deepest strip's law); strips laid by hand (no zones): Hertz's law K (P - x)^1.5 on
+   the deepest strip's peak P, its longitudinal curvature and the lateral one of the parabola through
+   it and its neighbours (0: no peak with neighbours, or no curvature) */
 static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar) {
+  if (s->nz > 0) {   // the zones' Hertz laws at their probed widths (fe_stripsLay), all in series with ks
+    double x = 0;
+    for (int it = 0; it < 40; it++) {
+      double N = 0, dN = 0;
+      for (int i = 0; i < s->nz; i++) {
+        double d = s->zP[i] - x;
+        if (!(d > 0)) continue;
+        N += Estar * s->zK[i] * d * sqrt(d);
+        dN += 1.5 * Estar * s->zK[i] * sqrt(d);
+      }
+      double f = ks * x - N, dx = -f / (ks + dN);
+      x += dx;
+      if (fabs(dx) <= 1e-12 * (fabs(x) + 1e-9)) break;
+    }
+    if (x > 0) return x;
+  }
   int jp = -1;
   for (int j = 0; j < s->n; j++)
     if (jp < 0 || s->pen[j] > s->pen[jp]) jp = j;
