@@ -690,13 +690,14 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   return s->n;
 }
 
-/* a first lowering for the serial spring: the zones' Hertz laws at the widths their overlaps have on
-   the profiles, in series with ks (on the bench's conformal tread 3.16 full solutions a wheel against
-   3.56 from the deepest strip's law); strips laid by hand (no zones): Hertz's law K (P - x)^1.5 on
+/* a first lowering for the serial spring: elastic, the zones' Hertz laws at the widths their overlaps
+   have on the profiles, in series with ks (on the bench's conformal tread 3.16 full solutions a wheel
+   against 3.56 from the deepest strip's law); plastic (3.09 against 3.36 from the zones: their elastic
+   laws overrate a capped load more), or strips laid by hand (no zones): Hertz's law K (P - x)^1.5 on
    the deepest strip's peak P, its longitudinal curvature and the lateral one of the parabola through
    it and its neighbours (0: no peak with neighbours, or no curvature) */
-static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar) {
-  if (s->nz > 0) {   // the zones' Hertz laws at their probed widths (fe_stripsLay), all in series with ks
+static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar, int elastic) {
+  if (s->nz > 0 && elastic) {   // the zones' Hertz laws at their probed widths (fe_stripsLay), in series with ks
     double x = 0;
     for (int it = 0; it < 40; it++) {
       double N = 0, dN = 0;
@@ -776,7 +777,7 @@ int fe_stripsSolveSeries(const feStrips *s, double ks, const feHertzTable *t, do
   // held slopes (the reductions change with the level). Kept inside the bracket of the root the
   // solutions found (a secant through its ends otherwise). The first solution at Hertz's serial
   // root on the deepest strip (series_start), from x = 0 where that leaves no contact
-  double x = series_start(s, t, ks, Estar), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
+  double x = series_start(s, t, ks, Estar, !(sigma_max > 0)), lo = 0, hi = HUGE_VAL, flo = -HUGE_VAL, fhi = 0, xp = 0, Np = 0, Sp = 0;
   double rp = HUGE_VAL;   // the last pass's residual
   LoadSums ls = { 0, 0, 0 };
   link_strips(s, o->lk);   // once for all the solutions
