@@ -450,7 +450,6 @@ typedef struct {              // the pose of a wheel over its rail, for the gaps
   double dz;                  // vertical displacement of the wheel [m]
   double slo, shi, ulo, uhi;  // extents of the two profiles
   double r0;
-  int iw, ir;                 // knot intervals of the last points evaluated (profile search hints)
   double se, ze, z1e;         // the wheel profile's last evaluation: position, height, slope
   int has_e;
 } Pose;
@@ -458,7 +457,7 @@ typedef struct {              // the pose of a wheel over its rail, for the gaps
 static Pose make_pose(const feWheelRail *g, int side, double dy, double dphi, double dz) {
   double th = side ? -dphi : dphi;
   Pose p = { g->spec.wheel[side], g->spec.rail[side], cos(th), sin(th), g->u_tape[side] + (side ? -dy : dy), dz,
-             0, 0, 0, 0, g->r0[side], -1, -1, 0, 0, 0, 0 };
+             0, 0, 0, 0, g->r0[side], 0, 0, 0, 0 };
   p.slo = fe_profileYmin(p.wheel);
   p.shi = fe_profileYmax(p.wheel);
   p.ulo = fe_profileYmin(p.rail);
@@ -478,7 +477,7 @@ static inline double wheel_point(Pose *p, double u, double *s) {
   // an error of zw'' ds^2 / 2 < 1e-12 m in the height (taken to first order at the last point), so
   // that a strip from its neighbour's step costs one evaluation of the profile
   for (int it = 0; it < 8; it++) {
-    zw = fe_profileEvalHint(p->wheel, sw, &p->iw, &zw1, NULL);
+    zw = fe_profileEval(p->wheel, sw, &zw1, NULL);
     p->se = sw;
     p->ze = zw;
     p->z1e = zw1;
@@ -494,8 +493,8 @@ static inline double wheel_point(Pose *p, double u, double *s) {
 
 /* the gap at rail position u of the wheel point (sw, zw) above it, vertical; *dr, *cd the rail's
    slope there and its cosine (the gap times cd is normal to the rail) */
-static inline double gap_at(const Pose *p, double u, double sw, double zw, int *ir, double *dr, double *cd) {
-  double zr = fe_profileEvalHint(p->rail, u, ir, dr, NULL);
+static inline double gap_at(const Pose *p, double u, double sw, double zw, double *dr, double *cd) {
+  double zr = fe_profileEval(p->rail, u, dr, NULL);
   *cd = 1 / sqrt(1 + *dr * *dr);
   int inside = sw > p->slo && sw < p->shi && u > p->ulo && u < p->uhi;
   return inside ? sw * p->sn + zw * p->c + p->dz - zr : 1.0;
@@ -503,14 +502,14 @@ static inline double gap_at(const Pose *p, double u, double sw, double zw, int *
 
 /* the penetration normal to the rail at rail position u (the wheel point from *s), as strip_at's */
 static double pen_at(Pose *p, double u, double *s) {
-  double zw = wheel_point(p, u, s), dr, cd, gap = gap_at(p, u, *s, zw, &p->ir, &dr, &cd);
+  double zw = wheel_point(p, u, s), dr, cd, gap = gap_at(p, u, *s, zw, &dr, &cd);
   return -gap * cd;
 }
 
 /* strip j at rail position u: the wheel point above u (Newton from *s, the neighbour's), the vertical
    gap made normal with the rail's slope, width du along the surface */
 static void strip_at(Pose *p, double u, double du, double *s, feStrips *st, int j) {
-  double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &p->ir, &dr, &cd);
+  double zw = wheel_point(p, u, s), sw = *s, dr, cd, gap = gap_at(p, u, sw, zw, &dr, &cd);
   st->u[j] = u;
   st->s[j] = sw;
   st->delta[j] = fe_arctan(dr);

@@ -82,8 +82,8 @@ void fe_profileFree(feProfile *p);
 
 /* z(y), and dz/dy, d2z/dy2 if the pointers are not NULL. Outside the knots: linear extension. */
 double fe_profileEval(const feProfile *p, double y, double *dz, double *d2z);
-/* the same to the bit, inlined, with the interval found left in *hint (its callers' neighbouring
-   points start from it) */
+/* the same to the bit, the interval found left in *hint (for callers that try that interval first
+   for a neighbouring point, as contact_mhstrips.c's spline does) */
 double fe_profileEvalHint(const feProfile *p, double t, int *hint, double *dz, double *d2z);
 double fe_profileYmin(const feProfile *p);
 double fe_profileYmax(const feProfile *p);
