@@ -568,7 +568,6 @@ static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable
   double e = fe_stripsEps(t, A, B);
   *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
   feHertz h;
-  *K = 0;
   if (P0 > 0 && fe_hertzApproachTab(t, A, B, 1.0, P0, &h) == FE_HERTZ_OK) *K = h.N / (P0 * sqrt(P0)) * z->weight;
   *Pz = P0;
   return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
@@ -597,23 +596,25 @@ static void overlap_extent(Pose *p, double u0, double s0, double h, double *lo, 
 
 int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double dz, const feZone *all, int nall,
                  const feHertzTable *t, feStrips *s) {
-  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND], stop[FE_MAXBLEND];
+  double wsum = 0, dsum = 0, usum = 0, pen[FE_MAXBLEND], lo[FE_MAXBLEND], hi[FE_MAXBLEND];
   s->n = 0;
   Pose p = make_pose(g, side, dy, dphi, dz);
-  s->nz = 0;
-  for (int i = 0; i < nall; i++) {   // the zones' widths weighted by their overlap and curvature, so
-    double K, Pz, wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop[i], &K, &Pz);   // that the width changes
-    if (K > 0 && s->nz < FE_STRIPS_NLOBE) { s->zK[s->nz] = K; s->zP[s->nz++] = Pz; }
-    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }   // continuously as zones come and go (a
-  }                                  // harmonic mean: the narrowest patch sets it)
-  if (!(wsum > 0)) return 0;
   // the marches end below half the lowest of the zones' reduced levels: a lobe's width is measured
   // at its own level through its saddles into its neighbours' strips, so no march may end above a
   // level some lobe measures at (a flange zone's own level cut the strips a tread lobe's width ran
   // on into: its eps jumped as the last strip passed that level)
+  // the width: the zones' widths weighted by their overlap and curvature, so that it changes
+  // continuously as zones come and go (a harmonic mean: the narrowest patch sets it); the zones'
+  // Hertz laws for the serial spring's start
   double stop_all = HUGE_VAL;
-  for (int i = 0; i < nall; i++)
-    if (pen[i] > 0) stop_all = fmin(stop_all, stop[i]);
+  s->nz = 0;
+  for (int i = 0; i < nall; i++) {
+    double K, Pz, stop, wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop, &K, &Pz);
+    if (pen[i] > 0 && stop < stop_all) stop_all = stop;
+    if (K > 0 && s->nz < FE_STRIPS_NLOBE) { s->zK[s->nz] = K; s->zP[s->nz++] = Pz; }
+    if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }
+  }
+  if (!(wsum > 0)) return 0;
   if (!(stop_all < HUGE_VAL)) stop_all = 0;
   feStrips scratch, *sc = &scratch;
   // the real extent of the overlaps (union over the zones) sets the width so that the strips fit
