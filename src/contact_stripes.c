@@ -549,14 +549,14 @@ static double probe_factor(Pose *p, double u0, double s0, double P0, double H, i
    rigid half-width unbounded), and a zone born anywhere enters the harmonic mean of the widths as
    wt / du ~ pen, smoothly (with a weight ~ pen its share grew as sqrt(pen): a zone born on the flange
    changed the width by 12 % within 50 nm). Every term continuous in the pose. *stop: FE_STRIPS_STOP
-   of its reduced level; *K, *Pz: its Hertz law N = E* K (Pz - x)^(3/2) at that width, on the
-   profiles' penetration Pz, weighted by its share of the blend */
+   of its reduced level; *Ae, *Be, *Pz: the curvatures of its Hertz law at that width and the
+   profiles' penetration Pz there (0: none) */
 static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable *t, double *pen, double *wt,
-                         double *stop, double *K, double *Pz) {
+                         double *stop, double *Ae, double *Be, double *Pz) {
   *pen = -(z->gap + dz);
   *wt = 0;
   *stop = 0;
-  *K = *Pz = 0;
+  *Ae = *Be = *Pz = 0;
   if (!(*pen > 0)) return 0;
   double cd = cos(z->delta), A = 0.5 * cd / z->r, B0 = 0.5 * (z->k_wheel + z->k_rail), B = fmax(B0, 1e-3 * A);
   double H = fmin(sqrt(*pen * cd / B), 0.03);   // along the surface; across the rail's u: H cos(delta)
@@ -567,9 +567,7 @@ static double zone_width(Pose *p, const feZone *z, double dz, const feHertzTable
   B /= f * f;
   double e = fe_stripsEps(t, A, B);
   *stop = P0 > 0 ? FE_STRIPS_STOP * (1 - e) * P0 : 0;
-  feHertz h;
-  if (P0 > 0 && fe_hertzApproachTab(t, A, B, 1.0, P0, &h) == FE_HERTZ_OK) *K = h.N / (P0 * sqrt(P0)) * z->weight;
-  *Pz = P0;
+  *Ae = A, *Be = B, *Pz = P0;
   return fmax(sqrt(e) * H * cd / FE_STRIPS_ACROSS, 1e-6);
 }
 
@@ -605,13 +603,15 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
   // on into: its eps jumped as the last strip passed that level)
   // the width: the zones' widths weighted by their overlap and curvature, so that it changes
   // continuously as zones come and go (a harmonic mean: the narrowest patch sets it); the zones'
-  // Hertz laws for the serial spring's start
+  // Hertz laws for the serial spring's start (their curvatures: series_start solves them)
   double stop_all = HUGE_VAL;
   s->nz = 0;
   for (int i = 0; i < nall; i++) {
-    double K, Pz, stop, wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop, &K, &Pz);
+    double Ae, Be, Pz, stop, wt = 0, du = zone_width(&p, &all[i], dz, t, &pen[i], &wt, &stop, &Ae, &Be, &Pz);
     if (pen[i] > 0 && stop < stop_all) stop_all = stop;
-    if (K > 0 && s->nz < FE_STRIPS_NLOBE) { s->zK[s->nz] = K; s->zP[s->nz++] = Pz; }
+    if (Pz > 0 && all[i].weight > 0 && s->nz < FE_STRIPS_NLOBE) {
+      s->zA[s->nz] = Ae, s->zB[s->nz] = Be, s->zP[s->nz] = Pz, s->zW[s->nz++] = all[i].weight;
+    }
     if (du > 0 && wt > 0) { wsum += wt; dsum += wt / du; usum += wt * all[i].u_rail; }
   }
   if (!(wsum > 0)) return 0;
@@ -698,14 +698,23 @@ int fe_stripsLay(const feWheelRail *g, int side, double dy, double dphi, double 
    it and its neighbours (0: no peak with neighbours, or no curvature) */
 static double series_start(const feStrips *s, const feHertzTable *t, double ks, double Estar, int elastic) {
   if (s->nz > 0 && elastic) {   // the zones' Hertz laws at their probed widths (fe_stripsLay), in series with ks
+    double K[FE_STRIPS_NLOBE];   // N = E* K (P - x)^(3/2), weighted by the zone's share of the blend
+    int nk = 0;
+    for (int i = 0; i < s->nz; i++) {
+      feHertz h;
+      double P = s->zP[i], k = 0;
+      if (fe_hertzApproachTab(t, s->zA[i], s->zB[i], 1.0, P, &h) == FE_HERTZ_OK) k = h.N / (P * sqrt(P)) * s->zW[i];
+      K[i] = k;
+      nk += k > 0;
+    }
     double x = 0;
-    for (int it = 0; it < 40; it++) {
+    for (int it = 0; nk && it < 40; it++) {
       double N = 0, dN = 0;
       for (int i = 0; i < s->nz; i++) {
         double d = s->zP[i] - x;
-        if (!(d > 0)) continue;
-        N += Estar * s->zK[i] * d * sqrt(d);
-        dN += 1.5 * Estar * s->zK[i] * sqrt(d);
+        if (!(K[i] > 0) || !(d > 0)) continue;
+        N += Estar * K[i] * d * sqrt(d);
+        dN += 1.5 * Estar * K[i] * sqrt(d);
       }
       double f = ks * x - N, dx = -f / (ks + dN);
       x += dx;

@@ -24,9 +24,11 @@ typedef struct {              // the strips of one wheel, across the rail profil
   double delta[FE_STRIPS_MAX];// contact angle [rad]
   double r[FE_STRIPS_MAX];    // rolling radius [m]
   int brk[FE_STRIPS_MAX];     // 1: strip j and j - 1 are not neighbours (separate windows)
-  int nz;                     // the zones they were laid from (fe_stripsLay; 0: none) with
-  double zK[FE_STRIPS_NLOBE]; // their Hertz laws N = E* zK (zP - x)^(3/2) at their probed widths,
-  double zP[FE_STRIPS_NLOBE]; // where the serial spring starts (zP: penetration on the profiles)
+  int nz;                     // the zones they were laid from (fe_stripsLay; 0: none), for the
+  double zA[FE_STRIPS_NLOBE]; // serial spring's start: the curvatures of their Hertz laws at their
+  double zB[FE_STRIPS_NLOBE]; // probed widths, their penetrations on the profiles [m] and their
+  double zP[FE_STRIPS_NLOBE]; // shares of the tables' blend
+  double zW[FE_STRIPS_NLOBE];
 } feStrips;
 
 typedef struct {              // one patch: a run of strips in contact
